@@ -1,0 +1,5 @@
+add_executable(toponav toponav_main.cpp)
+target_link_libraries(toponav PRIVATE toponav::common CLI11::CLI11)
+
+add_executable(toponav-workbench workbench_main.cpp)
+target_link_libraries(toponav-workbench PRIVATE toponav::widgets Qt6::Widgets)

@@ -1,0 +1,71 @@
+// toponav: the command line. Thin: parse, wire, run.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <iostream>
+
+#include "core/common/check.h"
+#include "core/common/log.h"
+#include "core/common/paths.h"
+#include "core/common/version.h"
+
+namespace {
+
+int runInfo() {
+  namespace fs = std::filesystem;
+  const std::string sh3d = toponav::sweetHome3dDir();
+  const bool ok = fs::exists(sh3d + "/sweethome3d.jar");
+  std::cout << "toponav " << toponav::kVersion << "\n"
+            << "data dir:        " << toponav::dataDir() << "\n"
+            << "Sweet Home 3D:   " << sh3d << (ok ? "" : "  (missing: run scripts/setup.sh)")
+            << "\n";
+  return ok ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"toponav: macro-action topological navigation under noisy localization"};
+  app.set_version_flag("--version", std::string("toponav ") + toponav::kVersion);
+  app.require_subcommand(1);
+  std::string logLevel = "info";
+  app.add_option("--log-level", logLevel, "trace, debug, info, warn, error or off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+
+  auto* info = app.add_subcommand("info", "Version and where the Sweet Home 3D data is");
+
+  // CLI11 reports a mistyped subcommand only as "a subcommand is required"; name it instead.
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--log-level") {
+      ++i;
+      continue;
+    }
+    if (a.empty() || a[0] == '-') continue;
+    bool known = false;
+    for (const auto* sc : app.get_subcommands([](CLI::App*) { return true; }))
+      known = known || sc->get_name() == a;
+    if (!known) {
+      std::cerr << "toponav: unknown subcommand '" << a << "'; run toponav --help for the list\n";
+      return 2;
+    }
+    break;
+  }
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  toponav::setLogLevel(logLevel);
+
+  try {
+    if (*info) return runInfo();
+  } catch (const toponav::LoadError& e) {
+    std::cerr << "toponav: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "toponav: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

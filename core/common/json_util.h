@@ -1,0 +1,186 @@
+#pragma once
+// JSON for config structs. A config struct lists its fields once, in a `describe` function
+//
+//   template <class V> void describe(V& v, AgentConfig& c) {
+//     v("radius", c.radius);   // metres
+//     v("height", c.height);
+//   }
+//
+// and gets toJson / fromJson for free: writing emits every field; reading keeps the default of a
+// missing field, warns about an unknown field and rejects a wrong type with a LoadError naming
+// the field's path ("agent.radius: expected a number, got a string"). Enums are written as
+// names through an EnumNames<E> specialisation.
+
+#include <array>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "core/common/check.h"
+
+namespace toponav {
+
+using Json = nlohmann::json;
+
+/// Specialise with `static constexpr std::array<std::pair<E, const char*>, N> table`.
+template <class E>
+struct EnumNames;
+
+template <class E>
+const char* enumName(E e) {
+  for (const auto& [v, n] : EnumNames<E>::table)
+    if (v == e) return n;
+  return "?";
+}
+
+/// Parses an enum name; throws LoadError listing the accepted names.
+template <class E>
+E enumFromName(const std::string& name, const std::string& file = {},
+               const std::string& where = {}) {
+  std::string accepted;
+  for (const auto& [v, n] : EnumNames<E>::table) {
+    if (name == n) return v;
+    accepted += (accepted.empty() ? "" : ", ") + std::string(n);
+  }
+  throw LoadError(file, where, "unknown value '" + name + "', expected one of: " + accepted);
+}
+
+namespace detail {
+template <class T, class = void>
+struct Describable : std::false_type {};
+struct NullVisitor {
+  template <class U>
+  void operator()(const char*, U&) {}
+};
+template <class T>
+struct Describable<
+    T, std::void_t<decltype(describe(std::declval<NullVisitor&>(), std::declval<T&>()))>>
+    : std::true_type {};
+template <class T, class = void>
+struct IsEnumNamed : std::false_type {};
+template <class T>
+struct IsEnumNamed<T, std::void_t<decltype(EnumNames<T>::table)>> : std::true_type {};
+template <class T>
+struct IsVector : std::false_type {};
+template <class T>
+struct IsVector<std::vector<T>> : std::true_type {};
+std::string jsonTypeName(const Json& j);
+}  // namespace detail
+
+/// Where reading happens: file name (for messages) and the collected warnings.
+struct JsonReadContext {
+  std::string file;
+  std::vector<std::string> warnings;
+};
+
+class JsonWriter {
+ public:
+  explicit JsonWriter(Json& out) : out_(out) {}
+  template <class T>
+  void operator()(const char* key, const T& value) {
+    out_[key] = write(value);
+  }
+  template <class T>
+  static Json write(const T& v) {
+    if constexpr (detail::Describable<T>::value) {
+      Json j = Json::object();
+      JsonWriter w(j);
+      describe(w, const_cast<T&>(v));
+      return j;
+    } else if constexpr (detail::IsEnumNamed<T>::value) {
+      return enumName(v);
+    } else if constexpr (detail::IsVector<T>::value) {
+      Json a = Json::array();
+      for (const auto& e : v) a.push_back(write(e));
+      return a;
+    } else {
+      return Json(v);
+    }
+  }
+
+ private:
+  Json& out_;
+};
+
+class JsonReader {
+ public:
+  JsonReader(const Json& obj, std::string path, JsonReadContext& ctx);
+  template <class T>
+  void operator()(const char* key, T& value) {
+    seen_.emplace_back(key);
+    auto it = obj_.find(key);
+    if (it == obj_.end()) return;  // missing: keep the default
+    read(*it, join(key), value, ctx_);
+  }
+  /// Warns about keys that no field consumed.
+  void finish();
+
+  template <class T>
+  static void read(const Json& j, const std::string& path, T& v, JsonReadContext& ctx) {
+    if constexpr (detail::Describable<T>::value) {
+      if (!j.is_object()) typeError(ctx, path, "an object", j);
+      JsonReader r(j, path, ctx);
+      describe(r, v);
+      r.finish();
+    } else if constexpr (detail::IsEnumNamed<T>::value) {
+      if (!j.is_string()) typeError(ctx, path, "a string", j);
+      v = enumFromName<T>(j.get<std::string>(), ctx.file, path);
+    } else if constexpr (detail::IsVector<T>::value) {
+      if (!j.is_array()) typeError(ctx, path, "an array", j);
+      T out;
+      out.resize(j.size());
+      for (std::size_t i = 0; i < j.size(); ++i)
+        read(j[i], path + "[" + std::to_string(i) + "]", out[i], ctx);
+      v = std::move(out);
+    } else if constexpr (std::is_same_v<T, bool>) {
+      if (!j.is_boolean()) typeError(ctx, path, "true or false", j);
+      v = j.get<bool>();
+    } else if constexpr (std::is_integral_v<T>) {
+      if (!j.is_number_integer()) typeError(ctx, path, "an integer", j);
+      if (std::is_unsigned_v<T> && j.is_number_integer() && !j.is_number_unsigned() &&
+          j.get<long long>() < 0)
+        typeError(ctx, path, "a non-negative integer", j);
+      v = j.get<T>();
+    } else if constexpr (std::is_floating_point_v<T>) {
+      if (!j.is_number()) typeError(ctx, path, "a number", j);
+      v = j.get<T>();
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      if (!j.is_string()) typeError(ctx, path, "a string", j);
+      v = j.get<std::string>();
+    } else {
+      static_assert(sizeof(T) == 0, "no JSON reader for this field type");
+    }
+  }
+  [[noreturn]] static void typeError(const JsonReadContext& ctx, const std::string& path,
+                                     const char* expected, const Json& got);
+
+ private:
+  std::string join(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
+  const Json& obj_;
+  std::string path_;
+  JsonReadContext& ctx_;
+  std::vector<std::string> seen_;
+};
+
+template <class T>
+Json toJson(const T& cfg) {
+  return JsonWriter::write(cfg);
+}
+
+/// Reads `j` over the defaults in `cfg`. Throws LoadError on a wrong type; unknown keys go to
+/// ctx.warnings. `path` prefixes field names in messages (e.g. "sim").
+template <class T>
+void fromJson(const Json& j, T& cfg, JsonReadContext& ctx, const std::string& path = {}) {
+  JsonReader::read(j, path, cfg, ctx);
+}
+
+/// Parses JSON text; a syntax error becomes a LoadError with the line and column.
+Json parseJson(const std::string& text, const std::string& file);
+/// Reads and parses a JSON file; LoadError if it cannot be opened or parsed.
+Json readJsonFile(const std::string& path);
+/// Writes atomically (temporary file + rename), so a crash never leaves a half-written file.
+void writeJsonFile(const std::string& path, const Json& j);
+
+}  // namespace toponav

@@ -1,0 +1,5 @@
+set(CMAKE_AUTOMOC ON)
+add_library(toponav_widgets STATIC main_window.cpp main_window.h)
+add_library(toponav::widgets ALIAS toponav_widgets)
+target_include_directories(toponav_widgets PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(toponav_widgets PUBLIC toponav::common Qt6::Widgets)
