@@ -1,1 +1,3 @@
 add_subdirectory(common)
+add_subdirectory(assets)
+add_subdirectory(sim)

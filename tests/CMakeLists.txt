@@ -1,3 +1,5 @@
 add_subdirectory(common)
+add_subdirectory(assets)
+add_subdirectory(sim)
 add_subdirectory(app)
 add_subdirectory(widgets)
