@@ -1,3 +1,4 @@
 add_subdirectory(common)
 add_subdirectory(assets)
 add_subdirectory(sim)
+add_subdirectory(localization)

@@ -1,5 +1,6 @@
 add_subdirectory(common)
 add_subdirectory(assets)
 add_subdirectory(sim)
+add_subdirectory(localization)
 add_subdirectory(app)
 add_subdirectory(widgets)
