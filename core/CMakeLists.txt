@@ -1,4 +1,5 @@
 add_subdirectory(common)
 add_subdirectory(assets)
 add_subdirectory(sim)
+add_subdirectory(perception)
 add_subdirectory(localization)

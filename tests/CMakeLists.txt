@@ -1,6 +1,7 @@
 add_subdirectory(common)
 add_subdirectory(assets)
 add_subdirectory(sim)
+add_subdirectory(perception)
 add_subdirectory(localization)
 add_subdirectory(app)
 add_subdirectory(widgets)

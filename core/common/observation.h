@@ -23,6 +23,9 @@ struct Observation {
   std::vector<std::uint8_t> rgb;   ///< 3 bytes per pixel
   std::vector<float> depth;        ///< metres along the optical axis (z), 0 where nothing is hit
   std::vector<std::uint32_t> ids;  ///< instance id per pixel, 0 = nothing / sky
+  /// Ids that are structure (walls, floors, ceilings), not objects; sorted. Like the "stuff"
+  /// classes of a panoptic segmentation: the agent's object stack ignores them.
+  std::vector<std::uint32_t> structureIds;
   bool collided = false;           ///< the last MoveForward hit an obstacle (bump sensor)
   int width() const { return intrinsics.width; }
   int height() const { return intrinsics.height; }
