@@ -3,27 +3,31 @@
 #include <filesystem>
 #include <iostream>
 
+#include "app/commands.h"
 #include "core/common/check.h"
 #include "core/common/log.h"
 #include "core/common/paths.h"
 #include "core/common/version.h"
 
-namespace {
+namespace toponav::app {
 
-int runInfo() {
-  namespace fs = std::filesystem;
-  const std::string sh3d = toponav::sweetHome3dDir();
-  const bool ok = fs::exists(sh3d + "/sweethome3d.jar");
-  std::cout << "toponav " << toponav::kVersion << "\n"
-            << "data dir:        " << toponav::dataDir() << "\n"
-            << "Sweet Home 3D:   " << sh3d << (ok ? "" : "  (missing: run scripts/setup.sh)")
-            << "\n";
-  return ok ? 0 : 1;
+Command addInfo(CLI::App& app) {
+  auto* sub = app.add_subcommand("info", "Version and where the Sweet Home 3D data is");
+  return {sub, [] {
+            const std::string sh3d = sweetHome3dDir();
+            const bool ok = std::filesystem::exists(sh3d + "/sweethome3d.jar");
+            std::cout << "toponav " << kVersion << "\n"
+                      << "data dir:        " << dataDir() << "\n"
+                      << "Sweet Home 3D:   " << sh3d
+                      << (ok ? "" : "  (missing: run scripts/setup.sh)") << "\n";
+            return ok ? 0 : 1;
+          }};
 }
 
-}  // namespace
+}  // namespace toponav::app
 
 int main(int argc, char** argv) {
+  using namespace toponav::app;
   CLI::App app{"toponav: macro-action topological navigation under noisy localization"};
   app.set_version_flag("--version", std::string("toponav ") + toponav::kVersion);
   app.require_subcommand(1);
@@ -31,7 +35,8 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", logLevel, "trace, debug, info, warn, error or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
 
-  auto* info = app.add_subcommand("info", "Version and where the Sweet Home 3D data is");
+  const std::vector<Command> commands = {addInfo(app), addScenes(app), addRender(app),
+                                         addDrive(app), addBench(app)};
 
   // CLI11 reports a mistyped subcommand only as "a subcommand is required"; name it instead.
   for (int i = 1; i < argc; ++i) {
@@ -59,7 +64,8 @@ int main(int argc, char** argv) {
   toponav::setLogLevel(logLevel);
 
   try {
-    if (*info) return runInfo();
+    for (const auto& c : commands)
+      if (c.sub->parsed()) return c.run();
   } catch (const toponav::LoadError& e) {
     std::cerr << "toponav: " << e.what() << "\n";
     return 2;

@@ -1,0 +1,155 @@
+// toponav bench sim: frames/s of rendering and of a full simulator step, against the raw-buffer
+// limit of the software rasterizer, on a fixed route through the default apartment.
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "app/commands.h"
+#include "core/common/check.h"
+#include "core/common/json_util.h"
+#include "core/common/rng.h"
+#include "core/sim/raw_baseline.h"
+#include "core/sim/simulator.h"
+
+namespace toponav::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/// A fixed route: mostly forward with turns, from a seeded start in the largest free region.
+std::vector<Action> routeActions(int n) {
+  RandomStream r(2026, "bench-route");
+  std::vector<Action> a;
+  while (static_cast<int>(a.size()) < n) {
+    const double u = r.uniform();
+    const int run = 1 + static_cast<int>(r.index(6));
+    const Action act = u < 0.6   ? Action::MoveForward
+                       : u < 0.8 ? Action::TurnLeft
+                                 : Action::TurnRight;
+    for (int k = 0; k < run && static_cast<int>(a.size()) < n; ++k) a.push_back(act);
+  }
+  return a;
+}
+
+struct SizeResult {
+  int size = 0;
+  double renderFps = 0, stepFps = 0, rawFps = 0, triangles = 0, objects = 0;
+};
+
+SizeResult benchSize(const assets::Scene& scene, const std::string& sceneName, int size, int frames,
+                     int repeats) {
+  sim::SimConfig cfg;
+  cfg.scene = sceneName;
+  cfg.render.width = cfg.render.height = size;
+  sim::Simulator s(scene, cfg);
+  RandomStream startRng(2026, "bench-start");
+  const Vec2 p = s.navGrid().sampleNavigable(startRng, 0);
+  const Pose2 start(p.x, p.z, startRng.uniform(-kPi, kPi));
+  const auto actions = routeActions(frames);
+
+  // The route's true poses (one noisy drive with a fixed seed).
+  std::vector<Pose2> poses;
+  s.reset(start, 7);
+  for (auto a : actions) poses.push_back(s.step(a).after);
+
+  sim::RawTriangleBaseline raw(s.renderer());
+  Observation obs;
+  std::vector<double> renderFps, stepFps, rawFps;
+  double tris = 0, objs = 0;
+  const double h = cfg.agent.cameraHeight;
+  for (int r = 0; r < repeats; ++r) {
+    auto t0 = Clock::now();
+    for (const auto& q : poses) s.renderer().render(q, h, obs);
+    renderFps.push_back(poses.size() / seconds(t0, Clock::now()));
+
+    s.reset(start, 7);
+    t0 = Clock::now();
+    for (auto a : actions) s.step(a);
+    stepFps.push_back(actions.size() / seconds(t0, Clock::now()));
+
+    double rawTime = 0;
+    tris = objs = 0;
+    for (const auto& q : poses) {
+      s.renderer().render(q, h, obs);
+      const auto st = s.renderer().lastStats();
+      tris += st.trianglesDrawn;
+      objs += st.objectsDrawn;
+      raw.prepare(q, h);
+      const auto a = Clock::now();
+      raw.draw(obs);
+      rawTime += seconds(a, Clock::now());
+    }
+    rawFps.push_back(poses.size() / rawTime);
+  }
+  return {size,           median(renderFps),   median(stepFps),
+          median(rawFps), tris / poses.size(), objs / poses.size()};
+}
+
+}  // namespace
+
+Command addBench(CLI::App& app) {
+  auto* bench = app.add_subcommand("bench", "Benchmarks (medians over repeats)");
+  bench->require_subcommand(1);
+  auto* simCmd = bench->add_subcommand(
+      "sim", "Rendering and full simulator steps per second vs. the raw-buffer limit");
+  auto scene = std::make_shared<std::string>("2BedroomApartment");
+  auto sizes = std::make_shared<std::vector<int>>(std::vector<int>{128, 256, 512});
+  auto frames = std::make_shared<int>(300);
+  auto repeats = std::make_shared<int>(5);
+  auto json = std::make_shared<std::string>();
+  simCmd->add_option("--scene", *scene, "example home name or path")->capture_default_str();
+  simCmd->add_option("--sizes", *sizes, "image sizes (square), pixels")
+      ->delimiter(',')
+      ->capture_default_str();
+  simCmd->add_option("--frames", *frames, "route length, steps")
+      ->capture_default_str()
+      ->check(CLI::Range(10, 100000));
+  simCmd->add_option("--repeats", *repeats, "repeats; the median is reported")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
+  simCmd->add_option("--json", *json, "also write the results as JSON");
+  return {simCmd, [=] {
+            const assets::Scene sc = assets::loadScene(*scene);
+            std::cout << "bench sim: " << *scene << ", " << sc.triangleCount()
+                      << " triangles in the scene, route of " << *frames << " steps, median of "
+                      << *repeats << " repeats\n";
+            std::cout << std::setw(6) << "size" << std::setw(12) << "render/s" << std::setw(12)
+                      << "step/s" << std::setw(12) << "raw/s" << std::setw(14) << "render/raw"
+                      << std::setw(12) << "tris/frame" << std::setw(12) << "objs/frame"
+                      << "\n";
+            Json out = Json::array();
+            for (int size : *sizes) {
+              const SizeResult r = benchSize(sc, *scene, size, *frames, *repeats);
+              std::cout << std::fixed << std::setprecision(1) << std::setw(6) << r.size
+                        << std::setw(12) << r.renderFps << std::setw(12) << r.stepFps
+                        << std::setw(12) << r.rawFps << std::setw(14) << std::setprecision(3)
+                        << r.renderFps / r.rawFps << std::setw(12) << std::setprecision(0)
+                        << r.triangles << std::setw(12) << r.objects << "\n";
+              out.push_back({{"size", r.size},
+                             {"renderFps", r.renderFps},
+                             {"stepFps", r.stepFps},
+                             {"rawFps", r.rawFps},
+                             {"renderOverRaw", r.renderFps / r.rawFps},
+                             {"trianglesPerFrame", r.triangles},
+                             {"objectsPerFrame", r.objects}});
+            }
+            if (!json->empty()) writeJsonFile(*json, out);
+            return 0;
+          }};
+}
+
+}  // namespace toponav::app

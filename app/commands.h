@@ -1,0 +1,25 @@
+#pragma once
+// Subcommands of the toponav CLI. Each add* function registers one subcommand on the app and
+// returns the function to run when it was chosen; main() runs it after parsing.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <vector>
+
+namespace toponav::app {
+
+struct Command {
+  CLI::App* sub = nullptr;
+  std::function<int()> run;
+};
+
+Command addInfo(CLI::App& app);
+Command addScenes(CLI::App& app);
+Command addRender(CLI::App& app);
+Command addDrive(CLI::App& app);
+Command addBench(CLI::App& app);
+
+/// Parses "x,z,yaw_deg" (LoadError naming the flag otherwise).
+void parsePoseArg(const std::string& text, double& x, double& z, double& yawDeg);
+
+}  // namespace toponav::app

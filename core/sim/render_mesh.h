@@ -1,0 +1,62 @@
+#pragma once
+// One object's geometry on the GPU: a vertex array with its vertex and index buffers, uploaded
+// once, and a chain of levels of detail. Level 0 is the mesh simplified to `targetError`, each
+// further level allows `errorStep` times more; every SubMesh is simplified on its own with
+// meshoptimizer, so material seams stay put (uv seams inside a SubMesh are kept by meshopt).
+// A CPU copy of positions and drawn indices serves the raw-triangle baseline. The GL context
+// must be current for every call.
+
+#include <cstdint>
+#include <vector>
+
+#include "core/assets/scene.h"
+
+namespace toponav::sim {
+
+struct SimplifyOptions {
+  bool enabled = true;
+  float targetError = 0.01f;  ///< level 0, fraction of the mesh extent
+  int minTriangles = 500;     ///< meshes with fewer triangles are kept as they are
+  int levels = 3;             ///< levels of detail, >= 1
+  float errorStep = 4.0f;     ///< error factor from one level to the next
+};
+
+class RenderMesh {
+ public:
+  struct Part {
+    std::uint32_t firstIndex = 0;  ///< into the index buffer
+    std::uint32_t indexCount = 0;  ///< multiple of 3
+    int material = 0;              ///< index into Scene::materials
+  };
+
+  RenderMesh(const assets::Mesh& mesh, const SimplifyOptions& simplify);
+  ~RenderMesh();
+  RenderMesh(const RenderMesh&) = delete;
+  RenderMesh& operator=(const RenderMesh&) = delete;
+
+  void bind() const;
+  int levels() const { return static_cast<int>(levels_.size()); }
+  /// The parts of one level, in SubMesh order (empty SubMeshes are left out).
+  const std::vector<Part>& parts(int level = 0) const { return levels_[std::size_t(level)]; }
+  /// Geometric error of a level, metres in the local frame (0 for the unsimplified mesh).
+  float levelError(int level) const { return errors_[std::size_t(level)]; }
+  /// The coarsest level whose error is at most `maxError` metres (level 0 at least).
+  int levelFor(float maxError) const;
+  std::size_t sourceTriangles() const { return sourceTriangles_; }
+  std::size_t triangles(int level = 0) const;
+  const assets::Aabb& localBounds() const { return localBounds_; }
+
+  /// Appends the part's triangles, transformed to world space by `m`, as 9 floats each.
+  void appendTriangles(const Part& part, const assets::Mat4& m, std::vector<float>& out) const;
+
+ private:
+  unsigned vao_ = 0, vbo_ = 0, ibo_ = 0;
+  std::vector<std::vector<Part>> levels_;
+  std::vector<float> errors_;
+  std::vector<float> positions_;        // 3 per vertex, local frame
+  std::vector<std::uint32_t> indices_;  // all levels, one after the other
+  std::size_t sourceTriangles_ = 0;
+  assets::Aabb localBounds_;
+};
+
+}  // namespace toponav::sim

@@ -1,0 +1,31 @@
+#pragma once
+// GLSL 3.30 sources of the renderer's geometry pass and of the raw-triangle baseline.
+//
+// Measured on llvmpipe (Mesa 22.3), which decides the design:
+//  - changing a fragment-stage uniform or rebinding a texture between draws costs ~100-150 µs
+//    each (a flush), while vertex-stage uniforms and VAO binds are nearly free: everything that
+//    changes per draw (model matrix, instance id, material) is a vertex-stage uniform passed on
+//    as a flat varying, and all textures live in ONE texture array;
+//  - branches only mask lanes, so a shader pays for every path it contains: each shading kind
+//    gets its own program (draws are grouped by kind, three switches per frame at most);
+//  - per-pixel cost grows with each interpolated component: lighting is per vertex into one
+//    scalar.
+
+#include <string>
+
+namespace toponav::sim::shaders {
+
+/// How a SubMesh's albedo is made; one program each.
+enum class Shading { Plain = 0, Detail = 1, Textured = 2 };
+constexpr int kShadingCount = 3;
+
+/// Maximum number of room point lights the vertex shader loops over.
+constexpr int kMaxRoomLights = 16;
+
+std::string sceneVertex(Shading shading, bool lit);
+std::string sceneFragment(Shading shading, bool lit);
+
+extern const char* const kBaselineVertex;
+extern const char* const kBaselineFragment;
+
+}  // namespace toponav::sim::shaders

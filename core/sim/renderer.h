@@ -1,0 +1,197 @@
+#pragma once
+// The simulator's camera: renders a Scene with OpenGL on OSMesa (llvmpipe) into RGB, linear
+// depth (metres along the optical axis) and instance ids, all from ONE geometry pass with three
+// render targets. Per-object frustum culling and meshoptimizer-simplified meshes keep the
+// triangle count, which bounds llvmpipe's frame time, low.
+//
+// Camera: at (pose.x, cameraHeight, pose.z), yaw pose.yaw(), pitch 0, looking along the
+// agent's forward (-sin ψ, 0, -cos ψ); images follow observation.h (row 0 at the top).
+// Mesh uv follow the OBJ/GL convention: v = 0 is the bottom row of the texture image.
+// A Renderer owns its GL context; use it from one thread at a time.
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/assets/scene.h"
+#include "core/common/observation.h"
+#include "core/common/pose2.h"
+#include "core/sim/offscreen_context.h"
+#include "core/sim/render_camera.h"
+#include "core/sim/render_occlusion.h"
+#include "core/sim/render_shaders.h"
+#include "core/sim/render_target.h"
+#include "core/sim/render_textures.h"
+
+namespace toponav::sim {
+
+class RenderMesh;
+
+struct RenderConfig {
+  int width = 256;                    ///< pixels
+  int height = 256;                   ///< pixels
+  double hfovDeg = 90.0;              ///< degrees, horizontal field of view
+  double nearClip = 0.05;             ///< metres
+  double farClip = 10.0;              ///< metres; nothing is drawn beyond (depth 0, id 0)
+  bool lighting = true;               ///< ambient + sun + room lights; false = unlit albedo
+  double sunIntensity = 0.35;         ///< 0..1, directional light from above
+  double roomLightIntensity = 0.8;    ///< 0..1, point light under each room's ceiling
+  double roomLightFalloff = 0.1;      ///< 1/m², attenuation 1 / (1 + k d²)
+  int maxRoomLights = 8;              ///< count, 0..16; the rooms nearest the camera
+  bool proceduralDetail = true;       ///< object-space noise on untextured surfaces
+  double detailStrength = 0.25;       ///< fraction of albedo, peak modulation
+  double detailFrequency = 7.0;       ///< 1/m, lower of the two octaves (the other ×2.7)
+  bool simplify = true;               ///< meshoptimizer per SubMesh at construction
+  double simplifyTargetError = 0.01;  ///< fraction of the mesh extent, finest level
+  int simplifyMinTriangles = 500;     ///< count; smaller meshes are not simplified
+  int lodLevels = 3;                  ///< count, simplified levels of detail per mesh, 1..8
+  double lodErrorStep = 4.0;          ///< factor, error growth from one level to the next
+  double lodPixelError = 0.75;        ///< pixels; the coarsest level within it is drawn
+  int textureSize = 256;              ///< pixels; every texture is resampled to this square
+  double glassOpacity = 0.5;          ///< 0..1; parts with a lower material opacity are skipped
+  bool occlusionCulling = true;       ///< skip objects hidden behind walls (exact, conservative)
+};
+
+template <class V>
+void describe(V& v, RenderConfig& c) {
+  v("width", c.width);
+  v("height", c.height);
+  v("hfovDeg", c.hfovDeg);
+  v("nearClip", c.nearClip);
+  v("farClip", c.farClip);
+  v("lighting", c.lighting);
+  v("sunIntensity", c.sunIntensity);
+  v("roomLightIntensity", c.roomLightIntensity);
+  v("roomLightFalloff", c.roomLightFalloff);
+  v("maxRoomLights", c.maxRoomLights);
+  v("proceduralDetail", c.proceduralDetail);
+  v("detailStrength", c.detailStrength);
+  v("detailFrequency", c.detailFrequency);
+  v("simplify", c.simplify);
+  v("simplifyTargetError", c.simplifyTargetError);
+  v("simplifyMinTriangles", c.simplifyMinTriangles);
+  v("lodLevels", c.lodLevels);
+  v("lodErrorStep", c.lodErrorStep);
+  v("lodPixelError", c.lodPixelError);
+  v("textureSize", c.textureSize);
+  v("glassOpacity", c.glassOpacity);
+  v("occlusionCulling", c.occlusionCulling);
+}
+
+/// Throws LoadError naming `path`.<field> for an out-of-range value.
+void checkRenderConfig(const RenderConfig& c, const std::string& file = {},
+                       const std::string& path = "render");
+
+struct RenderStats {
+  int objectsDrawn = 0;            ///< objects with at least one part drawn
+  int objectsCulled = 0;           ///< outside the view frustum
+  int objectsOccluded = 0;         ///< in the frustum but hidden behind walls
+  int objectsHidden = 0;           ///< setVisible(false)
+  std::size_t trianglesDrawn = 0;  ///< after simplification
+  int drawCalls = 0;
+};
+
+class Renderer {
+ public:
+  /// Uploads every object, material and texture of `scene` (not kept). Throws LoadError for a
+  /// bad config and std::runtime_error when OSMesa / GL fails.
+  Renderer(const assets::Scene& scene, const RenderConfig& config = {});
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  void render(const Pose2& pose, double cameraHeight, Observation& out);
+  RenderStats lastStats() const { return stats_; }
+
+  /// False (and a warning) for an unknown id.
+  bool setObjectTransform(int id, const assets::Mat4& localToWorld);
+  bool setVisible(int id, bool visible);
+  /// Uploads a new object (its bounds are recomputed from the mesh and transform). False if the
+  /// id is < 1 or taken, or a part names an unknown material.
+  bool addObject(const assets::SceneObject& object);
+  bool removeObject(int id);
+  /// Appends a material (with its own texture if given); returns its index for SubMesh::material.
+  int addMaterial(const assets::Material& material, const assets::Texture* texture = nullptr);
+  /// Changes the image size, keeping the field of view.
+  void setResolution(int width, int height);
+
+  bool hasObject(int id) const { return find(id) >= 0; }
+  /// World bounds as used for culling; invalid Aabb for an unknown id.
+  assets::Aabb objectBounds(int id) const;
+  /// The triangles render() would draw from this pose (culled, simplified, glass skipped), in
+  /// world space, 9 floats each, appended to `xyz`; returns the triangle count.
+  std::size_t collectTriangles(const Pose2& pose, double cameraHeight,
+                               std::vector<float>& xyz) const;
+
+  const RenderConfig& config() const { return config_; }
+  const Intrinsics& intrinsics() const { return intrinsics_; }
+  const float* skyColour() const { return sky_; }
+  OffscreenContext& context() { return *context_; }
+  RenderCamera camera(const Pose2& pose, double cameraHeight) const;
+
+ private:
+  struct GpuMaterial {
+    unsigned packed = 0;  // RGB8 albedo, or the texture array layer when textured
+    int layer = -1;       // texture array layer
+    shaders::Shading shading = shaders::Shading::Plain;
+    bool skip = false;  // glass
+  };
+  struct Instance {
+    int id = 0;
+    assets::Mat4 transform{};
+    float normalMat[9] = {};
+    float scale = 1;  // largest axis scale of the transform, for level-of-detail errors
+    bool occluder = false;           // a wall: hides what is behind it
+    std::vector<float> occluderXyz;  // its drawn triangles in world space, 9 floats each
+    assets::Aabb bounds;
+    bool visible = true;
+    std::unique_ptr<RenderMesh> mesh;
+  };
+  struct Program {  // one per shading kind; uniform locations (-1 = not in this variant)
+    unsigned id = 0;
+    int viewProj = -1, camPos = -1, camForward = -1, model = -1, normalMat = -1, objectId = -1;
+    int material = -1, lightCount = -1, lightPos = -1;
+    int lightVersion = -1;  // the room-light set last uploaded
+  };
+  struct Visible {
+    int instance;  // into instances_
+    int level;     // of detail
+  };
+  struct DrawItem {
+    int instance;
+    int level;
+    int part;  // into the level's parts
+  };
+
+  int find(int id) const;
+  void upload(const assets::SceneObject& o);
+  void updateInstanceTransform(Instance& in, const assets::Mat4& m);
+  GpuMaterial gpuMaterial(const assets::Material& m, int layer) const;
+  /// The objects that pass visibility and culling, nearest first, with their level of detail.
+  void selectVisible(const RenderCamera& cam, std::vector<Visible>& out, RenderStats* stats) const;
+  void chooseRoomLights(const float camPos[3]);
+  void buildProgram(shaders::Shading shading);
+
+  std::unique_ptr<OffscreenContext> context_;  // first: destroyed last
+  RenderConfig config_;
+  Intrinsics intrinsics_;
+  float sky_[3] = {0, 0, 0};
+  float ambient_[3] = {0, 0, 0};
+  RenderTarget target_;
+  TextureArray textures_;
+  Program programs_[shaders::kShadingCount];
+  std::vector<GpuMaterial> materials_;
+  std::vector<Instance> instances_;
+  std::vector<std::array<float, 3>> roomLights_;  // one per room, under the ceiling
+  std::vector<int> lightSet_, lightCandidates_;   // chosen room indices (sorted), scratch
+  std::vector<float> lightPositions_;             // of lightSet_, 3 per light
+  int lightVersion_ = 0;                          // bumped when lightSet_ changes
+  RenderStats stats_;
+  mutable std::vector<std::pair<float, int>> sortScratch_;
+  mutable OcclusionBuffer occlusion_;
+  std::vector<Visible> visible_;
+  std::vector<DrawItem> drawLists_[shaders::kShadingCount];
+};
+
+}  // namespace toponav::sim

@@ -1,0 +1,192 @@
+// The simulator end to end on a home the test writes itself: two rooms, a door, a box.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "core/assets/home_loader.h"
+#include "core/sim/episode.h"
+#include "core/sim/simulator.h"
+
+using namespace toponav;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A unit cube OBJ centred anywhere: Sweet Home 3D rescales every model to the piece's size.
+const char* kBoxObj = R"(mtllib box.mtl
+v 0 0 0
+v 1 0 0
+v 1 1 0
+v 0 1 0
+v 0 0 1
+v 1 0 1
+v 1 1 1
+v 0 1 1
+usemtl wood
+f 1 4 3 2
+f 5 6 7 8
+f 1 2 6 5
+f 4 8 7 3
+f 1 5 8 4
+f 2 3 7 6
+)";
+const char* kBoxMtl = "newmtl wood\nKd 0.6 0.4 0.2\n";
+
+// Plan in cm, y down. Room A: x 0..400, room B: x 400..800, both y 0..400. The shared wall at
+// x = 400 is 10 cm thick with a 90 cm door at y 155..245. A 60 cm box stands in room A.
+const char* kHomeXml = R"(<?xml version='1.0'?>
+<home version='5500' name='TwoRooms' wallHeight='250.0'>
+  <pieceOfFurniture name='Box' catalogId='test#box' model='box.obj' x='150' y='100' width='60' depth='60' height='80'/>
+  <doorOrWindow name='Door' catalogId='test#door' model='box.obj' x='400' y='200' angle='1.5707964' width='90' depth='10' height='210' wallThickness='1' wallDistance='0'/>
+  <wall id='w0' xStart='0' yStart='0' xEnd='800' yEnd='0' height='250' thickness='10'/>
+  <wall id='w1' xStart='800' yStart='0' xEnd='800' yEnd='400' height='250' thickness='10'/>
+  <wall id='w2' xStart='800' yStart='400' xEnd='0' yEnd='400' height='250' thickness='10'/>
+  <wall id='w3' xStart='0' yStart='400' xEnd='0' yEnd='0' height='250' thickness='10'/>
+  <wall id='w4' xStart='400' yStart='0' xEnd='400' yEnd='400' height='250' thickness='10'/>
+  <room name='A' floorColor='FF808080'>
+    <point x='5' y='5'/><point x='395' y='5'/><point x='395' y='395'/><point x='5' y='395'/>
+  </room>
+  <room name='B' floorColor='FF808080'>
+    <point x='405' y='5'/><point x='795' y='5'/><point x='795' y='395'/><point x='405' y='395'/>
+  </room>
+</home>
+)";
+
+class HomeSim : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / "toponav_home_sim";
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "Home.xml") << kHomeXml;
+    std::ofstream(dir_ / "box.obj") << kBoxObj;
+    std::ofstream(dir_ / "box.mtl") << kBoxMtl;
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+
+  sim::Simulator makeSim(bool noise = false) {
+    sim::SimConfig cfg;
+    cfg.scene = (dir_ / "Home.xml").string();
+    cfg.render.width = cfg.render.height = 64;
+    if (!noise) cfg.actuation = cfg.actuation.noiseless();
+    return sim::Simulator(cfg);
+  }
+  static fs::path dir_;
+};
+fs::path HomeSim::dir_;
+
+// Drives forward up to n steps; returns the final pose.
+Pose2 drive(sim::Simulator& s, int n, bool* collided = nullptr) {
+  bool any = false;
+  for (int k = 0; k < n; ++k) any = s.step(Action::MoveForward).collided || any;
+  if (collided) *collided = any;
+  return s.truePose();
+}
+
+}  // namespace
+
+TEST_F(HomeSim, CannotCrossTheWall) {
+  auto s = makeSim(true);
+  // From room A, head +x (yaw -90 deg: forward = (-sin, -cos) = (+1, 0)) at rows away from the
+  // door.
+  for (double z : {0.4, 0.8, 1.2, 2.8, 3.2, 3.6}) {
+    s.reset(Pose2(3.0, z, deg2rad(-90)), 11);
+    bool collided = false;
+    const Pose2 p = drive(s, 12, &collided);
+    EXPECT_TRUE(collided) << "z=" << z;
+    EXPECT_LT(p.x(), 4.0 - 0.05 - 0.1 + 0.02) << "crossed at z=" << z;
+  }
+}
+
+TEST_F(HomeSim, PassesThroughTheDoor) {
+  auto s = makeSim(false);
+  s.reset(Pose2(3.0, 2.0, deg2rad(-90)), 11);
+  bool collided = false;
+  const Pose2 p = drive(s, 8, &collided);
+  EXPECT_FALSE(collided);
+  EXPECT_NEAR(p.x(), 5.0, 1e-9);
+  EXPECT_NEAR(p.z(), 2.0, 1e-9);
+}
+
+TEST_F(HomeSim, SlidesAlongAWallHitAt45Degrees) {
+  auto s = makeSim(false);
+  // Heading +x and -z at 45 deg toward the north wall (z = 0, inner face at 0.05).
+  s.reset(Pose2(6.0, 0.3, deg2rad(-45)), 11);
+  const Pose2 p = drive(s, 3);
+  EXPECT_TRUE(s.lastStep().collided);
+  EXPECT_GE(p.z(), 0.05 + 0.1 - 1e-6);  // never inside the wall
+  EXPECT_LT(p.z(), 0.05 + 0.1 + 0.01);  // pressed against it
+  // Without sliding the agent would stop near x = 6.1; sliding keeps moving along +x.
+  EXPECT_GT(p.x(), 6.0 + 3 * 0.25 * std::cos(deg2rad(45)) - 0.05);
+}
+
+TEST_F(HomeSim, CannotWalkIntoTheBox) {
+  auto s = makeSim(false);
+  // The box spans x 1.2..1.8, z 0.7..1.3; approach from +x along -x.
+  s.reset(Pose2(3.0, 1.0, deg2rad(90)), 11);
+  const Pose2 p = drive(s, 10);
+  EXPECT_TRUE(s.lastStep().collided);
+  EXPECT_NEAR(p.x(), 1.8 + 0.1, 0.02);
+}
+
+TEST_F(HomeSim, RenderSeesTheBoxAtItsDepth) {
+  auto s = makeSim(false);
+  s.reset(Pose2(3.0, 1.0, deg2rad(90)), 11);  // looking along -x at the box, 1.2 m away
+  const Observation& o = s.observation();
+  const int c = (o.height() / 2) * o.width() + o.width() / 2;
+  // The camera is 1.25 m high, the box 0.8 m: the centre ray passes over it onto the far wall.
+  EXPECT_NEAR(o.depth[c], 3.0 - 0.05, 0.05);
+  // A pixel lower down hits the box face at x = 1.8 (depth 1.2 m).
+  const auto* box = s.scene().object(o.ids[(o.height() * 3 / 4) * o.width() + o.width() / 2]);
+  ASSERT_NE(box, nullptr);
+  EXPECT_EQ(box->name, "Box");
+  EXPECT_NEAR(o.depth[(o.height() * 3 / 4) * o.width() + o.width() / 2], 1.2, 0.03);
+}
+
+TEST_F(HomeSim, SameSeedSameEpisodeByteForByte) {
+  auto s = makeSim(true);
+  sim::TaskConfig task;
+  // Use the box model through the catalog-free path: targets come from the furniture catalogs,
+  // which need the Sweet Home 3D data.
+  const assets::FurnitureCatalog catalog;
+  if (catalog.entries().empty()) GTEST_SKIP() << "furniture catalogs not available";
+  task.numTargets = 2;
+  task.minTargetSeparation = 1.5;
+  const sim::EpisodeFactory f(task, catalog);
+  const auto a = toJson(f.sample(s, 5)).dump();
+  const auto b = toJson(f.sample(s, 5)).dump();
+  const auto c = toJson(f.sample(s, 6)).dump();
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  // The same episode and actions give the same trajectory and images, byte for byte.
+  auto run = [&](std::vector<Pose2>& poses, std::vector<std::uint8_t>& img) {
+    const auto spec = f.sample(s, 5);
+    f.apply(s, spec);
+    for (char ch : std::string("FFLFFRFFFLLFFFRFF")) {
+      Action act;
+      ASSERT_TRUE(actionFromChar(ch, act));
+      poses.push_back(s.step(act).after);
+    }
+    img = s.observation().rgb;
+  };
+  std::vector<Pose2> p1, p2;
+  std::vector<std::uint8_t> i1, i2;
+  run(p1, i1);
+  run(p2, i2);
+  ASSERT_EQ(p1.size(), p2.size());
+  EXPECT_EQ(std::memcmp(p1.data(), p2.data(), p1.size() * sizeof(Pose2)), 0);
+  EXPECT_EQ(i1, i2);
+  // Targets are apart, reachable and away from the start.
+  const auto spec = f.sample(s, 9);
+  ASSERT_EQ(spec.targets.size(), 2u);
+  EXPECT_GE(
+      std::hypot(spec.targets[0].x - spec.targets[1].x, spec.targets[0].z - spec.targets[1].z),
+      1.5);
+  for (const auto& t : spec.targets) {
+    EXPECT_GE(std::hypot(t.x - spec.startX, t.z - spec.startZ), task.minStartDistance);
+    // The nav grid holds the home only, so the target's own spot is reachable from the start.
+    EXPECT_TRUE(s.navGrid().reachable(Vec2{spec.startX, spec.startZ}, Vec2{t.x, t.z}));
+  }
+}
