@@ -28,9 +28,9 @@ struct Texture {
 struct Material {
   std::string name;
   Rgb diffuse;
-  float shininess = 0.0f;   ///< 0..1
-  float opacity = 1.0f;     ///< 0..1; < 1 is drawn opaque but may be skipped for glass
-  int texture = -1;         ///< index into Scene::textures, -1 = untextured
+  float shininess = 0.0f;  ///< 0..1
+  float opacity = 1.0f;    ///< 0..1; < 1 is drawn opaque but may be skipped for glass
+  int texture = -1;        ///< index into Scene::textures, -1 = untextured
   /// Texture coordinates are metres / textureScale for walls and floors (Sweet Home 3D
   /// textures carry a real-world width/height); models carry their own uv.
   bool proceduralDetail = true;  ///< untextured surfaces may get object-space detail
@@ -67,10 +67,10 @@ struct Aabb {
 /// An oriented box standing on the ground plane: the collision footprint of a wall segment or a
 /// piece of furniture.
 struct Footprint {
-  double cx = 0, cz = 0;                  ///< centre, metres
-  double halfWidth = 0, halfDepth = 0;    ///< half extents along the box's local x and z, metres
-  double angle = 0;                       ///< rotation about +y, radians (Pose2 convention)
-  double yMin = 0, yMax = 0;              ///< vertical extent, metres
+  double cx = 0, cz = 0;                ///< centre, metres
+  double halfWidth = 0, halfDepth = 0;  ///< half extents along the box's local x and z, metres
+  double angle = 0;                     ///< rotation about +y, radians (Pose2 convention)
+  double yMin = 0, yMax = 0;            ///< vertical extent, metres
 };
 
 enum class ObjectKind { Furniture, Door, Window, Wall, Floor, Ceiling };
@@ -84,11 +84,11 @@ Mat4 poseMat4(double x, double y, double z, double yaw);
 struct SceneObject {
   int id = 0;  ///< instance id, >= 1 and unique in the scene; 0 is "nothing" in id images
   ObjectKind kind = ObjectKind::Furniture;
-  std::string name;       ///< e.g. "Armchair"
-  std::string catalogId;  ///< e.g. "eTeks#armchair"; empty for walls/floors
-  Mesh mesh;              ///< in the local frame
+  std::string name;                 ///< e.g. "Armchair"
+  std::string catalogId;            ///< e.g. "eTeks#armchair"; empty for walls/floors
+  Mesh mesh;                        ///< in the local frame
   Mat4 transform = identityMat4();  ///< local → world (static homes bake to identity)
-  Aabb bounds;            ///< world-space bounds of the transformed mesh
+  Aabb bounds;                      ///< world-space bounds of the transformed mesh
   /// World-space collision footprints; empty when the object does not block the agent
   /// (carpets, lamps on the ceiling, open doors).
   std::vector<Footprint> collision;

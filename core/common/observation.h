@@ -26,7 +26,7 @@ struct Observation {
   /// Ids that are structure (walls, floors, ceilings), not objects; sorted. Like the "stuff"
   /// classes of a panoptic segmentation: the agent's object stack ignores them.
   std::vector<std::uint32_t> structureIds;
-  bool collided = false;           ///< the last MoveForward hit an obstacle (bump sensor)
+  bool collided = false;  ///< the last MoveForward hit an obstacle (bump sensor)
   int width() const { return intrinsics.width; }
   int height() const { return intrinsics.height; }
 };

@@ -1,11 +1,9 @@
 #include "core/sim/image_io.h"
 
+#include <algorithm>
+#include <cmath>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-
-#include <algorithm>
-
-#include <cmath>
 
 #include "core/common/check.h"
 #include "core/common/rng.h"
@@ -31,7 +29,8 @@ void idColour(std::uint32_t id, std::uint8_t rgb[3]) {
   }
   const std::uint64_t h = mixSeed(id);
   // Keep colours bright enough to tell apart from the black background.
-  for (int c = 0; c < 3; ++c) rgb[c] = static_cast<std::uint8_t>(64 + ((h >> (8 * c)) & 0xff) * 191 / 255);
+  for (int c = 0; c < 3; ++c)
+    rgb[c] = static_cast<std::uint8_t>(64 + ((h >> (8 * c)) & 0xff) * 191 / 255);
 }
 
 void writeRgbPng(const Observation& obs, const std::string& path) {
