@@ -1,4 +1,4 @@
 toponav_test(test_widgets
   SOURCES test_main_window.cpp
-  DEPS toponav::widgets Qt6::Widgets
+  DEPS toponav::widgets Qt6::Widgets Qt6::Test
   LABELS gui)
