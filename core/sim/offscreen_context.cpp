@@ -10,8 +10,8 @@ namespace toponav::sim {
 
 OffscreenContext::OffscreenContext(int width, int height) : width_(width), height_(height) {
   if (width < 1 || height < 1)
-    throw std::runtime_error("OSMesa: invalid backing buffer size " + std::to_string(width) +
-                             "x" + std::to_string(height));
+    throw std::runtime_error("OSMesa: invalid backing buffer size " + std::to_string(width) + "x" +
+                             std::to_string(height));
   const int attribs[] = {OSMESA_FORMAT,
                          OSMESA_RGBA,
                          OSMESA_DEPTH_BITS,

@@ -34,8 +34,7 @@ RawTriangleBaseline::~RawTriangleBaseline() {
 void RawTriangleBaseline::prepare(const Pose2& pose, double cameraHeight) {
   renderer_.context().makeCurrent();
   const Intrinsics& k = renderer_.intrinsics();
-  if (k.width != target_.width() || k.height != target_.height())
-    target_.resize(k.width, k.height);
+  if (k.width != target_.width() || k.height != target_.height()) target_.resize(k.width, k.height);
   camera_ = renderer_.camera(pose, cameraHeight);
   xyz_.clear();
   triangles_ = renderer_.collectTriangles(pose, cameraHeight, xyz_);

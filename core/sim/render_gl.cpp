@@ -40,8 +40,7 @@ GLuint compile(GLenum stage, const char* source, const std::string& name) {
 
 }  // namespace
 
-GLuint linkProgram(const char* vertexSource, const char* fragmentSource,
-                   const std::string& name) {
+GLuint linkProgram(const char* vertexSource, const char* fragmentSource, const std::string& name) {
   const GLuint vs = compile(GL_VERTEX_SHADER, vertexSource, name);
   GLuint fs = 0;
   try {
@@ -68,7 +67,8 @@ GLuint linkProgram(const char* vertexSource, const char* fragmentSource,
 
 GLint uniform(GLuint program, const char* name, bool required) {
   const GLint loc = glGetUniformLocation(program, name);
-  if (loc < 0 && required) throw std::runtime_error(std::string("GL: the program has no uniform '") + name + "'");
+  if (loc < 0 && required)
+    throw std::runtime_error(std::string("GL: the program has no uniform '") + name + "'");
   return loc;
 }
 

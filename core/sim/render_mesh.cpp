@@ -17,9 +17,9 @@ namespace {
 std::vector<std::uint32_t> simplifyPart(const assets::Mesh& mesh, const std::uint32_t* indices,
                                         std::size_t count, float targetError) {
   std::vector<std::uint32_t> out(count);
-  const std::size_t n = meshopt_simplify(out.data(), indices, count, &mesh.vertices[0].px,
-                                         mesh.vertices.size(), sizeof(assets::Vertex), 0,
-                                         targetError, meshopt_SimplifyLockBorder, nullptr);
+  const std::size_t n =
+      meshopt_simplify(out.data(), indices, count, &mesh.vertices[0].px, mesh.vertices.size(),
+                       sizeof(assets::Vertex), 0, targetError, meshopt_SimplifyLockBorder, nullptr);
   out.resize(n);
   return out;
 }

@@ -5,9 +5,9 @@ namespace toponav::sim::shaders {
 namespace {
 
 // Vertex attributes follow assets::Vertex: position, normal, uv (8 floats).
-// The varyings are packed into as few attributes as possible (llvmpipe's set-up and
-// interpolation cost grows with each): vSurf holds the surface coordinate, the optical-axis
-// depth and the light, vMat the instance id and the albedo (RGB8) or texture layer.
+// The varyings are few and packed: vSurf holds the surface coordinate, the optical-axis depth
+// and the light, vMat the instance id and the albedo (RGB8) or texture layer. (Per-pixel
+// lighting, with normal and position interpolated, cost more than all other shading together.)
 //   Plain: vSurf = (depth, shade)   Detail: vSurf = (p.xyz, depth), vShade   Textured: (u, v,
 //   depth, shade); without LIT the shade is left out.
 const char* const kVertexBody = R"(
@@ -152,8 +152,11 @@ float valueNoise(vec3 p) {
 float detail(vec3 p) {
   float footprint = max(length(dFdx(p)), length(dFdy(p)));  // periods per pixel
   float w0 = clamp(3.0 - 6.0 * footprint, 0.0, 1.0);  // 1 at >= 3 px per period, 0 at 2
+  float n = 0.65 * w0 * valueNoise(p);
+#if OCTAVES > 1
   float w1 = clamp(3.0 - 16.2 * footprint, 0.0, 1.0);  // the upper octave, 2.7 times finer
-  float n = 0.65 * w0 * valueNoise(p) + 0.45 * w1 * valueNoise(p * 2.7 + vec3(17.31));
+  n += 0.45 * w1 * valueNoise(p * 2.7 + vec3(17.31));
+#endif
   return clamp(n * 3.0, -1.0, 1.0);  // value noise rarely nears its bounds: stretch, then clip
 }
 #endif
@@ -181,16 +184,18 @@ void main() {
 }
 )";
 
-std::string header(Shading shading, bool lit) {
+std::string header(Shading shading, const ShaderOptions& o) {
   return "#version 330 core\n#define SHADING " + std::to_string(int(shading)) + "\n#define LIT " +
-         (lit ? "1" : "0") + "\n";
+         (o.lit ? "1" : "0") + "\n#define OCTAVES " + std::to_string(o.detailOctaves) + "\n";
 }
 
 }  // namespace
 
-std::string sceneVertex(Shading shading, bool lit) { return header(shading, lit) + kVertexBody; }
-std::string sceneFragment(Shading shading, bool lit) {
-  return header(shading, lit) + kFragmentBody;
+std::string sceneVertex(Shading shading, const ShaderOptions& options) {
+  return header(shading, options) + kVertexBody;
+}
+std::string sceneFragment(Shading shading, const ShaderOptions& options) {
+  return header(shading, options) + kFragmentBody;
 }
 
 const char* const kBaselineVertex = R"(#version 330 core

@@ -22,8 +22,14 @@ constexpr int kShadingCount = 3;
 /// Maximum number of room point lights the vertex shader loops over.
 constexpr int kMaxRoomLights = 16;
 
-std::string sceneVertex(Shading shading, bool lit);
-std::string sceneFragment(Shading shading, bool lit);
+/// Compile-time switches of the scene program.
+struct ShaderOptions {
+  bool lit = true;        ///< ambient + sun + room lights, per vertex
+  int detailOctaves = 2;  ///< 1 or 2 octaves of procedural noise
+};
+
+std::string sceneVertex(Shading shading, const ShaderOptions& options);
+std::string sceneFragment(Shading shading, const ShaderOptions& options);
 
 extern const char* const kBaselineVertex;
 extern const char* const kBaselineFragment;

@@ -1,8 +1,7 @@
 #include "core/sim/render_textures.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
+#include <opencv2/imgproc.hpp>
 
 #include "core/common/check.h"
 #include "core/common/log.h"
@@ -20,8 +19,8 @@ int TextureArray::add(const assets::Texture& t) {
   const std::size_t n = std::size_t(size_) * size_ * 4;
   std::vector<std::uint8_t> layer(n, 128);
   if (t.width < 1 || t.height < 1 || t.rgba.size() != std::size_t(t.width) * t.height * 4) {
-    TOPONAV_LOG_WARN("texture '{}' has no valid RGBA8 pixels ({}x{}, {} bytes); drawn grey",
-                     t.name, t.width, t.height, t.rgba.size());
+    TOPONAV_LOG_WARN("texture '{}' has no valid RGBA8 pixels ({}x{}, {} bytes); drawn grey", t.name,
+                     t.width, t.height, t.rgba.size());
   } else {
     const cv::Mat src(t.height, t.width, CV_8UC4, const_cast<std::uint8_t*>(t.rgba.data()));
     cv::Mat dst(size_, size_, CV_8UC4, layer.data());
@@ -40,8 +39,8 @@ void TextureArray::upload() {
   // An array needs at least one layer to be a complete texture, even when nothing samples it.
   const int count = std::max(1, layers());
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA8, size_, size_, count, 0, GL_RGBA,
-               GL_UNSIGNED_BYTE, nullptr);
+  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA8, size_, size_, count, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+               nullptr);
   for (int i = 0; i < layers(); ++i)
     glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, size_, size_, 1, GL_RGBA, GL_UNSIGNED_BYTE,
                     layers_[std::size_t(i)].data());

@@ -74,7 +74,9 @@ std::array<float, 3> roomLight(const assets::Room& room) {
 }  // namespace
 
 void checkRenderConfig(const RenderConfig& c, const std::string& file, const std::string& path) {
-  const auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
+  const auto f = [&](const char* name) {
+    return path.empty() ? std::string(name) : path + "." + name;
+  };
   require(c.width >= 1 && c.width <= 8192, file, f("width"), "must be in 1..8192 pixels");
   require(c.height >= 1 && c.height <= 8192, file, f("height"), "must be in 1..8192 pixels");
   require(c.hfovDeg > 0 && c.hfovDeg < 180, file, f("hfovDeg"), "must be in (0, 180) degrees");
@@ -85,6 +87,7 @@ void checkRenderConfig(const RenderConfig& c, const std::string& file, const std
   require(c.detailStrength >= 0 && c.detailStrength < 1, file, f("detailStrength"),
           "must be in [0, 1)");
   require(c.detailFrequency > 0, file, f("detailFrequency"), "must be > 0 per metre");
+  require(c.detailOctaves == 1 || c.detailOctaves == 2, file, f("detailOctaves"), "must be 1 or 2");
   require(c.simplifyTargetError >= 0, file, f("simplifyTargetError"), "must be >= 0");
   require(c.simplifyMinTriangles >= 0, file, f("simplifyMinTriangles"), "must be >= 0");
   require(c.lodLevels >= 1 && c.lodLevels <= 8, file, f("lodLevels"), "must be in 1..8");
@@ -110,15 +113,19 @@ Renderer::Renderer(const assets::Scene& scene, const RenderConfig& config)
   for (const auto& m : scene.materials) {
     const bool hasTexture = m.texture >= 0 && std::size_t(m.texture) < layerOf.size();
     if (m.texture >= 0 && !hasTexture)
-      TOPONAV_LOG_WARN("material '{}' names texture {} of {}; drawn untextured", m.name,
-                       m.texture, layerOf.size());
+      TOPONAV_LOG_WARN("material '{}' names texture {} of {}; drawn untextured", m.name, m.texture,
+                       layerOf.size());
     materials_.push_back(gpuMaterial(m, hasTexture ? layerOf[std::size_t(m.texture)] : -1));
   }
   for (const auto& room : scene.rooms)
     if (room.polygon.size() >= 3) roomLights_.push_back(roomLight(room));
   for (const auto& o : scene.objects) {
-    TOPONAV_ASSERT_MSG(o.id >= 1 && find(o.id) < 0, "object ids must be >= 1 and unique, got "
-                                                        << o.id);
+    TOPONAV_ASSERT_MSG(o.id >= 1 && find(o.id) < 0,
+                       "object ids must be >= 1 and unique, got " << o.id);
+    for (const auto& p : o.mesh.parts)
+      TOPONAV_ASSERT_MSG(
+          p.material >= 0 && std::size_t(p.material) < materials_.size(),
+          "object " << o.id << " names material " << p.material << " of " << materials_.size());
     upload(o);
   }
   gl::checkErrors("Renderer::Renderer");
@@ -136,7 +143,6 @@ Renderer::GpuMaterial Renderer::gpuMaterial(const assets::Material& m, int layer
   const auto byte = [](float c) { return unsigned(std::lround(std::clamp(c, 0.0f, 1.0f) * 255)); };
   g.packed = layer >= 0 ? unsigned(layer)
                         : byte(m.diffuse.r) | byte(m.diffuse.g) << 8 | byte(m.diffuse.b) << 16;
-  g.layer = layer;
   if (layer >= 0)
     g.shading = shaders::Shading::Textured;
   else if (config_.proceduralDetail && m.proceduralDetail && config_.detailStrength > 0)
@@ -149,8 +155,11 @@ void Renderer::buildProgram(shaders::Shading shading) {
   const bool lit = config_.lighting;
   const std::string name = "scene(shading " + std::to_string(int(shading)) + ")";
   Program& p = programs_[int(shading)];
-  p.id = gl::linkProgram(shaders::sceneVertex(shading, lit).c_str(),
-                         shaders::sceneFragment(shading, lit).c_str(), name);
+  shaders::ShaderOptions options;
+  options.lit = lit;
+  options.detailOctaves = config_.detailOctaves;
+  p.id = gl::linkProgram(shaders::sceneVertex(shading, options).c_str(),
+                         shaders::sceneFragment(shading, options).c_str(), name);
   const GLuint id = p.id;
   p.viewProj = gl::uniform(id, "uViewProj");
   p.camPos = gl::uniform(id, "uCamPos");
@@ -218,6 +227,7 @@ void Renderer::updateInstanceTransform(Instance& in, const assets::Mat4& m) {
     for (const auto& part : in.mesh->parts(0))
       if (!materials_[std::size_t(part.material)].skip)
         in.mesh->appendTriangles(part, m, in.occluderXyz);
+    in.occluderOutline = outlineEdges(in.occluderXyz);
   }
 }
 
@@ -240,8 +250,8 @@ void Renderer::selectVisible(const RenderCamera& cam, std::vector<Visible>& out,
     }
     float d2 = 0;  // squared distance from the camera to the box
     for (int k = 0; k < 3; ++k) {
-      const float e = std::max({in.bounds.lo[k] - cam.position[k], 0.0f,
-                                cam.position[k] - in.bounds.hi[k]});
+      const float e =
+          std::max({in.bounds.lo[k] - cam.position[k], 0.0f, cam.position[k] - in.bounds.hi[k]});
       d2 += e * e;
     }
     sortScratch_.emplace_back(d2, int(i));
@@ -252,7 +262,9 @@ void Renderer::selectVisible(const RenderCamera& cam, std::vector<Visible>& out,
     occlusion_.begin(cam, intrinsics_, config_.nearClip);
     for (const auto& e : sortScratch_) {
       const Instance& in = instances_[std::size_t(e.second)];
-      if (in.occluder) occlusion_.addOccluders(in.occluderXyz.data(), in.occluderXyz.size() / 9);
+      if (in.occluder)
+        occlusion_.addOccluders(in.occluderXyz.data(), in.occluderOutline.data(),
+                                in.occluderOutline.size());
     }
     occlusion_.finish();
     const auto hidden = [&](const std::pair<float, int>& e) {
@@ -269,8 +281,8 @@ void Renderer::selectVisible(const RenderCamera& cam, std::vector<Visible>& out,
   out.clear();
   for (const auto& [d2, i] : sortScratch_) {
     const Instance& in = instances_[std::size_t(i)];
-    const double maxError =
-        metresPerPixel * std::max(std::sqrt(double(d2)), config_.nearClip) / std::max(in.scale, 1e-6f);
+    const double maxError = metresPerPixel * std::max(std::sqrt(double(d2)), config_.nearClip) /
+                            std::max(in.scale, 1e-6f);
     out.push_back({i, in.mesh->levelFor(float(maxError))});
   }
 }
@@ -447,15 +459,17 @@ int Renderer::addMaterial(const assets::Material& material, const assets::Textur
   return int(materials_.size()) - 1;
 }
 
-void Renderer::setResolution(int width, int height) {
-  RenderConfig c = config_;
-  c.width = width;
-  c.height = height;
-  checkRenderConfig(c);
+bool Renderer::setResolution(int width, int height) {
+  if (width < 1 || width > 8192 || height < 1 || height > 8192) {
+    TOPONAV_LOG_WARN("renderer: cannot render {}x{} pixels", width, height);
+    return false;
+  }
   context_->makeCurrent();
   target_.resize(width, height);
-  config_ = c;
+  config_.width = width;
+  config_.height = height;
   intrinsics_ = Intrinsics::fromHfov(width, height, deg2rad(config_.hfovDeg));
+  return true;
 }
 
 assets::Aabb Renderer::objectBounds(int id) const {

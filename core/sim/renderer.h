@@ -1,8 +1,15 @@
 #pragma once
 // The simulator's camera: renders a Scene with OpenGL on OSMesa (llvmpipe) into RGB, linear
 // depth (metres along the optical axis) and instance ids, all from ONE geometry pass with three
-// render targets. Per-object frustum culling and meshoptimizer-simplified meshes keep the
-// triangle count, which bounds llvmpipe's frame time, low.
+// render targets. llvmpipe's frame time follows the triangle count, which is kept low by
+// per-object frustum culling, exact occlusion culling behind walls (render_occlusion.h) and
+// meshoptimizer-simplified levels of detail chosen by their on-screen error.
+//
+// Shading: textured parts show their texture; untextured ones their diffuse colour, with
+// optional object-space procedural detail (noise on the object's own coordinates, so it stays
+// put on the surface from any viewpoint and gives ORB something to find); lit per vertex by the
+// scene's ambient light, a sun and a point light under each room's ceiling (nearest first).
+// Materials with opacity below glassOpacity (window panes) are not drawn.
 //
 // Camera: at (pose.x, cameraHeight, pose.z), yaw pose.yaw(), pitch 0, looking along the
 // agent's forward (-sin ψ, 0, -cos ψ); images follow observation.h (row 0 at the top).
@@ -10,8 +17,10 @@
 // A Renderer owns its GL context; use it from one thread at a time.
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/assets/scene.h"
@@ -41,7 +50,8 @@ struct RenderConfig {
   int maxRoomLights = 8;              ///< count, 0..16; the rooms nearest the camera
   bool proceduralDetail = true;       ///< object-space noise on untextured surfaces
   double detailStrength = 0.25;       ///< fraction of albedo, peak modulation
-  double detailFrequency = 7.0;       ///< 1/m, lower of the two octaves (the other ×2.7)
+  double detailFrequency = 7.0;       ///< 1/m, lower octave (the upper one is 2.7 times finer)
+  int detailOctaves = 2;              ///< count, 1 or 2; the upper octave adds close-up detail
   bool simplify = true;               ///< meshoptimizer per SubMesh at construction
   double simplifyTargetError = 0.01;  ///< fraction of the mesh extent, finest level
   int simplifyMinTriangles = 500;     ///< count; smaller meshes are not simplified
@@ -68,6 +78,7 @@ void describe(V& v, RenderConfig& c) {
   v("proceduralDetail", c.proceduralDetail);
   v("detailStrength", c.detailStrength);
   v("detailFrequency", c.detailFrequency);
+  v("detailOctaves", c.detailOctaves);
   v("simplify", c.simplify);
   v("simplifyTargetError", c.simplifyTargetError);
   v("simplifyMinTriangles", c.simplifyMinTriangles);
@@ -95,7 +106,8 @@ struct RenderStats {
 class Renderer {
  public:
   /// Uploads every object, material and texture of `scene` (not kept). Throws LoadError for a
-  /// bad config and std::runtime_error when OSMesa / GL fails.
+  /// bad config and std::runtime_error when OSMesa / GL fails; the scene must be consistent
+  /// (unique ids >= 1, material indices in range: asserted).
   Renderer(const assets::Scene& scene, const RenderConfig& config = {});
   ~Renderer();
   Renderer(const Renderer&) = delete;
@@ -113,8 +125,9 @@ class Renderer {
   bool removeObject(int id);
   /// Appends a material (with its own texture if given); returns its index for SubMesh::material.
   int addMaterial(const assets::Material& material, const assets::Texture* texture = nullptr);
-  /// Changes the image size, keeping the field of view.
-  void setResolution(int width, int height);
+  /// Changes the image size, keeping the field of view. False (and a warning) for a size
+  /// outside 1..8192.
+  bool setResolution(int width, int height);
 
   bool hasObject(int id) const { return find(id) >= 0; }
   /// World bounds as used for culling; invalid Aabb for an unknown id.
@@ -124,6 +137,7 @@ class Renderer {
   std::size_t collectTriangles(const Pose2& pose, double cameraHeight,
                                std::vector<float>& xyz) const;
 
+  // For the raw-triangle baseline, which shares the context and camera.
   const RenderConfig& config() const { return config_; }
   const Intrinsics& intrinsics() const { return intrinsics_; }
   const float* skyColour() const { return sky_; }
@@ -133,7 +147,6 @@ class Renderer {
  private:
   struct GpuMaterial {
     unsigned packed = 0;  // RGB8 albedo, or the texture array layer when textured
-    int layer = -1;       // texture array layer
     shaders::Shading shading = shaders::Shading::Plain;
     bool skip = false;  // glass
   };
@@ -141,9 +154,10 @@ class Renderer {
     int id = 0;
     assets::Mat4 transform{};
     float normalMat[9] = {};
-    float scale = 1;  // largest axis scale of the transform, for level-of-detail errors
-    bool occluder = false;           // a wall: hides what is behind it
-    std::vector<float> occluderXyz;  // its drawn triangles in world space, 9 floats each
+    float scale = 1;        // largest axis scale of the transform, for level-of-detail errors
+    bool occluder = false;  // a wall: hides what is behind it
+    std::vector<float> occluderXyz;             // its drawn triangles in world space, 9 floats each
+    std::vector<std::uint8_t> occluderOutline;  // outlineEdges() of occluderXyz
     assets::Aabb bounds;
     bool visible = true;
     std::unique_ptr<RenderMesh> mesh;

@@ -1,5 +1,6 @@
-// Renderer tests on scenes built here (quads, boxes, a sphere), checked against the geometry
-// the test placed: depth and ids back-project (with Intrinsics and the camera pose) onto it.
+// Renderer tests of the image itself, on scenes built here (quads, boxes), checked against the
+// geometry the test placed: depth and ids back-project (with Intrinsics and the camera pose)
+// onto it; plus textures, procedural detail, lighting, scene edits and the config.
 
 #include <gtest/gtest.h>
 
@@ -8,173 +9,14 @@
 #include <cmath>
 
 #include "core/common/json_util.h"
-#include "core/sim/raw_baseline.h"
+#include "core/sim/offscreen_context.h"
 #include "core/sim/renderer.h"
+#include "tests/sim/render_test_scenes.h"
 
 using namespace toponav;
 using namespace toponav::assets;
 using namespace toponav::sim;
-
-namespace {
-
-constexpr double kCamH = 1.25;
-
-void addQuad(Mesh& m, const std::array<float, 3> c[4], int material) {
-  // Corners counter-clockwise seen from the front: bottom-left, bottom-right, top-right, top-left.
-  const float ex[3] = {c[1][0] - c[0][0], c[1][1] - c[0][1], c[1][2] - c[0][2]};
-  const float ey[3] = {c[3][0] - c[0][0], c[3][1] - c[0][1], c[3][2] - c[0][2]};
-  float n[3] = {ex[1] * ey[2] - ex[2] * ey[1], ex[2] * ey[0] - ex[0] * ey[2],
-                ex[0] * ey[1] - ex[1] * ey[0]};
-  const float len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-  const float uv[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-  const auto base = static_cast<std::uint32_t>(m.vertices.size());
-  for (int i = 0; i < 4; ++i)
-    m.vertices.push_back({c[i][0], c[i][1], c[i][2], n[0] / len, n[1] / len, n[2] / len,
-                          uv[i][0], uv[i][1]});
-  SubMesh part{static_cast<std::uint32_t>(m.indices.size()), 6, material};
-  for (std::uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) m.indices.push_back(base + i);
-  m.parts.push_back(part);
-}
-
-/// A vertical quad facing +z (towards a camera at larger z), centred at (cx, cy, z).
-Mesh wallMesh(float cx, float cy, float z, float halfW, float halfH, int material = 0) {
-  Mesh m;
-  const std::array<float, 3> c[4] = {{cx - halfW, cy - halfH, z},
-                                     {cx + halfW, cy - halfH, z},
-                                     {cx + halfW, cy + halfH, z},
-                                     {cx - halfW, cy + halfH, z}};
-  addQuad(m, c, material);
-  return m;
-}
-
-/// An axis-aligned box centred at the local origin, one SubMesh per face.
-Mesh boxMesh(float hx, float hy, float hz, int material = 0) {
-  Mesh m;
-  const float s[3] = {hx, hy, hz};
-  for (int axis = 0; axis < 3; ++axis)
-    for (int sign : {-1, 1}) {
-      const int a = (axis + 1) % 3, b = (axis + 2) % 3;
-      std::array<float, 3> c[4];
-      const float ua[4] = {-1, 1, 1, -1}, vb[4] = {-1, -1, 1, 1};
-      for (int i = 0; i < 4; ++i) {
-        c[i][axis] = float(sign) * s[axis];
-        c[i][a] = ua[i] * s[a] * float(sign);
-        c[i][b] = vb[i] * s[b];
-      }
-      addQuad(m, c, material);
-    }
-  return m;
-}
-
-/// A UV sphere of radius r around the local origin: 2 * segments * (rings - 1) triangles.
-Mesh sphereMesh(float r, int rings, int segments) {
-  Mesh m;
-  for (int i = 0; i <= rings; ++i) {
-    const double th = kPi * i / rings;
-    for (int j = 0; j <= segments; ++j) {
-      const double ph = 2 * kPi * j / segments;
-      const float n[3] = {float(std::sin(th) * std::cos(ph)), float(std::cos(th)),
-                          float(std::sin(th) * std::sin(ph))};
-      m.vertices.push_back({r * n[0], r * n[1], r * n[2], n[0], n[1], n[2],
-                            float(j) / segments, float(i) / rings});
-    }
-  }
-  const auto at = [&](int i, int j) { return std::uint32_t(i * (segments + 1) + j); };
-  for (int i = 0; i < rings; ++i)
-    for (int j = 0; j < segments; ++j) {
-      if (i > 0) m.indices.insert(m.indices.end(), {at(i, j), at(i + 1, j), at(i, j + 1)});
-      if (i < rings - 1)
-        m.indices.insert(m.indices.end(), {at(i, j + 1), at(i + 1, j), at(i + 1, j + 1)});
-    }
-  m.parts.push_back({0, std::uint32_t(m.indices.size()), 0});
-  return m;
-}
-
-SceneObject makeObject(int id, Mesh mesh, const Mat4& transform = identityMat4()) {
-  SceneObject o;
-  o.id = id;
-  o.name = "object" + std::to_string(id);
-  o.mesh = std::move(mesh);
-  o.transform = transform;
-  for (const auto& v : o.mesh.vertices) {
-    const auto& t = transform;
-    o.bounds.add(t[0] * v.px + t[4] * v.py + t[8] * v.pz + t[12],
-                 t[1] * v.px + t[5] * v.py + t[9] * v.pz + t[13],
-                 t[2] * v.px + t[6] * v.py + t[10] * v.pz + t[14]);
-  }
-  return o;
-}
-
-Scene greyScene() {
-  Scene s;
-  Material grey;
-  grey.name = "grey";
-  grey.diffuse = {0.6f, 0.6f, 0.6f};
-  grey.proceduralDetail = false;
-  s.materials.push_back(grey);
-  return s;
-}
-
-RenderConfig plainConfig(int w = 96, int h = 96) {
-  RenderConfig c;
-  c.width = w;
-  c.height = h;
-  c.lighting = false;
-  c.proceduralDetail = false;
-  return c;
-}
-
-struct Point3 {
-  double x, y, z;
-};
-
-/// World point of pixel (u, v) at depth d, by the Intrinsics model and the Pose2 convention.
-Point3 backProject(const Intrinsics& k, const Pose2& pose, double h, int u, int v, double d) {
-  const double X = (u - k.cx) * d / k.fx, Y = (v - k.cy) * d / k.fy, Z = d;
-  const double c = std::cos(pose.yaw()), s = std::sin(pose.yaw());
-  // Camera right = (c, 0, -s), down = (0, -1, 0), forward = (-s, 0, -c).
-  return {pose.x() + X * c - Z * s, h - Y, pose.z() - X * s - Z * c};
-}
-
-bool inside(const Aabb& b, const Point3& p, double tol) {
-  return p.x >= b.lo[0] - tol && p.x <= b.hi[0] + tol && p.y >= b.lo[1] - tol &&
-         p.y <= b.hi[1] + tol && p.z >= b.lo[2] - tol && p.z <= b.hi[2] + tol;
-}
-
-struct IdStats {
-  int count = 0;
-  double meanU = 0, meanV = 0;
-};
-
-IdStats idStats(const Observation& o, std::uint32_t id) {
-  IdStats s;
-  for (int v = 0; v < o.height(); ++v)
-    for (int u = 0; u < o.width(); ++u)
-      if (o.ids[std::size_t(v) * o.width() + u] == id) {
-        ++s.count;
-        s.meanU += u;
-        s.meanV += v;
-      }
-  if (s.count) s.meanU /= s.count, s.meanV /= s.count;
-  return s;
-}
-
-/// Every pixel carrying `id` back-projects into `box` (tolerance in metres); returns the count.
-int expectIdInsideBox(const Observation& o, const Pose2& pose, std::uint32_t id, const Aabb& box,
-                      double tol) {
-  int n = 0, bad = 0;
-  for (int v = 0; v < o.height(); ++v)
-    for (int u = 0; u < o.width(); ++u) {
-      const std::size_t i = std::size_t(v) * o.width() + u;
-      if (o.ids[i] != id) continue;
-      ++n;
-      if (!inside(box, backProject(o.intrinsics, pose, kCamH, u, v, o.depth[i]), tol)) ++bad;
-    }
-  EXPECT_EQ(bad, 0) << "pixels of id " << id << " outside its box";
-  return n;
-}
-
-}  // namespace
+using namespace toponav::sim::testing;
 
 TEST(Renderer, PlanarDepthOnAWallFacingTheCamera) {
   const double d = 3.0;
@@ -232,8 +74,8 @@ TEST(Renderer, ProjectionMatchesIntrinsicsOffAxisAndWithYaw) {
   Scene s = greyScene();
   const Pose2 pose(1.0, 0.5, 0.4);
   const Pose2 boxAt = pose.moved(2.5, 0.4);  // 2.5 m ahead, 0.4 m to the right
-  s.objects.push_back(makeObject(7, boxMesh(0.25f, 0.3f, 0.2f),
-                                 poseMat4(boxAt.x(), 0.9, boxAt.z(), 0.3)));
+  s.objects.push_back(
+      makeObject(7, boxMesh(0.25f, 0.3f, 0.2f), poseMat4(boxAt.x(), 0.9, boxAt.z(), 0.3)));
   Renderer r(s, plainConfig(128, 96));
   Observation o;
   r.render(pose, kCamH, o);
@@ -398,105 +240,6 @@ TEST(Renderer, ProceduralDetailIsObjectSpaceAndSwitchable) {
   EXPECT_GT(differ, b.rgb.size() / 10);
 }
 
-TEST(Renderer, CullingCountsOnlyObjectsInView) {
-  Scene s = greyScene();
-  s.objects.push_back(makeObject(1, boxMesh(0.3f, 0.3f, 0.3f), poseMat4(0, 1, -3, 0)));
-  s.objects.push_back(makeObject(2, boxMesh(0.3f, 0.3f, 0.3f), poseMat4(0, 1, 3, 0)));
-  Renderer r(s, plainConfig());
-  Observation o;
-  r.render(Pose2(), kCamH, o);
-  RenderStats st = r.lastStats();
-  EXPECT_EQ(st.objectsDrawn, 1);
-  EXPECT_EQ(st.objectsCulled, 1);
-  EXPECT_EQ(st.trianglesDrawn, 12u);
-  EXPECT_GT(idStats(o, 1).count, 0);
-  r.render(Pose2(0, 0, kPi), kCamH, o);  // turned around
-  st = r.lastStats();
-  EXPECT_EQ(st.objectsDrawn, 1);
-  EXPECT_GT(idStats(o, 2).count, 0);
-  EXPECT_EQ(idStats(o, 1).count, 0);
-  ASSERT_TRUE(r.setVisible(2, false));
-  r.render(Pose2(0, 0, kPi), kCamH, o);
-  st = r.lastStats();
-  EXPECT_EQ(st.objectsDrawn, 0);
-  EXPECT_EQ(st.objectsHidden, 1);
-  EXPECT_EQ(idStats(o, 2).count, 0);
-  EXPECT_FALSE(r.setVisible(99, true));
-}
-
-TEST(Renderer, SimplificationReducesADenseMeshButKeepsItsShape) {
-  const double kDist = 1.5, kR = 0.6;
-  Scene s = greyScene();
-  s.objects.push_back(makeObject(9, sphereMesh(0.6f, 100, 100), poseMat4(0, kCamH, -kDist, 0)));
-  const std::size_t full = s.objects[0].mesh.triangleCount();
-  ASSERT_GT(full, 19000u);
-  RenderConfig cfg = plainConfig(128, 128);
-  Observation a, b;
-  cfg.simplify = false;
-  {
-    Renderer r(s, cfg);
-    r.render(Pose2(), kCamH, a);
-    EXPECT_EQ(r.lastStats().trianglesDrawn, full);
-  }
-  cfg.simplify = true;
-  Renderer r(s, cfg);
-  r.render(Pose2(), kCamH, b);
-  EXPECT_LT(r.lastStats().trianglesDrawn, full / 4);
-  EXPECT_GT(r.lastStats().trianglesDrawn, 50u);
-  const int na = idStats(a, 9).count, nb = idStats(b, 9).count;
-  // Projected radius of the sphere, in pixels (fx = 64 at 128 px and 90°).
-  const double discR = 64.0 * kR / std::sqrt(kDist * kDist - kR * kR);
-  EXPECT_NEAR(na, kPi * discR * discR, 0.03 * na);
-  EXPECT_NEAR(nb, na, 0.03 * na);
-  // Depth inside the disc (away from the grazing silhouette) stays within the error bound.
-  double maxDiff = 0;
-  for (int v = 0; v < 128; ++v)
-    for (int u = 0; u < 128; ++u) {
-      const std::size_t i = std::size_t(v) * 128 + u;
-      if (std::hypot(u - 63.5, v - 63.5) > 0.75 * discR) continue;
-      ASSERT_EQ(a.ids[i], 9u);
-      ASSERT_EQ(b.ids[i], 9u);
-      maxDiff = std::max(maxDiff, double(std::abs(a.depth[i] - b.depth[i])));
-    }
-  EXPECT_LT(maxDiff, 0.02);  // 1 % of the 1.2 m sphere is 1.2 cm
-  // The simplified sphere still lies on the sphere: every pixel within a few cm of its surface.
-  for (int v = 0; v < 128; ++v)
-    for (int u = 0; u < 128; ++u) {
-      const std::size_t i = std::size_t(v) * 128 + u;
-      if (b.ids[i] != 9) continue;
-      const Point3 p = backProject(b.intrinsics, Pose2(), kCamH, u, v, b.depth[i]);
-      const double rr = std::sqrt(p.x * p.x + (p.y - kCamH) * (p.y - kCamH) + (p.z + kDist) * (p.z + kDist));
-      ASSERT_NEAR(rr, kR, 0.03);
-    }
-}
-
-TEST(Renderer, FarObjectsDrawACoarserLevelOfDetail) {
-  // The same dense sphere near and far: far away it draws fewer triangles, yet it still covers
-  // the disc it should (the level's error is below a pixel there).
-  Scene s = greyScene();
-  s.objects.push_back(makeObject(9, sphereMesh(0.6f, 100, 100), poseMat4(0, kCamH, -1.5, 0)));
-  s.objects.push_back(makeObject(8, sphereMesh(0.6f, 100, 100), poseMat4(0, kCamH, -6.0, 0)));
-  RenderConfig cfg = plainConfig(128, 128);
-  Renderer r(s, cfg);
-  Observation o;
-  ASSERT_TRUE(r.setVisible(8, false));
-  r.render(Pose2(), kCamH, o);
-  const std::size_t nearTriangles = r.lastStats().trianglesDrawn;
-  ASSERT_TRUE(r.setVisible(8, true));
-  ASSERT_TRUE(r.setVisible(9, false));
-  r.render(Pose2(), kCamH, o);
-  const std::size_t farTriangles = r.lastStats().trianglesDrawn;
-  EXPECT_LT(farTriangles, nearTriangles);
-  const double discR = 64.0 * 0.6 / std::sqrt(6.0 * 6.0 - 0.6 * 0.6);
-  EXPECT_NEAR(idStats(o, 8).count, kPi * discR * discR, 0.1 * kPi * discR * discR);
-  // With one level only, distance makes no difference.
-  cfg.lodLevels = 1;
-  Renderer single(s, cfg);
-  single.setVisible(9, false);
-  single.render(Pose2(), kCamH, o);
-  EXPECT_EQ(single.lastStats().trianglesDrawn, nearTriangles);
-}
-
 TEST(Renderer, MovingAddingAndRemovingObjects) {
   Scene s = greyScene();
   s.objects.push_back(makeObject(1, boxMesh(0.25f, 0.25f, 0.25f), poseMat4(-0.8, 1, -3, 0)));
@@ -551,7 +294,8 @@ TEST(Renderer, ResolutionChangeKeepsTheProjectionConsistent) {
   Scene s = greyScene();
   s.objects.push_back(makeObject(1, wallMesh(0, 1, -2, 10, 5)));
   Renderer r(s, plainConfig(64, 64));
-  r.setResolution(120, 80);
+  ASSERT_TRUE(r.setResolution(120, 80));
+  EXPECT_FALSE(r.setResolution(0, 80));
   Observation o;
   r.render(Pose2(), kCamH, o);
   ASSERT_EQ(o.width(), 120);
@@ -560,8 +304,8 @@ TEST(Renderer, ResolutionChangeKeepsTheProjectionConsistent) {
   EXPECT_DOUBLE_EQ(o.intrinsics.fx, Intrinsics::fromHfov(120, 80, deg2rad(90.0)).fx);
   for (int v = 0; v < 80; v += 7)
     for (int u = 0; u < 120; u += 7) {
-      const Point3 p = backProject(o.intrinsics, Pose2(), kCamH, u, v,
-                                   o.depth[std::size_t(v) * 120 + u]);
+      const Point3 p =
+          backProject(o.intrinsics, Pose2(), kCamH, u, v, o.depth[std::size_t(v) * 120 + u]);
       ASSERT_NEAR(p.z, -2.0, 0.02);
     }
   // The wall's top edge (y = 6) is out of view; its bottom edge (y = -4) too: full coverage.
@@ -597,46 +341,11 @@ TEST(Renderer, RoomLightBrightensTheWallNearIt) {
   EXPECT_GT(meanOnWall(lit), meanOnWall(dark) + 15);
 }
 
-TEST(Renderer, RawBaselineDrawsTheSameTriangles) {
-  Scene s = greyScene();
-  Material glass;
-  glass.opacity = 0.2f;
-  s.materials.push_back(glass);
-  s.objects.push_back(makeObject(1, wallMesh(0, 1, -4, 6, 3)));
-  s.objects.push_back(makeObject(2, sphereMesh(0.5f, 60, 60), poseMat4(0.5, 1, -2.5, 0)));
-  s.objects.push_back(makeObject(3, boxMesh(0.3f, 0.3f, 0.3f), poseMat4(0, 1, 3, 0)));  // behind
-  s.objects.push_back(makeObject(4, wallMesh(-0.6f, 1.2f, -1.5f, 0.3f, 0.3f, 1)));     // glass
-  Renderer r(s, plainConfig(96, 96));
-  Observation a, b;
-  const Pose2 pose(0.1, 0.2, 0.05);
-  r.render(pose, kCamH, a);
-  const RenderStats st = r.lastStats();
-  EXPECT_EQ(st.objectsCulled, 1);
-  EXPECT_EQ(st.objectsDrawn, 2);  // the glass quad has nothing left to draw
-  EXPECT_EQ(idStats(a, 4).count, 0);
-  RawTriangleBaseline base(r);
-  base.prepare(pose, kCamH);
-  EXPECT_EQ(base.triangleCount(), st.trianglesDrawn);
-  base.draw(b);
-  ASSERT_EQ(b.depth.size(), a.depth.size());
-  ASSERT_EQ(b.rgb.size(), a.rgb.size());
-  ASSERT_EQ(b.ids.size(), a.ids.size());
-  // Same triangles, transformed on the CPU instead of in the shader: the same picture up to
-  // rounding on silhouette pixels.
-  std::size_t coverageDiff = 0, depthDiff = 0, covered = 0;
-  for (std::size_t i = 0; i < a.depth.size(); ++i) {
-    covered += a.ids[i] != 0;
-    coverageDiff += (a.ids[i] != 0) != (b.ids[i] != 0);
-    depthDiff += std::abs(a.depth[i] - b.depth[i]) > 1e-3f;
-  }
-  EXPECT_GT(covered, a.ids.size() / 2);
-  EXPECT_LE(coverageDiff, a.ids.size() / 200);
-  EXPECT_LE(depthDiff, a.ids.size() / 200);
-  // The renderer's state survives the baseline's use of the shared context.
-  Observation c;
-  r.render(pose, kCamH, c);
-  EXPECT_EQ(c.ids, a.ids);
-  EXPECT_EQ(c.rgb, a.rgb);
+TEST(OffscreenContext, CoreProfileOrAClearError) {
+  OffscreenContext ctx(4, 4);
+  EXPECT_TRUE(ctx.isCurrent());
+  EXPECT_NE(ctx.glVersion().find("Core Profile"), std::string::npos) << ctx.glVersion();
+  EXPECT_THROW(OffscreenContext(0, 4), std::runtime_error);
 }
 
 TEST(RenderConfig, JsonRoundTripAndValidation) {
@@ -662,6 +371,8 @@ TEST(RenderConfig, JsonRoundTripAndValidation) {
   a.lodPixelError = 0.5;
   a.textureSize = 128;
   a.glassOpacity = 0.3;
+  a.occlusionCulling = false;
+  a.detailOctaves = 1;
   RenderConfig b;
   JsonReadContext ctx;
   fromJson(toJson(a), b, ctx);
@@ -672,6 +383,8 @@ TEST(RenderConfig, JsonRoundTripAndValidation) {
   EXPECT_FALSE(b.simplify);
   EXPECT_DOUBLE_EQ(b.glassOpacity, 0.3);
   EXPECT_EQ(b.lodLevels, 2);
+  EXPECT_EQ(b.detailOctaves, 1);
+  EXPECT_FALSE(b.occlusionCulling);
   EXPECT_NO_THROW(checkRenderConfig(RenderConfig{}));
   RenderConfig bad;
   bad.farClip = 0.01;
