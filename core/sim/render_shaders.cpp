@@ -174,7 +174,8 @@ void main() {
   vec3 albedo = unpackRgb8(vMat.y);
 #endif
 #if LIT
-  vec3 colour = albedo * (uAmbient + SHADE * uLightTint);
+  // Soft exposure instead of a hard clip: bright walls keep their colour and detail.
+  vec3 colour = albedo * (vec3(1.0) - exp(-1.6 * (uAmbient + SHADE * uLightTint)));
 #else
   vec3 colour = albedo;
 #endif

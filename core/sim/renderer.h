@@ -49,8 +49,8 @@ struct RenderConfig {
   double roomLightFalloff = 0.1;      ///< 1/m², attenuation 1 / (1 + k d²)
   int maxRoomLights = 8;              ///< count, 0..16; the rooms nearest the camera
   bool proceduralDetail = true;       ///< object-space noise on untextured surfaces
-  double detailStrength = 0.25;       ///< fraction of albedo, peak modulation
-  double detailFrequency = 7.0;       ///< 1/m, lower octave (the upper one is 2.7 times finer)
+  double detailStrength = 0.1;        ///< fraction of albedo, peak modulation
+  double detailFrequency = 14.0;      ///< 1/m, lower octave (the upper one is 2.7 times finer)
   int detailOctaves = 2;              ///< count, 1 or 2; the upper octave adds close-up detail
   bool simplify = true;               ///< meshoptimizer per SubMesh at construction
   double simplifyTargetError = 0.01;  ///< fraction of the mesh extent, finest level
