@@ -18,6 +18,7 @@ Command addScenes(CLI::App& app);
 Command addRender(CLI::App& app);
 Command addDrive(CLI::App& app);
 Command addBench(CLI::App& app);
+Command addLocalize(CLI::App& app);
 
 /// Parses "x,z,yaw_deg" (LoadError naming the flag otherwise).
 void parsePoseArg(const std::string& text, double& x, double& z, double& yawDeg);

@@ -124,16 +124,26 @@ std::vector<Match> LandmarkBank::match(std::uint32_t object,
   return out;
 }
 
-void LandmarkBank::add(std::uint32_t object, const std::vector<Anchor>& anchors) {
+bool LandmarkBank::accepting(std::uint32_t object, int frame) const {
+  auto it = firstFrame_.find(object);
+  return it == firstFrame_.end() || frame < it->second + cfg_.anchorFrames;
+}
+
+bool LandmarkBank::add(std::uint32_t object, const std::vector<Anchor>& anchors) {
+  if (anchors.empty()) return true;
+  const int frame = anchors.front().created;
+  if (!accepting(object, frame)) return false;
+  firstFrame_.emplace(object, frame);
   std::vector<Anchor>& bank = banks_[object];
   bank.insert(bank.end(), anchors.begin(), anchors.end());
   const std::size_t cap = static_cast<std::size_t>(std::max(cfg_.maxBankSize, 1));
-  if (bank.size() <= cap) return;
+  if (bank.size() <= cap) return true;
   // Keep the anchors that proved re-findable, then the newest.
   std::stable_sort(bank.begin(), bank.end(), [](const Anchor& a, const Anchor& b) {
     return a.refound != b.refound ? a.refound > b.refound : a.created > b.created;
   });
   bank.resize(cap);
+  return true;
 }
 
 const std::vector<Anchor>& LandmarkBank::anchors(std::uint32_t object) const {

@@ -25,8 +25,11 @@ struct OrbConfig {
   int maxHamming = 50;       ///< bits; worse matches are rejected
   double ratio = 0.7;        ///< best / second-best distance ratio test
   int maxBankSize = 200;     ///< anchors per object; the least re-found go first
-  bool perMask = false;      ///< detect inside each object mask instead of once per frame
-  double maxDepth = 6.0;     ///< metres; keypoints farther away (or without depth) are dropped
+  /// Frames after an object's first anchor during which its bank still grows; then it is
+  /// frozen, so the object stays anchored where it was first seen (paper: "anchored once").
+  int anchorFrames = 3;
+  bool perMask = false;   ///< detect inside each object mask instead of once per frame
+  double maxDepth = 6.0;  ///< metres; keypoints farther away (or without depth) are dropped
 };
 template <class V>
 void describe(V& v, OrbConfig& c) {
@@ -38,6 +41,7 @@ void describe(V& v, OrbConfig& c) {
   v("maxHamming", c.maxHamming);
   v("ratio", c.ratio);
   v("maxBankSize", c.maxBankSize);
+  v("anchorFrames", c.anchorFrames);
   v("perMask", c.perMask);
   v("maxDepth", c.maxDepth);
 }
@@ -86,16 +90,23 @@ class LandmarkBank {
   /// before `frame`. Each anchor is used at most once (best distance wins).
   std::vector<Match> match(std::uint32_t object, const std::vector<const Keypoint*>& keypoints,
                            int frame);
-  /// Adds anchors (map-frame positions) created in `frame`; bounded by maxBankSize.
-  void add(std::uint32_t object, const std::vector<Anchor>& anchors);
+  /// Adds anchors (map-frame positions) created in `frame`; bounded by maxBankSize. Ignored
+  /// (returns false) once the object's bank is frozen (anchorFrames after its first anchor).
+  bool add(std::uint32_t object, const std::vector<Anchor>& anchors);
+  /// Whether the object's bank still accepts anchors in `frame`.
+  bool accepting(std::uint32_t object, int frame) const;
   const std::vector<Anchor>& anchors(std::uint32_t object) const;
   std::size_t objectCount() const { return banks_.size(); }
   std::size_t size() const;
-  void clear() { banks_.clear(); }
+  void clear() {
+    banks_.clear();
+    firstFrame_.clear();
+  }
 
  private:
   OrbConfig cfg_;
   std::map<std::uint32_t, std::vector<Anchor>> banks_;
+  std::map<std::uint32_t, int> firstFrame_;  ///< frame of each object's first anchor
 };
 
 int hamming(const Descriptor& a, const Descriptor& b);

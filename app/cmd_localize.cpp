@@ -1,0 +1,152 @@
+// toponav localize: a random, collision-aware exploration route with the localizer running;
+// per-step truth vs. estimate as CSV and a summary.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+
+#include "app/commands.h"
+#include "core/assets/furniture_catalog.h"
+#include "core/common/check.h"
+#include "core/localization/localizer.h"
+#include "core/sim/episode.h"
+#include "core/sim/simulator.h"
+
+namespace toponav::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Mostly forward; after a bump, or now and then, a run of turns in a random direction.
+class ExplorationRoute {
+ public:
+  explicit ExplorationRoute(std::uint64_t seed) : rng_(seed, "localize-route") {}
+  Action next(bool collided) {
+    if (turnsLeft_ == 0 && (collided || rng_.uniform() < 0.08)) {
+      turn_ = rng_.uniform() < 0.5 ? Action::TurnLeft : Action::TurnRight;
+      turnsLeft_ = static_cast<int>(collided ? 3 + rng_.index(10) : 1 + rng_.index(4));
+    }
+    if (turnsLeft_ > 0) {
+      --turnsLeft_;
+      return turn_;
+    }
+    return Action::MoveForward;
+  }
+
+ private:
+  RandomStream rng_;
+  Action turn_ = Action::TurnLeft;
+  int turnsLeft_ = 0;
+};
+
+}  // namespace
+
+Command addLocalize(CLI::App& app) {
+  auto* sub = app.add_subcommand(
+      "localize", "Run the localizer along a random exploration route; CSV + summary");
+  struct Opts {
+    std::string scene = "2BedroomApartment", condition = "full", out;
+    std::uint64_t seed = 0;
+    int steps = 2000, size = 128;
+  };
+  auto o = std::make_shared<Opts>();
+  sub->add_option("--scene", o->scene, "example home name or path")->capture_default_str();
+  sub->add_option("--seed", o->seed, "episode seed")->capture_default_str();
+  sub->add_option("--steps", o->steps, "elementary actions")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  sub->add_option("--condition", o->condition, "full, no-ekf, motion-only or gt-pose")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"full", "no-ekf", "motion-only", "gt-pose"}));
+  sub->add_option("--size", o->size, "image size, pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(32, 1024));
+  sub->add_option("--out", o->out, "output directory")->required();
+  return {
+      sub, [o] {
+        localization::LocalizerConfig lc;
+        lc.condition = enumFromName<localization::PoseCondition>(o->condition, "", "--condition");
+        sim::SimConfig sc;
+        sc.scene = o->scene;
+        sc.render.width = sc.render.height = o->size;
+        if (lc.condition == localization::PoseCondition::GtPose)
+          sc.actuation = sc.actuation.noiseless();
+        lc.forwardStep = sc.actuation.forwardStep;
+        lc.turnDeg = sc.actuation.turnDeg;
+        lc.cameraHeight = sc.agent.cameraHeight;
+        sim::Simulator s(sc);
+        const assets::FurnitureCatalog catalog;
+        sim::TaskConfig task;
+        task.numTargets = static_cast<int>(task.targetModels.size());
+        const sim::EpisodeFactory factory(task, catalog);
+        factory.apply(s, factory.sample(s, o->seed));
+        const Pose2 start = s.truePose();
+
+        std::error_code ec;
+        fs::create_directories(o->out, ec);
+        if (ec) throw LoadError(o->out, "", "cannot create directory: " + ec.message());
+        const fs::path csvPath = fs::path(o->out) / "steps.csv";
+        std::ofstream csv(csvPath);
+        csv << "step,action,true_x,true_z,true_yaw_deg,est_x,est_z,est_yaw_deg,var_x,var_z,"
+               "var_yaw,keypoints,matches,measured,accepted,mahalanobis2,trustworthy,"
+               "collided\n"
+            << std::setprecision(6);
+
+        localization::Localizer loc(lc);
+        ExplorationRoute route(o->seed);
+        double se = 0, syaw = 0;
+        int measured = 0, accepted = 0;
+        auto record = [&](int k, char a) {
+          const Pose2 truth = start.between(s.truePose());
+          const auto& r = loc.last();
+          const double e = std::hypot(r.estimate.x() - truth.x(), r.estimate.z() - truth.z());
+          const double ey = wrapAngle(r.estimate.yaw() - truth.yaw());
+          se += e * e;
+          syaw += ey * ey;
+          measured += r.measured;
+          accepted += r.accepted;
+          csv << k << ',' << a << ',' << truth.x() << ',' << truth.z() << ','
+              << rad2deg(truth.yaw()) << ',' << r.estimate.x() << ',' << r.estimate.z() << ','
+              << rad2deg(r.estimate.yaw()) << ',' << r.covariance(0, 0) << ',' << r.covariance(1, 1)
+              << ',' << r.covariance(2, 2) << ',' << r.keypoints << ',' << r.matches << ','
+              << r.measured << ',' << r.accepted << ',' << r.mahalanobis2 << ',' << r.trustworthy
+              << ',' << s.observation().collided << '\n';
+          return e;
+        };
+        Pose2 t0 = start.between(s.truePose());
+        loc.observeStart(s.observation(), &t0);
+        record(0, '-');
+        double finalDrift = 0;
+        for (int k = 1; k <= o->steps; ++k) {
+          const Action a = route.next(s.observation().collided);
+          s.step(a);
+          const Pose2 truth = start.between(s.truePose());
+          loc.step(a, s.observation(), &truth);
+          finalDrift = record(k, actionChar(a));
+        }
+        if (!csv) throw LoadError(csvPath.string(), "", "cannot write");
+        const int n = o->steps + 1;
+        Json summary = {{"scene", o->scene},
+                        {"seed", o->seed},
+                        {"condition", o->condition},
+                        {"steps", o->steps},
+                        {"positionRmse", std::sqrt(se / n)},
+                        {"yawRmseDeg", rad2deg(std::sqrt(syaw / n))},
+                        {"finalDrift", finalDrift},
+                        {"measurements", measured},
+                        {"accepted", accepted},
+                        {"acceptanceRate", measured ? double(accepted) / measured : 0.0},
+                        {"anchors", loc.bank().size()}};
+        writeJsonFile((fs::path(o->out) / "summary.json").string(), summary);
+        std::cout << std::fixed << std::setprecision(3) << o->condition << " seed " << o->seed
+                  << ": position RMSE " << summary["positionRmse"].get<double>() << " m, yaw RMSE "
+                  << std::setprecision(1) << summary["yawRmseDeg"].get<double>()
+                  << " deg, final drift " << std::setprecision(3) << finalDrift << " m, accepted "
+                  << accepted << "/" << measured << "\n";
+        return 0;
+      }};
+}
+
+}  // namespace toponav::app

@@ -1,0 +1,158 @@
+#include "core/localization/localizer.h"
+
+#include <map>
+
+#include "core/common/check.h"
+
+namespace toponav::localization {
+
+namespace {
+
+Motion commandedMotion(Action a, const LocalizerConfig& c) {
+  switch (a) {
+    case Action::MoveForward:
+      return {c.forwardStep, 0.0};
+    case Action::TurnLeft:
+      return {0.0, deg2rad(c.turnDeg)};
+    case Action::TurnRight:
+      return {0.0, -deg2rad(c.turnDeg)};
+    case Action::Found:
+      return {};
+  }
+  return {};
+}
+
+/// Camera frame (x right, y down, z forward) to the agent's Pose2-local ground plane
+/// (x right, z backward).
+Vec2 groundLocal(const double cam[3]) { return {cam[0], -cam[2]}; }
+
+bool usesVision(PoseCondition c) { return c == PoseCondition::Full || c == PoseCondition::NoEkf; }
+
+}  // namespace
+
+Localizer::Localizer(const LocalizerConfig& config)
+    : config_(config), ekf_(config.ekf), orb_(config.orb), bank_(config.orb), gate_(config.gate) {
+  setConfig(config);
+  reset();
+}
+
+Localizer::~Localizer() = default;
+
+void Localizer::setConfig(const LocalizerConfig& c) {
+  config_ = c;
+  ekf_.setConfig(c.ekf);
+  MapWriteGateConfig g = c.gate;
+  g.alwaysOpen = g.alwaysOpen || !usesVision(c.condition);
+  gate_.setConfig(g);
+}
+
+void Localizer::reset() {
+  ekf_.reset(Pose2());
+  bank_.clear();
+  gate_.reset();
+  held_ = Pose2();
+  frame_ = 0;
+  last_ = LocalizationStep{};
+  last_.trustworthy = gate_.open();
+}
+
+const LocalizationStep& Localizer::observeStart(const Observation& obs, const Pose2* truth) {
+  return step(Action::Found, obs, truth);
+}
+
+const LocalizationStep& Localizer::step(Action commanded, const Observation& obs,
+                                        const Pose2* truth) {
+  ++frame_;
+  LocalizationStep s;
+  const Motion m = commandedMotion(commanded, config_);
+  switch (config_.condition) {
+    case PoseCondition::GtPose:
+      TOPONAV_ASSERT_MSG(truth, "GT-Pose needs the true pose");
+      s.estimate = *truth;
+      break;
+    case PoseCondition::MotionOnly:
+      if (commanded != Action::Found) ekf_.predict(m, obs.collided);
+      s.estimate = ekf_.pose();
+      s.covariance = ekf_.covariance();
+      break;
+    case PoseCondition::Full:
+      if (commanded != Action::Found) ekf_.predict(m, obs.collided);
+      s.estimate = ekf_.pose();
+      s.covariance = ekf_.covariance();
+      break;
+    case PoseCondition::NoEkf:
+      s.estimate = held_;
+      s.covariance = last_.covariance;
+      break;
+  }
+  last_ = s;
+  if (usesVision(config_.condition)) measure(obs);
+  gate_.update(last_.accepted, last_.covariance);
+  last_.trustworthy = gate_.open();
+  // Extend the banks only while the pose is trustworthy (anchors are never moved later).
+  if (usesVision(config_.condition) && gate_.open()) extendBanks();
+  return last_;
+}
+
+void Localizer::measure(const Observation& obs) {
+  kps_ = orb_.extract(obs);
+  const std::vector<Keypoint>& kps = kps_;
+  last_.keypoints = static_cast<int>(kps.size());
+  std::map<std::uint32_t, std::vector<int>> byObject;
+  for (int i = 0; i < static_cast<int>(kps.size()); ++i) byObject[kps[i].object].push_back(i);
+
+  std::vector<Correspondence> pairs;
+  matched_.assign(kps.size(), 0);
+  std::vector<char>& matched = matched_;
+  for (const auto& [id, idx] : byObject) {
+    std::vector<const Keypoint*> list;
+    for (int i : idx) list.push_back(&kps[i]);
+    const auto ms = bank_.match(id, list, frame_);
+    if (!ms.empty()) ++last_.objectsMatched;
+    for (const Match& mm : ms) {
+      const Anchor& a = bank_.anchors(id)[mm.anchor];
+      pairs.push_back({groundLocal(list[mm.keypoint]->camera), {a.map[0], a.map[2]}});
+      matched[idx[mm.keypoint]] = 1;
+    }
+  }
+  last_.matches = static_cast<int>(pairs.size());
+
+  const KabschResult k = estimatePose(pairs, config_.kabsch);
+  if (k.valid) {
+    last_.measured = true;
+    last_.measurement = k.pose;
+    last_.rmsResidual = k.rmsResidual;
+    if (config_.condition == PoseCondition::Full) {
+      const UpdateResult u = ekf_.update(k.pose, k.covariance);
+      last_.accepted = u.accepted;
+      last_.mahalanobis2 = u.mahalanobis2;
+      last_.estimate = ekf_.pose();
+      last_.covariance = ekf_.covariance();
+    } else {  // No-EKF: the raw measurement is the pose, no gate
+      held_ = k.pose;
+      last_.accepted = true;
+      last_.estimate = k.pose;
+      last_.covariance = k.covariance;
+    }
+  }
+}
+
+void Localizer::extendBanks() {
+  const std::vector<Keypoint>& kps = kps_;
+  std::map<std::uint32_t, std::vector<Anchor>> fresh;
+  for (std::size_t i = 0; i < kps.size(); ++i) {
+    if (matched_[i] || !bank_.accepting(kps[i].object, frame_)) continue;
+    const Vec2 w = last_.estimate.transform(groundLocal(kps[i].camera));
+    Anchor a;
+    a.descriptor = kps[i].descriptor;
+    a.map[0] = w.x;
+    a.map[1] = config_.cameraHeight - kps[i].camera[1];
+    a.map[2] = w.z;
+    a.created = frame_;
+    fresh[kps[i].object].push_back(a);
+    ++last_.anchorsAdded;
+  }
+  for (auto& [id, anchors] : fresh) bank_.add(id, anchors);
+}
+
+}  // namespace toponav::localization

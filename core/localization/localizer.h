@@ -1,0 +1,115 @@
+#pragma once
+// The agent's self-localization (paper §3.3–3.6) behind one interface, for the paper's pose
+// conditions (DESIGN.md):
+//   Full        ORB banks + Kabsch + EKF (predict on every commanded action, gated update)
+//   No-EKF      pose = the latest raw Kabsch measurement, held between measurements
+//   Motion-Only EKF prediction only (dead reckoning)
+//   GT-Pose     the true pose (the caller passes it; only this condition reads it)
+// The map frame is the start pose: every estimate starts at the identity.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/common/action.h"
+#include "core/common/json_util.h"
+#include "core/common/observation.h"
+#include "core/common/pose2.h"
+#include "core/localization/ekf.h"
+#include "core/localization/kabsch.h"
+#include "core/localization/landmark_bank.h"
+#include "core/localization/map_write_gate.h"
+
+namespace toponav::localization {
+
+enum class PoseCondition { Full, NoEkf, MotionOnly, GtPose };
+
+struct LocalizerConfig {
+  PoseCondition condition = PoseCondition::Full;
+  double forwardStep = 0.25;   ///< metres, the commanded forward step the motion model assumes
+  double turnDeg = 10.0;       ///< degrees, the commanded turn
+  double cameraHeight = 1.25;  ///< metres, for the anchors' height
+  OrbConfig orb;
+  KabschConfig kabsch;
+  EkfConfig ekf;
+  MapWriteGateConfig gate;
+};
+template <class V>
+void describe(V& v, LocalizerConfig& c) {
+  v("condition", c.condition);
+  v("forwardStep", c.forwardStep);
+  v("turnDeg", c.turnDeg);
+  v("cameraHeight", c.cameraHeight);
+  v("orb", c.orb);
+  v("kabsch", c.kabsch);
+  v("ekf", c.ekf);
+  v("gate", c.gate);
+}
+
+/// What one step of the localizer did, for recordings, plots and the map-write gate.
+struct LocalizationStep {
+  Pose2 estimate;                                        ///< map frame
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  ///< (x, z, ψ); zero for GT-Pose
+  int keypoints = 0;                                     ///< ORB keypoints on objects with depth
+  int matches = 0;                                       ///< re-found anchors used by Kabsch
+  int objectsMatched = 0;                                ///< objects contributing matches
+  bool measured = false;                                 ///< Kabsch produced a measurement
+  bool accepted = false;  ///< ... and it passed the gate (No-EKF: always)
+  double mahalanobis2 = 0.0;
+  double rmsResidual = 0.0;  ///< metres
+  Pose2 measurement;         ///< the Kabsch pose, when measured
+  int anchorsAdded = 0;
+  bool trustworthy = false;  ///< the map-write gate's verdict after this step
+};
+
+class Localizer {
+ public:
+  explicit Localizer(const LocalizerConfig& config = {});
+  ~Localizer();
+
+  const LocalizerConfig& config() const { return config_; }
+  /// Live tuning: EKF, Kabsch and gate parameters apply from the next step.
+  void setConfig(const LocalizerConfig& config);
+
+  /// A new episode: empty banks, pose = identity (the start defines the map frame).
+  void reset();
+  /// One elementary step: the commanded action (already executed), the new observation, and,
+  /// for GT-Pose only, the true pose in the start-aligned frame (ignored otherwise).
+  const LocalizationStep& step(Action commanded, const Observation& obs,
+                               const Pose2* trueInStartFrame = nullptr);
+  /// The observation at the start pose, before any action.
+  const LocalizationStep& observeStart(const Observation& obs,
+                                       const Pose2* trueInStartFrame = nullptr);
+
+  const LocalizationStep& last() const { return last_; }
+  Pose2 pose() const { return last_.estimate; }
+  const LandmarkBank& bank() const { return bank_; }
+  const MapWriteGate& gate() const { return gate_; }
+
+ private:
+  void measure(const Observation& obs);
+  void extendBanks();
+
+  LocalizerConfig config_;
+  Ekf ekf_;
+  OrbExtractor orb_;
+  LandmarkBank bank_;
+  MapWriteGate gate_;
+  Pose2 held_;  ///< No-EKF: the latest measurement
+  int frame_ = 0;
+  LocalizationStep last_;
+  std::vector<Keypoint> kps_;  ///< this frame's keypoints
+  std::vector<char> matched_;  ///< per keypoint: used as a correspondence this frame
+};
+
+}  // namespace toponav::localization
+
+template <>
+struct toponav::EnumNames<toponav::localization::PoseCondition> {
+  static constexpr std::array<std::pair<toponav::localization::PoseCondition, const char*>, 4>
+      table{{{toponav::localization::PoseCondition::Full, "full"},
+             {toponav::localization::PoseCondition::NoEkf, "no-ekf"},
+             {toponav::localization::PoseCondition::MotionOnly, "motion-only"},
+             {toponav::localization::PoseCondition::GtPose, "gt-pose"}}};
+};

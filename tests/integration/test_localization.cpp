@@ -1,0 +1,89 @@
+// The localizer in a small home the test builds: a room with four boxes along the walls. After a
+// loop of 200 noisy steps, Full's pose error is below Motion-Only's on the same seed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "core/localization/localizer.h"
+#include "core/sim/simulator.h"
+
+using namespace toponav;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kBoxObj =
+    "mtllib box.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+    "usemtl m\nf 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 4 8 7 3\nf 1 5 8 4\nf 2 3 7 6\n";
+
+// A 6 × 6 m room; boxes of different colours stand along its walls.
+const char* kHome = R"(<?xml version='1.0'?>
+<home version='5500' name='LoopRoom' wallHeight='250.0'>
+  <pieceOfFurniture name='A' model='box.obj' x='300' y='40' width='120' depth='40' height='110' color='FF8040A0'/>
+  <pieceOfFurniture name='B' model='box.obj' x='560' y='300' width='40' depth='120' height='130' color='FF40A060'/>
+  <pieceOfFurniture name='C' model='box.obj' x='300' y='560' width='120' depth='40' height='90' color='FFA08030'/>
+  <pieceOfFurniture name='D' model='box.obj' x='40' y='300' width='40' depth='120' height='120' color='FF3060B0'/>
+  <pieceOfFurniture name='E' model='box.obj' x='100' y='100' width='50' depth='50' height='150' color='FFC04040'/>
+  <pieceOfFurniture name='F' model='box.obj' x='500' y='500' width='50' depth='50' height='150' color='FF40C0C0'/>
+  <wall id='w0' xStart='0' yStart='0' xEnd='600' yEnd='0' height='250' thickness='10'/>
+  <wall id='w1' xStart='600' yStart='0' xEnd='600' yEnd='600' height='250' thickness='10'/>
+  <wall id='w2' xStart='600' yStart='600' xEnd='0' yEnd='600' height='250' thickness='10'/>
+  <wall id='w3' xStart='0' yStart='600' xEnd='0' yEnd='0' height='250' thickness='10'/>
+  <room name='R' floorColor='FF707070'>
+    <point x='5' y='5'/><point x='595' y='5'/><point x='595' y='595'/><point x='5' y='595'/>
+  </room>
+</home>
+)";
+
+struct Errors {
+  double rmse = 0, final = 0;
+};
+
+Errors run(localization::PoseCondition condition, const fs::path& home) {
+  sim::SimConfig sc;
+  sc.scene = home.string();
+  sc.render.width = sc.render.height = 128;
+  sim::Simulator s(sc);
+  const Pose2 start(3.0, 4.2, 0.0);  // facing -z, toward box A
+  s.reset(start, 4242);
+  localization::LocalizerConfig lc;
+  lc.condition = condition;
+  localization::Localizer loc(lc);
+  loc.observeStart(s.observation());
+  // A loop: 6 steps forward, 9 turns left (90°), four times, repeated.
+  std::string pattern;
+  for (int side = 0; side < 4; ++side) pattern += "FFFFFFLLLLLLLLL";
+  double se = 0;
+  int n = 0;
+  Errors e;
+  for (int k = 0; k < 200; ++k) {
+    Action a;
+    EXPECT_TRUE(actionFromChar(pattern[k % pattern.size()], a));
+    s.step(a);
+    loc.step(a, s.observation());
+    const Pose2 truth = start.between(s.truePose());
+    e.final = std::hypot(loc.pose().x() - truth.x(), loc.pose().z() - truth.z());
+    se += e.final * e.final;
+    ++n;
+  }
+  e.rmse = std::sqrt(se / n);
+  return e;
+}
+
+}  // namespace
+
+TEST(Localization, FullBeatsMotionOnlyOnALoop) {
+  const fs::path dir = fs::temp_directory_path() / "toponav_loc_room";
+  fs::create_directories(dir);
+  std::ofstream(dir / "Home.xml") << kHome;
+  std::ofstream(dir / "box.obj") << kBoxObj;
+  std::ofstream(dir / "box.mtl") << "newmtl m\nKd 0.7 0.7 0.7\n";
+  const Errors full = run(localization::PoseCondition::Full, dir / "Home.xml");
+  const Errors dead = run(localization::PoseCondition::MotionOnly, dir / "Home.xml");
+  std::printf("position RMSE: full %.3f m, motion-only %.3f m; final %.3f vs %.3f m\n", full.rmse,
+              dead.rmse, full.final, dead.final);
+  EXPECT_LT(full.rmse, dead.rmse);
+  fs::remove_all(dir);
+}
