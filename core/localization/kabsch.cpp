@@ -59,7 +59,7 @@ KabschResult estimatePoseWeighted(const std::vector<Correspondence>& pairs,
   }
   r.rmsResidual = std::sqrt(rms2);
   r.spread = std::sqrt(spread2);
-  if (r.rmsResidual > cfg.maxRmsResidual) return r;
+  if (r.rmsResidual > cfg.maxRmsResidual || r.spread < cfg.minSpread) return r;
 
   // Noise grows with the misfit and shrinks like 1/sqrt(M) with the match count; the heading's
   // lever arm is the spread of the points.

@@ -19,6 +19,7 @@ struct KabschConfig {
   int refMatches = 10;          ///< match count at which the sd is sigmaFloor + gain · rms
   double minYawSd = 0.01;       ///< radians
   double maxRmsResidual = 0.5;  ///< metres; a worse fit is no measurement at all
+  double minSpread = 0.3;       ///< metres; points bunched tighter leave the yaw undetermined
 };
 template <class V>
 void describe(V& v, KabschConfig& c) {
@@ -29,6 +30,7 @@ void describe(V& v, KabschConfig& c) {
   v("refMatches", c.refMatches);
   v("minYawSd", c.minYawSd);
   v("maxRmsResidual", c.maxRmsResidual);
+  v("minSpread", c.minSpread);
 }
 
 struct Correspondence {
