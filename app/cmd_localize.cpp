@@ -1,5 +1,7 @@
 // toponav localize: a random, collision-aware exploration route with the localizer running;
 // per-step truth vs. estimate as CSV and a summary.
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +12,7 @@
 #include "core/assets/furniture_catalog.h"
 #include "core/common/check.h"
 #include "core/localization/localizer.h"
+#include "core/perception/perception.h"
 #include "core/sim/episode.h"
 #include "core/sim/simulator.h"
 
@@ -17,7 +20,7 @@ namespace toponav::app {
 
 namespace fs = std::filesystem;
 
-namespace {
+namespace route {
 
 /// Mostly forward; after a bump, or now and then, a run of turns in a random direction.
 class ExplorationRoute {
@@ -41,7 +44,9 @@ class ExplorationRoute {
   int turnsLeft_ = 0;
 };
 
-}  // namespace
+}  // namespace route
+
+using route::ExplorationRoute;
 
 Command addLocalize(CLI::App& app) {
   auto* sub = app.add_subcommand(
@@ -145,6 +150,116 @@ Command addLocalize(CLI::App& app) {
                   << std::setprecision(1) << summary["yawRmseDeg"].get<double>()
                   << " deg, final drift " << std::setprecision(3) << finalDrift << " m, accepted "
                   << accepted << "/" << measured << "\n";
+        return 0;
+      }};
+}
+
+}  // namespace toponav::app
+
+namespace toponav::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double medianOf(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+struct Recorded {
+  std::vector<Observation> frames;
+  std::vector<Action> actions;  ///< actions[k] led to frames[k + 1]
+};
+
+Recorded recordRoute(const std::string& scene, int size, int frames) {
+  sim::SimConfig sc;
+  sc.scene = scene;
+  sc.render.width = sc.render.height = size;
+  sim::Simulator s(sc);
+  const assets::FurnitureCatalog catalog;
+  sim::TaskConfig task;
+  task.numTargets = static_cast<int>(task.targetModels.size());
+  const sim::EpisodeFactory factory(task, catalog);
+  factory.apply(s, factory.sample(s, 2026));
+  Recorded r;
+  r.frames.push_back(s.observation());
+  ExplorationRoute route(2026);
+  for (int k = 1; k < frames; ++k) {
+    const Action a = route.next(s.observation().collided);
+    s.step(a);
+    r.actions.push_back(a);
+    r.frames.push_back(s.observation());
+  }
+  return r;
+}
+
+}  // namespace
+
+Command addBenchLocalize(CLI::App& bench) {
+  auto* sub = bench.add_subcommand(
+      "localize", "Localizer step (perception + ORB + matching + Kabsch + EKF) vs ORB alone");
+  struct Opts {
+    std::string scene = "2BedroomApartment";
+    std::vector<int> sizes{128, 256};
+    int frames = 300, repeats = 5;
+  };
+  auto o = std::make_shared<Opts>();
+  sub->add_option("--scene", o->scene, "example home name or path")->capture_default_str();
+  sub->add_option("--sizes", o->sizes, "image sizes, pixels")
+      ->delimiter(',')
+      ->capture_default_str();
+  sub->add_option("--frames", o->frames, "route length")
+      ->capture_default_str()
+      ->check(CLI::Range(10, 100000));
+  sub->add_option("--repeats", o->repeats, "repeats; medians are reported")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
+  return {
+      sub, [o] {
+        std::cout << "bench localize: " << o->scene << ", " << o->frames
+                  << "-frame exploration route, median of " << o->repeats << " repeats\n"
+                  << std::setw(6) << "size" << std::setw(14) << "ORB ms" << std::setw(16)
+                  << "ORB/mask ms" << std::setw(16) << "localizer ms" << std::setw(14) << "loc/ORB"
+                  << std::setw(12) << "matches"
+                  << "\n";
+        for (int size : o->sizes) {
+          const Recorded rec = recordRoute(o->scene, size, o->frames);
+          std::vector<double> orbMs, maskMs, locMs;
+          double matches = 0;
+          for (int r = 0; r < o->repeats; ++r) {
+            localization::OrbConfig oc;
+            const localization::OrbExtractor orb(oc);
+            auto t0 = Clock::now();
+            std::size_t sink = 0;
+            for (const auto& f : rec.frames) sink += orb.extract(f).size();
+            orbMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count() /
+                            rec.frames.size());
+            oc.perMask = true;
+            const localization::OrbExtractor perMask(oc);
+            t0 = Clock::now();
+            for (const auto& f : rec.frames) sink += perMask.extract(f).size();
+            maskMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count() /
+                             rec.frames.size());
+            localization::Localizer loc;
+            matches = 0;
+            t0 = Clock::now();
+            loc.observeStart(rec.frames[0]);
+            sink += perception::perceive(rec.frames[0]).size();
+            for (std::size_t k = 1; k < rec.frames.size(); ++k) {
+              sink += perception::perceive(rec.frames[k]).size();
+              matches += loc.step(rec.actions[k - 1], rec.frames[k]).matches;
+            }
+            locMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count() /
+                            rec.frames.size());
+            if (sink == 0) std::cout << "(no keypoints)\n";
+          }
+          const double orbT = medianOf(orbMs), locT = medianOf(locMs);
+          std::cout << std::fixed << std::setw(6) << size << std::setprecision(3) << std::setw(14)
+                    << orbT << std::setw(16) << medianOf(maskMs) << std::setw(16) << locT
+                    << std::setw(14) << locT / orbT << std::setw(12) << std::setprecision(1)
+                    << matches / rec.frames.size() << "\n";
+        }
         return 0;
       }};
 }

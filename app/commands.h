@@ -19,6 +19,8 @@ Command addRender(CLI::App& app);
 Command addDrive(CLI::App& app);
 Command addBench(CLI::App& app);
 Command addLocalize(CLI::App& app);
+/// `bench localize`, registered under the bench subcommand.
+Command addBenchLocalize(CLI::App& bench);
 
 /// Parses "x,z,yaw_deg" (LoadError naming the flag otherwise).
 void parsePoseArg(const std::string& text, double& x, double& z, double& yawDeg);

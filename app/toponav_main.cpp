@@ -35,8 +35,13 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", logLevel, "trace, debug, info, warn, error or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
 
-  const std::vector<Command> commands = {addInfo(app),  addScenes(app),   addRender(app),
-                                         addDrive(app), addLocalize(app), addBench(app)};
+  const std::vector<Command> commands = {addInfo(app),
+                                         addScenes(app),
+                                         addRender(app),
+                                         addDrive(app),
+                                         addLocalize(app),
+                                         addBench(app),
+                                         addBenchLocalize(*app.get_subcommand("bench"))};
 
   // CLI11 reports a mistyped subcommand only as "a subcommand is required"; name it instead.
   for (int i = 1; i < argc; ++i) {

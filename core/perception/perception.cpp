@@ -33,11 +33,18 @@ struct Accum {
 std::vector<ObjectObservation> perceive(const Observation& obs, const PerceptionConfig& cfg) {
   const int w = obs.width(), h = obs.height();
   std::unordered_map<std::uint32_t, Accum> acc;
+  // Neighbouring pixels mostly share an id: look the map up only when the id changes.
+  std::uint32_t lastId = 0;
+  Accum* last = nullptr;
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
       const std::uint32_t id = obs.ids[std::size_t(v) * w + u];
       if (id == 0) continue;
-      Accum& a = acc[id];
+      if (id != lastId || !last) {
+        last = &acc[id];
+        lastId = id;
+      }
+      Accum& a = *last;
       ++a.pixels;
       a.box.x0 = std::min(a.box.x0, u);
       a.box.y0 = std::min(a.box.y0, v);
