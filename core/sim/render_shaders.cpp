@@ -5,18 +5,16 @@ namespace toponav::sim::shaders {
 namespace {
 
 // Vertex attributes follow assets::Vertex: position, normal, uv (8 floats).
-// The varyings are few and packed: vSurf holds the surface coordinate, the optical-axis depth
-// and the light, vMat the instance id and the albedo (RGB8) or texture layer. (Per-pixel
-// lighting, with normal and position interpolated, cost more than all other shading together.)
-//   Plain: vSurf = (depth, shade)   Detail: vSurf = (p.xyz, depth), vShade   Textured: (u, v,
-//   depth, shade); without LIT the shade is left out.
+// The varyings are few and packed: vSurf holds the surface coordinate and the optical-axis
+// depth, vLight the exposed light colour (only when LIT), vMat the instance id and the albedo
+// (RGB8) or texture layer. (Per-pixel lighting, with normal and position interpolated, cost more
+// than all other shading together.)
+//   Plain: vSurf = depth   Detail: vSurf = (p.xyz, depth)   Textured: vSurf = (u, v, depth)
 const char* const kVertexBody = R"(
 #if SHADING == 1
 #define SURF vec4
 #elif SHADING == 2
-#define SURF vec4
-#elif LIT
-#define SURF vec2
+#define SURF vec3
 #else
 #define SURF float
 #endif
@@ -33,9 +31,11 @@ uniform uint uId;
 uniform uint uMaterial;  // RGB8 albedo, or the texture array layer
 out SURF vSurf;
 flat out uvec2 vMat;
+#if LIT
+out vec3 vLight;
+#endif
 #if SHADING == 1
 uniform float uDetailFreq;  // 1/m
-out float vShade;
 // The noise lattice is rotated so that axis-aligned walls and boxes do not show its grid.
 const mat3 kTwist = mat3(0.788, 0.489, -0.374, -0.329, 0.848, 0.415, 0.521, -0.204, 0.829);
 #endif
@@ -48,6 +48,8 @@ uniform int uNumLights;
 uniform vec3 uLightPos[16];
 uniform float uRoomLight;
 uniform float uFalloff;  // 1/m^2
+uniform vec3 uAmbient;
+uniform vec3 uLightTint;
 
 float shade(vec3 w) {
   vec3 n = uNormalMat * aNormal;
@@ -63,26 +65,23 @@ float shade(vec3 w) {
   }
   return s;
 }
-#else
-float shade(vec3 w) { return 0.0; }
 #endif
 
 void main() {
   vec4 w = uModel * vec4(aPos, 1.0);
   float depth = dot(w.xyz - uCamPos, uCamForward);
-  float light = shade(w.xyz);
+#if LIT
+  // Soft exposure instead of a hard clip: bright walls keep their colour and detail. Applied
+  // per vertex: a vec3 exp per pixel cost as much as the rest of the plain shading.
+  vLight = vec3(1.0) - exp(-1.6 * (uAmbient + shade(w.xyz) * uLightTint));
+#endif
   vMat = uvec2(uId, uMaterial);
 #if SHADING == 1
   // Object-space position in noise-lattice units: the detail rides on the object.
   vSurf = vec4(kTwist * aPos * uDetailFreq, depth);
-#if LIT
-  vShade = light;
-#endif
 #elif SHADING == 2
   // uv has v = 0 at the image bottom; the layers store the top row first.
-  vSurf = vec4(aUv.x, 1.0 - aUv.y, depth, light);
-#elif LIT
-  vSurf = vec2(depth, light);
+  vSurf = vec3(aUv.x, 1.0 - aUv.y, depth);
 #else
   vSurf = depth;
 #endif
@@ -94,16 +93,9 @@ const char* const kFragmentBody = R"(
 #if SHADING == 1
 #define SURF vec4
 #define DEPTH vSurf.w
-#define SHADE vShade
-in float vShade;
 #elif SHADING == 2
-#define SURF vec4
+#define SURF vec3
 #define DEPTH vSurf.z
-#define SHADE vSurf.w
-#elif LIT
-#define SURF vec2
-#define DEPTH vSurf.x
-#define SHADE vSurf.y
 #else
 #define SURF float
 #define DEPTH vSurf
@@ -120,18 +112,17 @@ layout(location = 2) out float oDepth;
 uniform sampler2DArray uTextures;
 #endif
 #if LIT
-uniform vec3 uAmbient;
-uniform vec3 uLightTint;
+in vec3 vLight;
 #endif
 
 #if SHADING == 1
 uniform float uDetailStrength;  // peak fraction of the albedo
 
 // Value noise in [-1, 1]: smooth (C1) trilinear interpolation of hashed lattice values. The
-// axis products are shared by the eight corners; each corner pays one finaliser.
+// axis products are shared by the eight corners; each corner's key (xor of the products) pays
+// one more multiply, whose top 16 bits are the value (a full finaliser cost twice as much).
 float lattice(uint h) {
-  h ^= h >> 16; h *= 0x7feb352du; h ^= h >> 15;
-  return float(h & 0xffffu) * (2.0 / 65535.0) - 1.0;
+  return float((h * 0x7feb352du) >> 16) * (2.0 / 65535.0) - 1.0;
 }
 float valueNoise(vec3 p) {
   vec3 i = floor(p);
@@ -150,7 +141,8 @@ float valueNoise(vec3 p) {
 // octave fades out once its period drops below about two pixels (like a mipmap), so the
 // pattern is the same surface seen from any viewpoint.
 float detail(vec3 p) {
-  float footprint = max(length(dFdx(p)), length(dFdy(p)));  // periods per pixel
+  vec3 dx = dFdx(p), dy = dFdy(p);
+  float footprint = sqrt(max(dot(dx, dx), dot(dy, dy)));  // periods per pixel
   float w0 = clamp(3.0 - 6.0 * footprint, 0.0, 1.0);  // 1 at >= 3 px per period, 0 at 2
   float n = 0.65 * w0 * valueNoise(p);
 #if OCTAVES > 1
@@ -174,8 +166,7 @@ void main() {
   vec3 albedo = unpackRgb8(vMat.y);
 #endif
 #if LIT
-  // Soft exposure instead of a hard clip: bright walls keep their colour and detail.
-  vec3 colour = albedo * (vec3(1.0) - exp(-1.6 * (uAmbient + SHADE * uLightTint)));
+  vec3 colour = albedo * vLight;
 #else
   vec3 colour = albedo;
 #endif

@@ -8,8 +8,10 @@
 //    as a flat varying, and all textures live in ONE texture array;
 //  - branches only mask lanes, so a shader pays for every path it contains: each shading kind
 //    gets its own program (draws are grouped by kind, three switches per frame at most);
-//  - per-pixel cost grows with each interpolated component: lighting is per vertex into one
-//    scalar.
+//  - per-pixel cost grows with each interpolated component and each transcendental: lighting,
+//    exposure curve included, is per vertex into one RGB factor;
+//  - a 3D texture fetch (even 32³, no mipmaps) costs more than hashing the noise lattice, so the
+//    procedural detail stays analytic, with a one-multiply hash.
 
 #include <string>
 
