@@ -1,24 +1,18 @@
 #include "core/localization/landmark_bank.h"
 
 #include <algorithm>
-#include <bitset>
 #include <cstring>
 #include <limits>
 #include <opencv2/core.hpp>
+#include <opencv2/core/hal/hal.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace toponav::localization {
 
 int hamming(const Descriptor& a, const Descriptor& b) {
-  int d = 0;
-  for (int i = 0; i < 4; ++i) {
-    std::uint64_t x, y;
-    std::memcpy(&x, a.data() + 8 * i, 8);
-    std::memcpy(&y, b.data() + 8 * i, 8);
-    d += static_cast<int>(std::bitset<64>(x ^ y).count());
-  }
-  return d;
+  // OpenCV's SIMD popcount; std::bitset::count falls back to a slow libgcc call without -mpopcnt.
+  return cv::hal::normHamming(a.data(), b.data(), static_cast<int>(a.size()));
 }
 
 struct OrbExtractor::Impl {
