@@ -24,12 +24,6 @@ double seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 /// A fixed route: mostly forward with turns, from a seeded start in the largest free region.
 std::vector<Action> routeActions(int n) {
   RandomStream r(2026, "bench-route");

@@ -9,7 +9,6 @@
 #include <iostream>
 
 #include "app/commands.h"
-#include "core/assets/furniture_catalog.h"
 #include "core/common/check.h"
 #include "core/localization/localizer.h"
 #include "core/perception/perception.h"
@@ -82,10 +81,7 @@ Command addLocalize(CLI::App& app) {
         lc.turnDeg = sc.actuation.turnDeg;
         lc.cameraHeight = sc.agent.cameraHeight;
         sim::Simulator s(sc);
-        const assets::FurnitureCatalog catalog;
-        sim::TaskConfig task;
-        task.numTargets = static_cast<int>(task.targetModels.size());
-        const sim::EpisodeFactory factory(task, catalog);
+        const sim::EpisodeFactory factory = sim::EpisodeFactory::allTargets();
         factory.apply(s, factory.sample(s, o->seed));
         const Pose2 start = s.truePose();
 
@@ -162,11 +158,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double medianOf(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
 struct Recorded {
   std::vector<Observation> frames;
   std::vector<Action> actions;  ///< actions[k] led to frames[k + 1]
@@ -177,10 +168,7 @@ Recorded recordRoute(const std::string& scene, int size, int frames) {
   sc.scene = scene;
   sc.render.width = sc.render.height = size;
   sim::Simulator s(sc);
-  const assets::FurnitureCatalog catalog;
-  sim::TaskConfig task;
-  task.numTargets = static_cast<int>(task.targetModels.size());
-  const sim::EpisodeFactory factory(task, catalog);
+  const sim::EpisodeFactory factory = sim::EpisodeFactory::allTargets();
   factory.apply(s, factory.sample(s, 2026));
   Recorded r;
   r.frames.push_back(s.observation());
@@ -254,9 +242,9 @@ Command addBenchLocalize(CLI::App& bench) {
                             rec.frames.size());
             if (sink == 0) std::cout << "(no keypoints)\n";
           }
-          const double orbT = medianOf(orbMs), locT = medianOf(locMs);
+          const double orbT = median(orbMs), locT = median(locMs);
           std::cout << std::fixed << std::setw(6) << size << std::setprecision(3) << std::setw(14)
-                    << orbT << std::setw(16) << medianOf(maskMs) << std::setw(16) << locT
+                    << orbT << std::setw(16) << median(maskMs) << std::setw(16) << locT
                     << std::setw(14) << locT / orbT << std::setw(12) << std::setprecision(1)
                     << matches / rec.frames.size() << "\n";
         }

@@ -7,7 +7,6 @@
 #include <sstream>
 
 #include "app/commands.h"
-#include "core/assets/furniture_catalog.h"
 #include "core/assets/home_loader.h"
 #include "core/common/check.h"
 #include "core/sim/episode.h"
@@ -156,10 +155,7 @@ Command addDrive(CLI::App& app) {
             cfg.scene = *scene;
             cfg.render.width = cfg.render.height = *size;
             sim::Simulator s(cfg);
-            const assets::FurnitureCatalog catalog;
-            sim::TaskConfig task;
-            task.numTargets = static_cast<int>(task.targetModels.size());
-            const sim::EpisodeFactory factory(task, catalog);
+            const sim::EpisodeFactory factory = sim::EpisodeFactory::allTargets();
             const sim::EpisodeSpec spec = factory.sample(s, *seed);
             factory.apply(s, spec);
             makeDir(*out);

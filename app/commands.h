@@ -3,6 +3,7 @@
 // returns the function to run when it was chosen; main() runs it after parsing.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <functional>
 #include <vector>
 
@@ -21,6 +22,13 @@ Command addBench(CLI::App& app);
 Command addLocalize(CLI::App& app);
 /// `bench localize`, registered under the bench subcommand.
 Command addBenchLocalize(CLI::App& bench);
+
+/// Median of benchmark repeats (non-empty).
+inline double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
 
 /// Parses "x,z,yaw_deg" (LoadError naming the flag otherwise).
 void parsePoseArg(const std::string& text, double& x, double& z, double& yawDeg);

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <exception>
 
-#include "core/assets/furniture_catalog.h"
 #include "core/common/action.h"
 #include "core/sim/episode.h"
 #include "core/sim/image_io.h"
@@ -53,10 +52,7 @@ void SimWorker::load(const QString& scene, int imageSize, quint64 seed) {
     cfg.scene = scene.toStdString();
     cfg.render.width = cfg.render.height = imageSize;
     auto s = std::make_unique<sim::Simulator>(cfg);
-    const assets::FurnitureCatalog catalog;
-    sim::TaskConfig task;
-    task.numTargets = static_cast<int>(task.targetModels.size());
-    auto e = std::make_unique<sim::EpisodeFactory>(task, catalog);
+    auto e = std::make_unique<sim::EpisodeFactory>(sim::EpisodeFactory::allTargets());
     sim_ = std::move(s);
     episodes_ = std::move(e);
     scene_ = scene;

@@ -71,10 +71,6 @@ const LocalizationStep& Localizer::step(Action commanded, const Observation& obs
       s.estimate = *truth;
       break;
     case PoseCondition::MotionOnly:
-      if (commanded != Action::Found) ekf_.predict(m, obs.collided);
-      s.estimate = ekf_.pose();
-      s.covariance = ekf_.covariance();
-      break;
     case PoseCondition::Full:
       if (commanded != Action::Found) ekf_.predict(m, obs.collided);
       s.estimate = ekf_.pose();

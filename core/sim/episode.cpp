@@ -54,6 +54,12 @@ EpisodeFactory::EpisodeFactory(const TaskConfig& task, const assets::FurnitureCa
     models_.push_back(catalog.loadCatalogObject(task.targetModels[k], k + 1, modelScene_));
 }
 
+EpisodeFactory EpisodeFactory::allTargets(TaskConfig task) {
+  task.numTargets = static_cast<int>(task.targetModels.size());
+  const assets::FurnitureCatalog catalog;
+  return EpisodeFactory(task, catalog);
+}
+
 EpisodeSpec EpisodeFactory::sample(Simulator& sim, std::uint64_t seed) const {
   sim.clearEpisodeObjects();
   const NavGrid& grid = sim.navGrid();

@@ -73,6 +73,9 @@ class EpisodeFactory {
  public:
   /// LoadError if a target model is not in the catalog or numTargets is out of range.
   EpisodeFactory(const TaskConfig& task, const assets::FurnitureCatalog& catalog);
+  /// Every target model of `task` (numTargets = all), loaded from the default catalogs: what
+  /// the CLI and the workbench place when no task is chosen.
+  static EpisodeFactory allTargets(TaskConfig task = {});
 
   const TaskConfig& task() const { return task_; }
   /// A reproducible episode for `seed` in the simulator's scene. Clears the previous episode's

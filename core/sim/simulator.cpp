@@ -46,15 +46,13 @@ void Simulator::reset(const Pose2& start, std::uint64_t noiseSeed) {
 
 const StepResult& Simulator::step(Action a) {
   lastStep_ = agent_.step(a, noise_, collision_);
-  render();
   observation_.collided = lastStep_.collided;
+  render();
   return lastStep_;
 }
 
 const Observation& Simulator::render() {
-  const bool collided = observation_.collided;
   renderer_->render(agent_.pose(), config_.agent.cameraHeight, observation_);
-  observation_.collided = collided;
   return observation_;
 }
 
