@@ -22,6 +22,9 @@ Command addBench(CLI::App& app);
 Command addLocalize(CLI::App& app);
 /// `bench localize`, registered under the bench subcommand.
 Command addBenchLocalize(CLI::App& bench);
+Command addEpisode(CLI::App& app);
+/// `bench episode`, registered under the bench subcommand.
+Command addBenchEpisode(CLI::App& bench);
 
 /// Median of benchmark repeats (non-empty).
 inline double median(std::vector<double> v) {

@@ -41,7 +41,9 @@ int main(int argc, char** argv) {
                                          addDrive(app),
                                          addLocalize(app),
                                          addBench(app),
-                                         addBenchLocalize(*app.get_subcommand("bench"))};
+                                         addBenchLocalize(*app.get_subcommand("bench")),
+                                         addEpisode(app),
+                                         addBenchEpisode(*app.get_subcommand("bench"))};
 
   // CLI11 reports a mistyped subcommand only as "a subcommand is required"; name it instead.
   for (int i = 1; i < argc; ++i) {

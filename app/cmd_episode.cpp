@@ -1,0 +1,178 @@
+// toponav episode: whole episodes of a task under a pose condition and a policy; one JSON line
+// per episode and a summary table. toponav bench episode: the cost of each stage per step.
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "app/commands.h"
+#include "core/common/check.h"
+#include "core/experiment/episode_runner.h"
+#include "core/experiment/oracle_policy.h"
+
+namespace toponav::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct EpisodeOpts {
+  std::string scene = "2BedroomApartment", task = "1", condition = "full", policy = "random";
+  std::string out;
+  std::uint64_t seed = 0;
+  int episodes = 1, size = 128, budget = 10000;
+};
+
+void addCommonOptions(CLI::App* sub, EpisodeOpts& o) {
+  sub->add_option("--scene", o.scene, "example home name or path")->capture_default_str();
+  sub->add_option("--task", o.task, "1, 2-immediate, 2-terminal, 3-immediate or 3-terminal")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"1", "2-immediate", "2-terminal", "3-immediate", "3-terminal"}));
+  sub->add_option("--seed", o.seed, "seed of the first episode (then seed+1, ...)")
+      ->capture_default_str();
+  sub->add_option("--size", o.size, "image size, pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(32, 1024));
+  sub->add_option("--budget", o.budget, "elementary actions per episode")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+}
+
+std::unique_ptr<control::Policy> makePolicy(const std::string& name,
+                                            const experiment::EpisodeRunner& runner) {
+  if (name == "random") return std::make_unique<control::RandomPolicy>();
+  if (name == "oracle")
+    return std::make_unique<experiment::OraclePolicy>(
+        [&runner] { return runner.currentTargetId(); });
+  throw LoadError(name, "--policy",
+                  "expected random or oracle (trained checkpoints need the DQN module, which "
+                  "is not built yet)");
+}
+
+sim::SimConfig simConfig(const EpisodeOpts& o) {
+  sim::SimConfig sc;
+  sc.scene = o.scene;
+  sc.render.width = sc.render.height = o.size;
+  return sc;
+}
+
+experiment::RunnerConfig runnerConfig(const EpisodeOpts& o, const std::string& condition) {
+  experiment::RunnerConfig rc;
+  rc.task = enumFromName<experiment::TaskType>(o.task, "", "--task");
+  rc.condition = enumFromName<localization::PoseCondition>(condition, "", "--condition");
+  rc.stepBudget = o.budget;
+  return rc;
+}
+
+std::string pct(double f) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(1) << 100.0 * f << "%";
+  return s.str();
+}
+
+void printSummary(std::ostream& os, const EpisodeOpts& o, const experiment::Summary& s) {
+  os << std::fixed << std::setprecision(2);
+  os << "scene " << o.scene << ", task " << o.task << ", condition " << o.condition
+     << ", policy " << o.policy << ", " << s.episodes << " episodes\n"
+     << std::left << std::setw(10) << "success" << std::setw(10) << "genuine" << std::setw(14)
+     << "actions(med)" << std::setw(13) << "macros(med)" << std::setw(13) << "pos RMSE m"
+     << std::setw(14) << "yaw RMSE deg" << std::setw(8) << "SPL" << std::setw(10) << "progress"
+     << "FOUNDs arrived/gave_up\n"
+     << std::setw(10) << pct(s.successRate) << std::setw(10) << pct(s.genuineRate)
+     << std::setw(14) << s.actionsMedian << std::setw(13) << s.macrosMedian << std::setw(13)
+     << s.posRmseMedian << std::setw(14) << s.yawRmseMedian << std::setw(8) << s.splMean
+     << std::setw(10) << s.progressMean << s.foundsArrived << "/" << s.foundsGaveUp << "\n";
+}
+
+}  // namespace
+
+Command addEpisode(CLI::App& app) {
+  auto* sub = app.add_subcommand("episode", "Run episodes of a task; JSON lines + summary");
+  auto o = std::make_shared<EpisodeOpts>();
+  addCommonOptions(sub, *o);
+  sub->add_option("--condition", o->condition, "full, no-ekf, motion-only or gt-pose")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"full", "no-ekf", "motion-only", "gt-pose"}));
+  sub->add_option("--policy", o->policy, "random or oracle")->capture_default_str();
+  sub->add_option("--episodes", o->episodes, "number of episodes")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  sub->add_option("--out", o->out, "output directory")->required();
+  return {sub, [o] {
+            sim::Simulator s(simConfig(*o));
+            experiment::EpisodeRunner runner(s, runnerConfig(*o, o->condition));
+            auto policy = makePolicy(o->policy, runner);
+            std::error_code ec;
+            fs::create_directories(o->out, ec);
+            if (ec) throw LoadError(o->out, "", "cannot create directory: " + ec.message());
+            const fs::path linesPath = fs::path(o->out) / "episodes.jsonl";
+            std::ofstream lines(linesPath);
+            if (!lines) throw LoadError(linesPath.string(), "", "cannot write");
+            std::vector<experiment::EpisodeRecord> records;
+            for (int i = 0; i < o->episodes; ++i) {
+              const auto r = runner.run(o->seed + static_cast<std::uint64_t>(i), *policy);
+              lines << toJson(r).dump() << '\n' << std::flush;
+              records.push_back(r);
+              std::cerr << "episode " << (i + 1) << "/" << o->episodes << " seed " << r.seed
+                        << ": " << (r.genuine ? "genuine" : r.success ? "success" : "failure")
+                        << ", " << r.actions << " actions, " << r.macros << " macros, "
+                        << std::fixed << std::setprecision(1) << r.wallSeconds << " s\n";
+            }
+            const auto summary = experiment::summarize(records);
+            printSummary(std::cout, *o, summary);
+            std::ofstream table(fs::path(o->out) / "summary.txt");
+            printSummary(table, *o, summary);
+            return 0;
+          }};
+}
+
+Command addBenchEpisode(CLI::App& bench) {
+  auto* sub = bench.add_subcommand(
+      "episode", "Per-step cost of map + controller vs. the simulator step; episodes/minute");
+  auto o = std::make_shared<EpisodeOpts>();
+  o->episodes = 3;
+  o->budget = 3000;
+  addCommonOptions(sub, *o);
+  sub->add_option("--episodes", o->episodes, "episodes per condition")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  return {sub, [o] {
+            sim::Simulator s(simConfig(*o));
+            std::cout << "bench episode: " << o->scene << ", " << o->size << "², task "
+                      << o->task << ", oracle policy, " << o->episodes
+                      << " episodes per condition (median over episodes)\n"
+                      << std::left << std::setw(13) << "condition" << std::setw(10) << "sim ms"
+                      << std::setw(13) << "percept ms" << std::setw(10) << "loc ms"
+                      << std::setw(10) << "map ms" << std::setw(11) << "ctrl ms"
+                      << std::setw(15) << "(map+ctrl)/sim" << "episodes/min\n"
+                      << std::fixed;
+            for (const char* cond : {"gt-pose", "full", "no-ekf", "motion-only"}) {
+              experiment::EpisodeRunner runner(s, runnerConfig(*o, cond));
+              auto policy = makePolicy("oracle", runner);
+              std::vector<double> simMs, perMs, locMs, mapMs, ctlMs, ratio, perMin;
+              for (int i = 0; i < o->episodes; ++i) {
+                const auto r = runner.run(o->seed + static_cast<std::uint64_t>(i), *policy);
+                const auto& t = runner.times();
+                const double n = std::max(1, r.actions);
+                simMs.push_back(1e3 * t.sim / n);
+                perMs.push_back(1e3 * t.perception / n);
+                locMs.push_back(1e3 * t.localizer / n);
+                mapMs.push_back(1e3 * t.map / n);
+                ctlMs.push_back(1e3 * t.control / n);
+                ratio.push_back((t.map + t.control) / std::max(1e-9, t.sim));
+                perMin.push_back(60.0 / std::max(1e-9, r.wallSeconds));
+              }
+              std::cout << std::setw(13) << cond << std::setprecision(3) << std::setw(10)
+                        << median(simMs) << std::setw(13) << median(perMs) << std::setw(10)
+                        << median(locMs) << std::setw(10) << median(mapMs) << std::setw(11)
+                        << median(ctlMs) << std::setw(15) << median(ratio)
+                        << std::setprecision(1) << median(perMin) << "\n";
+            }
+            return 0;
+          }};
+}
+
+}  // namespace toponav::app

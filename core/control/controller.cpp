@@ -1,0 +1,275 @@
+#include "core/control/controller.h"
+
+#include <cmath>
+#include <limits>
+
+#include "core/common/check.h"
+
+namespace toponav::control {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double dist(const Vec2& a, const Vec2& b) { return std::hypot(a.x - b.x, a.z - b.z); }
+Vec2 ground(const map::Vec3& p) { return {p.x, p.z}; }
+}  // namespace
+
+double bearingTo(const Pose2& pose, const Vec2& point) {
+  const Vec2 local = pose.inverseTransform(point);  // forward is -z, right is +x
+  return std::atan2(-local.x, -local.z);
+}
+double cameraBearing(const double p[3]) { return std::atan2(-p[0], p[2]); }
+double cameraDistance(const double p[3]) { return std::hypot(p[0], p[2]); }
+
+Controller::Controller(const ControllerConfig& config) : config_(config) {}
+
+void Controller::reset(std::uint64_t episodeSeed) {
+  rng_ = RandomStream(episodeSeed, "controller");
+  phase_ = Phase::LookAround;
+  counter_ = config_.lookAroundTurns;
+  target_ = 0;
+  path_.clear();
+  macroSteps_ = 0;
+  lastAction_ = Action::Found;
+}
+
+bool Controller::startMacro(std::uint32_t objectId, const map::TopologicalMap& map) {
+  if (!map.knows(objectId)) return false;
+  target_ = objectId;
+  phase_ = Phase::Route;
+  path_.clear();
+  goalNode_ = -1;
+  macroSteps_ = 0;
+  recoveries_ = 0;
+  bumps_ = 0;
+  lostSteps_ = 0;
+  homed_ = false;
+  return true;
+}
+
+void Controller::explore() {
+  phase_ = Phase::Explore;
+  turnsLeft_ = static_cast<int>(rng_.index(static_cast<std::uint64_t>(config_.lookAroundTurns)));
+  counter_ = config_.exploreSteps;
+}
+
+ControlStep Controller::face(double bearing, double tol) const {
+  if (bearing > tol) return {Action::TurnLeft};
+  if (bearing < -tol) return {Action::TurnRight};
+  return {Action::MoveForward};
+}
+
+const perception::ObjectObservation* Controller::targetInView(const ControlInput& in) const {
+  if (!in.objects) return nullptr;
+  for (const auto& o : *in.objects)
+    if (o.id == target_ && o.hasPoint) return &o;
+  return nullptr;
+}
+
+ControlStep Controller::found(FoundCause cause, const char* reason) {
+  path_.clear();
+  if (cause == FoundCause::Arrived) {
+    phase_ = Phase::LookAround;
+    counter_ = config_.lookAroundTurns;
+  } else {
+    phase_ = Phase::Idle;
+  }
+  return {Action::Found, cause, reason};
+}
+
+ControlStep Controller::stall(const ControlInput& in, const char* reason) {
+  if (++recoveries_ > config_.maxRecoveries) return found(FoundCause::GaveUp, reason);
+  resume_ = phase_ == Phase::Home ? Phase::Home : Phase::Route;
+  phase_ = Phase::Recover;
+  counter_ = config_.recoverTurns + config_.recoverSteps;
+  recoverDir_ = rng_.uniform() < 0.5 ? 1 : -1;
+  bumps_ = 0;
+  path_.clear();
+  return recoverStep(in);
+}
+
+bool Controller::plan(const ControlInput& in) {
+  const map::TopologicalMap& m = *in.map;
+  const map::ObjectNode* o = m.object(target_);
+  const int start = m.currentNode();
+  if (!o || start < 0 || o->seenFrom.empty()) return false;
+  const std::vector<double> d = m.distancesFrom(start);
+  // The graph-nearest node that saw the object from within homing range; else the node that
+  // saw it from closest.
+  int best = -1, closest = -1;
+  double bestCost = kInf, closestDist = kInf;
+  for (int n : o->seenFrom) {
+    if (!std::isfinite(d[static_cast<std::size_t>(n)])) continue;
+    const double dObj = dist(m.node(n).pose.position(), ground(o->position));
+    if (dObj <= config_.homingRange && d[static_cast<std::size_t>(n)] < bestCost) {
+      best = n;
+      bestCost = d[static_cast<std::size_t>(n)];
+    }
+    if (dObj < closestDist) {
+      closest = n;
+      closestDist = dObj;
+    }
+  }
+  goalNode_ = best >= 0 ? best : closest;
+  if (goalNode_ < 0) return false;
+  path_ = m.shortestPath(start, goalNode_);
+  waypoint_ = 0;
+  sinceProgress_ = 0;
+  bestDistance_ = kInf;
+  return !path_.empty();
+}
+
+ControlStep Controller::next(const ControlInput& in) {
+  TOPONAV_ASSERT(in.map && in.observation);
+  const bool inMacro = phase_ == Phase::Route || phase_ == Phase::Search ||
+                       phase_ == Phase::Home || phase_ == Phase::Recover;
+  ControlStep s;
+  if (inMacro && ++macroSteps_ > config_.macroTimeout) {
+    s = found(FoundCause::GaveUp, "timeout");
+  } else {
+    if ((phase_ == Phase::Route || phase_ == Phase::Search) && targetInView(in)) {
+      const auto* seen = targetInView(in);
+      if (phase_ == Phase::Search || cameraDistance(seen->point) <= config_.homingRange) {
+        phase_ = Phase::Home;
+        sinceProgress_ = 0;
+        bestDistance_ = kInf;
+      }
+    }
+    switch (phase_) {
+      case Phase::Idle:
+        TOPONAV_ASSERT_MSG(false, "Controller::next while idle: start a macro or explore");
+        break;
+      case Phase::LookAround:
+        if (--counter_ <= 0) phase_ = Phase::Idle;
+        s = {Action::TurnLeft};
+        break;
+      case Phase::Explore:
+        s = exploreStep(in);
+        break;
+      case Phase::Route:
+        s = routeStep(in);
+        break;
+      case Phase::Search:
+        s = searchStep(in);
+        break;
+      case Phase::Home: {
+        const auto* seen = targetInView(in);
+        if (seen) {
+          s = homeStep(in, *seen);
+        } else if (++lostSteps_ > config_.lostPatience) {
+          phase_ = Phase::Route;  // lost it: route again from here
+          path_.clear();
+          lostSteps_ = 0;
+          s = routeStep(in);
+        } else {
+          s = {lastBearing_ >= 0 ? Action::TurnLeft : Action::TurnRight};
+        }
+        break;
+      }
+      case Phase::Recover:
+        s = recoverStep(in);
+        break;
+    }
+  }
+  lastAction_ = s.action;
+  return s;
+}
+
+ControlStep Controller::routeStep(const ControlInput& in) {
+  if (path_.empty() && !plan(in)) return found(FoundCause::GaveUp, "no route");
+  const map::TopologicalMap& m = *in.map;
+  const Vec2 pos = in.estimate.position();
+  auto at = [&](std::size_t k) { return m.node(path_[k]).pose.position(); };
+  // Passed a waypoint (nearer the next one than the waypoint is) or reached it: move on.
+  while (waypoint_ < path_.size()) {
+    const bool reached = dist(pos, at(waypoint_)) < config_.waypointReached;
+    const bool passed = waypoint_ + 1 < path_.size() &&
+                        dist(pos, at(waypoint_ + 1)) < dist(at(waypoint_), at(waypoint_ + 1));
+    if (!reached && !passed) break;
+    ++waypoint_;
+    sinceProgress_ = 0;
+    bestDistance_ = kInf;
+  }
+  if (waypoint_ >= path_.size()) {
+    phase_ = Phase::Search;
+    counter_ = config_.lookAroundTurns;
+    return searchStep(in);
+  }
+  const double d = dist(pos, at(waypoint_));
+  const bool bumped = lastAction_ == Action::MoveForward && in.observation->collided;
+  if (bumped && d > lastDistance_ - 0.05) {
+    if (++bumps_ >= config_.maxBumps) return stall(in, "blocked");
+  } else if (lastAction_ == Action::MoveForward) {
+    bumps_ = 0;
+  }
+  lastDistance_ = d;
+  if (d < bestDistance_ - 0.1) {
+    bestDistance_ = d;
+    sinceProgress_ = 0;
+  } else if (++sinceProgress_ > config_.stallWindow) {
+    return stall(in, "stalled");
+  }
+  return face(bearingTo(in.estimate, at(waypoint_)), deg2rad(config_.faceToleranceDeg));
+}
+
+ControlStep Controller::searchStep(const ControlInput& in) {
+  (void)in;
+  if (counter_-- <= 0) return found(FoundCause::GaveUp, "not in view at the goal");
+  return {Action::TurnLeft};
+}
+
+ControlStep Controller::homeStep(const ControlInput& in,
+                                 const perception::ObjectObservation& seen) {
+  homed_ = true;
+  lostSteps_ = 0;
+  const double d = cameraDistance(seen.point);
+  const double b = cameraBearing(seen.point);
+  lastBearing_ = b;
+  const double tol = deg2rad(config_.homingToleranceDeg);
+  if (d <= config_.arriveDistance) return found(FoundCause::Arrived, "arrived");
+  const bool bumped = lastAction_ == Action::MoveForward && in.observation->collided;
+  if (bumped) {
+    // Touching it, centred: as close as the body allows.
+    if (std::fabs(b) <= tol && d <= config_.arriveDistance + 0.5)
+      return found(FoundCause::Arrived, "arrived (contact)");
+    if (d > lastDistance_ - 0.05 && ++bumps_ >= config_.maxBumps) return stall(in, "blocked");
+  } else if (lastAction_ == Action::MoveForward) {
+    bumps_ = 0;
+  }
+  lastDistance_ = d;
+  if (d < bestDistance_ - 0.1) {
+    bestDistance_ = d;
+    sinceProgress_ = 0;
+  } else if (++sinceProgress_ > config_.stallWindow) {
+    return stall(in, "stalled homing");
+  }
+  return face(b, tol);
+}
+
+ControlStep Controller::recoverStep(const ControlInput& in) {
+  (void)in;
+  const int left = counter_--;
+  if (counter_ <= 0) {
+    phase_ = resume_ == Phase::Home ? Phase::Home : Phase::Route;
+    path_.clear();
+    sinceProgress_ = 0;
+    bestDistance_ = kInf;
+  }
+  if (left > config_.recoverSteps) return {recoverDir_ > 0 ? Action::TurnLeft : Action::TurnRight};
+  return {Action::MoveForward};
+}
+
+ControlStep Controller::exploreStep(const ControlInput& in) {
+  if (turnsLeft_ > 0) {
+    --turnsLeft_;
+    return {Action::TurnLeft};
+  }
+  const bool bumped = lastAction_ == Action::MoveForward && in.observation->collided;
+  if (counter_-- > 0 && !bumped) return {Action::MoveForward};
+  phase_ = Phase::LookAround;
+  counter_ = config_.lookAroundTurns - 1;
+  if (counter_ <= 0) phase_ = Phase::Idle;
+  return {Action::TurnLeft};
+}
+
+}  // namespace toponav::control

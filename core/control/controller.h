@@ -1,0 +1,173 @@
+#pragma once
+// The macro-action executor (paper §3.7). A macro targets one object node:
+//   route   shortest backbone path to the node that saw the object from closest, waypoint by
+//           waypoint (turn to face, step);
+//   search  at the route's end, turn on the spot until the object is in view;
+//   home    once the object is in view and near: turn to centre its mask, step forward, and
+//           FOUND (`arrived`) when its depth is within arriveDistance or a centred step bumps;
+//   recover on a stall (no progress on the waypoint, repeated bumps): turn away and step, then
+//           re-plan; after maxRecoveries, or at the macro time-out, FOUND (`gave_up`).
+// Looking around (a full turn on the spot) happens at the start of an episode and after each
+// arrival, so that the map grows; when the map knows no object yet, an exploration walk
+// (straight until blocked, then a random turn, then another look-around) finds some.
+// The controller reads only the pose estimate, the observation and the map.
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/common/action.h"
+#include "core/common/json_util.h"
+#include "core/common/observation.h"
+#include "core/common/pose2.h"
+#include "core/common/rng.h"
+#include "core/map/topological_map.h"
+#include "core/perception/perception.h"
+
+namespace toponav::control {
+
+struct ControllerConfig {
+  double turnDeg = 10.0;           ///< degrees, the commanded turn
+  double faceToleranceDeg = 6.0;   ///< degrees; a waypoint farther off the heading is turned to
+  double waypointReached = 0.2;    ///< metres
+  double homingRange = 2.5;        ///< metres; a visible target this near switches to homing
+  double arriveDistance = 0.6;     ///< metres, camera to the target's median surface point
+  double homingToleranceDeg = 8.0; ///< degrees; the target's bearing beyond this is turned to
+  double goalNodeMaxDistance = 3.0;///< metres; goal nodes saw the object from at most this far
+  int lookAroundTurns = 36;        ///< turns of a look-around (36 × 10° = a full turn)
+  int macroTimeout = 800;          ///< elementary steps before a macro gives up
+  int stallWindow = 24;            ///< steps in which a waypoint must come 0.1 m closer
+  int maxBumps = 3;                ///< consecutive bumps that count as a stall
+  int maxRecoveries = 3;           ///< stalls per macro before it gives up
+  int recoverTurns = 9;            ///< turns of a recovery (90°)
+  int recoverSteps = 2;            ///< forward steps of a recovery
+  int lostPatience = 12;           ///< homing steps without seeing the target before re-planning
+  int exploreSteps = 30;           ///< longest straight leg of an exploration walk
+};
+template <class V>
+void describe(V& v, ControllerConfig& c) {
+  v("turnDeg", c.turnDeg);
+  v("faceToleranceDeg", c.faceToleranceDeg);
+  v("waypointReached", c.waypointReached);
+  v("homingRange", c.homingRange);
+  v("arriveDistance", c.arriveDistance);
+  v("homingToleranceDeg", c.homingToleranceDeg);
+  v("goalNodeMaxDistance", c.goalNodeMaxDistance);
+  v("lookAroundTurns", c.lookAroundTurns);
+  v("macroTimeout", c.macroTimeout);
+  v("stallWindow", c.stallWindow);
+  v("maxBumps", c.maxBumps);
+  v("maxRecoveries", c.maxRecoveries);
+  v("recoverTurns", c.recoverTurns);
+  v("recoverSteps", c.recoverSteps);
+  v("lostPatience", c.lostPatience);
+  v("exploreSteps", c.exploreSteps);
+}
+
+enum class FoundCause { Arrived, GaveUp };
+enum class Phase { Idle, LookAround, Explore, Route, Search, Home, Recover };
+
+/// The elementary action to command and, for FOUND, why.
+struct ControlStep {
+  ControlStep() = default;
+  ControlStep(Action a, FoundCause c = FoundCause::Arrived, std::string r = {})
+      : action(a), cause(c), reason(std::move(r)) {}
+  Action action = Action::TurnLeft;
+  FoundCause cause = FoundCause::Arrived;  ///< meaningful when action == Found
+  std::string reason;                      ///< short, for logs: "arrived", "timeout", ...
+};
+
+/// What the controller sees each step (all from the agent's side).
+struct ControlInput {
+  Pose2 estimate;                                        ///< map frame
+  const Observation* observation = nullptr;              ///< for collided
+  const std::vector<perception::ObjectObservation>* objects = nullptr;
+  const map::TopologicalMap* map = nullptr;
+};
+
+class Controller {
+ public:
+  explicit Controller(const ControllerConfig& config = {});
+  const ControllerConfig& config() const { return config_; }
+  void setConfig(const ControllerConfig& c) { config_ = c; }
+
+  /// A new episode: starts with a look-around.
+  void reset(std::uint64_t episodeSeed);
+  /// True when no macro is running and nothing is queued: the policy must choose (or, with an
+  /// empty map, call explore()).
+  bool idle() const { return phase_ == Phase::Idle; }
+  Phase phase() const { return phase_; }
+  /// Starts a macro towards a known object. False (and stays idle) if the map does not know it.
+  bool startMacro(std::uint32_t objectId, const map::TopologicalMap& map);
+  /// No object known yet: walk to find some.
+  void explore();
+  /// The next elementary action. After a FOUND the controller is idle, or looks around first
+  /// if it arrived.
+  ControlStep next(const ControlInput& in);
+
+  std::uint32_t macroTarget() const { return target_; }
+  int macroSteps() const { return macroSteps_; }
+  /// The backbone path of the current route (node indices), for display.
+  const std::vector<int>& route() const { return path_; }
+
+ private:
+  ControlStep routeStep(const ControlInput& in);
+  ControlStep searchStep(const ControlInput& in);
+  ControlStep homeStep(const ControlInput& in, const perception::ObjectObservation& seen);
+  ControlStep recoverStep(const ControlInput& in);
+  ControlStep exploreStep(const ControlInput& in);
+  ControlStep found(FoundCause cause, const char* reason);
+  ControlStep stall(const ControlInput& in, const char* reason);
+  bool plan(const ControlInput& in);
+  const perception::ObjectObservation* targetInView(const ControlInput& in) const;
+  ControlStep face(double bearing, double toleranceRad) const;
+
+  ControllerConfig config_;
+  RandomStream rng_;
+  Phase phase_ = Phase::Idle;
+  Phase resume_ = Phase::Idle;  ///< after a recovery
+  std::uint32_t target_ = 0;
+  std::vector<int> path_;
+  std::size_t waypoint_ = 0;
+  int goalNode_ = -1;
+  int counter_ = 0;        ///< steps left in a look-around, search, recovery or walk leg
+  int turnsLeft_ = 0;      ///< exploration: turns before the walk leg
+  int macroSteps_ = 0;
+  int recoveries_ = 0;
+  int bumps_ = 0;
+  int lostSteps_ = 0;
+  int recoverDir_ = 1;     ///< +1 left, -1 right
+  int sinceProgress_ = 0;  ///< steps since the waypoint came closer
+  double bestDistance_ = 0.0;
+  bool homed_ = false;     ///< the target has been in view this macro
+  double lastBearing_ = 0.0;
+  double lastDistance_ = 0.0;        ///< to the waypoint or target, the previous step
+  Action lastAction_ = Action::Found;  ///< what the previous next() commanded
+};
+
+/// Bearing (radians, positive = to the left) of a map-frame point seen from `pose`.
+double bearingTo(const Pose2& pose, const Vec2& point);
+/// Bearing and horizontal distance of a camera-frame point (x right, z forward).
+double cameraBearing(const double point[3]);
+double cameraDistance(const double point[3]);
+
+}  // namespace toponav::control
+
+template <>
+struct toponav::EnumNames<toponav::control::FoundCause> {
+  static constexpr std::array<std::pair<toponav::control::FoundCause, const char*>, 2> table{
+      {{toponav::control::FoundCause::Arrived, "arrived"},
+       {toponav::control::FoundCause::GaveUp, "gave_up"}}};
+};
+template <>
+struct toponav::EnumNames<toponav::control::Phase> {
+  static constexpr std::array<std::pair<toponav::control::Phase, const char*>, 7> table{
+      {{toponav::control::Phase::Idle, "idle"},
+       {toponav::control::Phase::LookAround, "look-around"},
+       {toponav::control::Phase::Explore, "explore"},
+       {toponav::control::Phase::Route, "route"},
+       {toponav::control::Phase::Search, "search"},
+       {toponav::control::Phase::Home, "home"},
+       {toponav::control::Phase::Recover, "recover"}}};
+};

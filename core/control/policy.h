@@ -1,0 +1,47 @@
+#pragma once
+// The decision interface (paper §3.1–3.2): at each macro boundary a policy sees the known
+// object nodes (their patches) and the progress one-hot g_t and returns one of the objects. The
+// DQN (core/learning) implements it too; the oracle that reads the true targets lives in
+// core/experiment, the only place that may know them.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/common/rng.h"
+#include "core/map/topological_map.h"
+
+namespace toponav::control {
+
+struct DecisionInput {
+  std::vector<const map::ObjectNode*> objects;  ///< known objects, in map order; never empty
+  std::vector<float> progress;                  ///< one-hot g_t, length N_T
+  int progressIndex = 0;                        ///< the active entry of g_t
+  int step = 0;                                 ///< elementary steps so far
+};
+
+/// `progress` as a one-hot vector of length numTargets (index clamped to the last entry).
+std::vector<float> progressOneHot(int index, int numTargets);
+
+class Policy {
+ public:
+  virtual ~Policy() = default;
+  virtual std::string name() const = 0;
+  /// A new episode (seeded per episode so that episodes replay independently).
+  virtual void reset(std::uint64_t episodeSeed) = 0;
+  /// One of input.objects' ids.
+  virtual std::uint32_t choose(const DecisionInput& input) = 0;
+};
+
+/// Random-Macro (paper §4): uniform over the known objects.
+class RandomPolicy : public Policy {
+ public:
+  std::string name() const override { return "random"; }
+  void reset(std::uint64_t episodeSeed) override;
+  std::uint32_t choose(const DecisionInput& input) override;
+
+ private:
+  RandomStream rng_;
+};
+
+}  // namespace toponav::control

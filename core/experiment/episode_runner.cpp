@@ -1,0 +1,240 @@
+#include "core/experiment/episode_runner.h"
+
+#include <cmath>
+#include <limits>
+
+#include "core/common/check.h"
+#include "core/common/log.h"
+
+namespace toponav::experiment {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+}  // namespace
+
+EpisodeRunner::EpisodeRunner(sim::Simulator& sim, const RunnerConfig& config)
+    : sim_(sim),
+      config_(config),
+      actuation_(sim.config().actuation),
+      mapBuilder_(config.map),
+      controller_(config.controller) {
+  sim::TaskConfig targets = config_.targets;
+  targets.numTargets = numTargets(config_.task);
+  targets.successRadius = config_.targets.successRadius;
+  factory_ = std::make_unique<sim::EpisodeFactory>(targets, assets::FurnitureCatalog());
+  // The agent's stack assumes the commanded step sizes and camera height of this simulator.
+  const sim::SimConfig& sc = sim.config();
+  localization::LocalizerConfig lc = config_.localizer;
+  lc.condition = config_.condition;
+  lc.forwardStep = config_.map.forwardStep = sc.actuation.forwardStep;
+  lc.turnDeg = config_.map.turnDeg = config_.controller.turnDeg = sc.actuation.turnDeg;
+  lc.cameraHeight = config_.map.cameraHeight = config_.map.freeSpace.cameraHeight =
+      sc.agent.cameraHeight;
+  config_.map.freeSpace.agentRadius = sc.agent.radius;
+  mapBuilder_.setConfig(config_.map);
+  controller_.setConfig(config_.controller);
+  localizer_ = std::make_unique<localization::Localizer>(lc);
+}
+
+EpisodeRunner::~EpisodeRunner() = default;
+
+std::uint32_t EpisodeRunner::currentTargetId() const {
+  if (spec_.targets.empty()) return 0;
+  const int k = std::min<int>(progress_, static_cast<int>(spec_.targets.size()) - 1);
+  return static_cast<std::uint32_t>(spec_.targets[static_cast<std::size_t>(k)].id);
+}
+
+Pose2 EpisodeRunner::trueInStartFrame() const { return spec_.start().between(sim_.truePose()); }
+
+void EpisodeRunner::begin(std::uint64_t seed, control::Policy& policy) {
+  started_ = Clock::now();
+  policy_ = &policy;
+  const bool gt = config_.condition == localization::PoseCondition::GtPose;
+  sim_.setActuation(gt ? actuation_.noiseless() : actuation_);
+  spec_ = factory_->sample(sim_, seed);
+  factory_->apply(sim_, spec_);
+  policy.reset(deriveSeed(seed, "policy"));
+  controller_.reset(deriveSeed(seed, "controller"));
+  localizer_->reset();
+  mapBuilder_.reset();
+  record_ = EpisodeRecord{};
+  record_.seed = seed;
+  record_.scene = sim_.config().scene;
+  record_.task = enumName(config_.task);
+  record_.condition = enumName(config_.condition);
+  record_.policy = policy.name();
+  record_.numTargets = numTargets(config_.task);
+  macros_.clear();
+  errors_ = PoseErrorAccumulator{};
+  times_ = StageTimes{};
+  steps_ = 0;
+  progress_ = 0;
+  finished_ = false;
+  record_.optimalLength = optimalTourLength(sim_.navGrid(), spec_, config_.targets.successRadius);
+
+  auto t = Clock::now();
+  objects_ = perception::perceive(sim_.observation(), config_.perception);
+  times_.perception += since(t);
+  const Pose2 truth = trueInStartFrame();
+  t = Clock::now();
+  const auto& ls = localizer_->observeStart(sim_.observation(), &truth);
+  times_.localizer += since(t);
+  t = Clock::now();
+  mapBuilder_.update(0, Action::Found, ls.estimate, ls.trustworthy, sim_.observation(), objects_);
+  times_.map += since(t);
+  errors_.add(ls.estimate, truth);
+}
+
+void EpisodeRunner::observe(Action commanded) {
+  auto t = Clock::now();
+  objects_ = perception::perceive(sim_.observation(), config_.perception);
+  times_.perception += since(t);
+  const Pose2 truth = trueInStartFrame();
+  t = Clock::now();
+  const auto& ls = localizer_->step(commanded, sim_.observation(), &truth);
+  times_.localizer += since(t);
+  t = Clock::now();
+  mapBuilder_.update(steps_, commanded, ls.estimate, ls.trustworthy, sim_.observation(),
+                     objects_);
+  times_.map += since(t);
+  errors_.add(ls.estimate, truth);
+}
+
+void EpisodeRunner::decide() {
+  const map::TopologicalMap& m = mapBuilder_.map();
+  if (m.objects().empty()) {
+    controller_.explore();
+    return;
+  }
+  control::DecisionInput in;
+  for (const auto& o : m.objects()) in.objects.push_back(&o);
+  in.progress = control::progressOneHot(progress_, record_.numTargets);
+  in.progressIndex = progress_;
+  in.step = steps_;
+  const std::uint32_t chosen = policy_->choose(in);
+  if (!controller_.startMacro(chosen, m)) {
+    TOPONAV_LOG_WARN("policy {} chose unknown object {}; exploring instead", policy_->name(),
+                     chosen);
+    controller_.explore();
+    return;
+  }
+  MacroRecord mr;
+  mr.startStep = steps_;
+  mr.chosen = chosen;
+  mr.progressBefore = progress_;
+  macros_.push_back(mr);
+  ++record_.macros;
+}
+
+void EpisodeRunner::onFound(const control::ControlStep& s) {
+  const auto& target = spec_.targets[static_cast<std::size_t>(progress_)];
+  const Pose2& p = sim_.truePose();
+  FoundRecord f;
+  f.step = steps_;
+  f.macro = record_.macros - 1;
+  f.chosen = controller_.macroTarget();
+  f.cause = enumName(s.cause);
+  f.reason = s.reason;
+  f.targetIndex = progress_;
+  f.distanceToTarget = std::hypot(p.x() - target.x, p.z() - target.z);
+  f.reached = f.distanceToTarget <= config_.targets.successRadius;
+  f.genuine = f.reached && s.cause == control::FoundCause::Arrived &&
+              f.chosen == static_cast<std::uint32_t>(target.id);
+  double reward = 0;
+  if (f.reached) {
+    reward = rewardForReaching(config_.task, progress_);
+    ++progress_;
+  }
+  record_.reward += reward;
+  record_.founds.push_back(f);
+  if (!macros_.empty()) {
+    macros_.back().steps = steps_ - macros_.back().startStep;
+    macros_.back().reward = reward;
+  }
+}
+
+bool EpisodeRunner::step() {
+  if (finished_) return false;
+  if (controller_.idle()) decide();
+  auto t = Clock::now();
+  control::ControlInput in;
+  in.estimate = localizer_->pose();
+  in.observation = &sim_.observation();
+  in.objects = &objects_;
+  in.map = &mapBuilder_.map();
+  const control::ControlStep s = controller_.next(in);
+  times_.control += since(t);
+  ++steps_;
+  if (s.action == Action::Found) {
+    // FOUND moves nothing: no new frame, no localizer step.
+    onFound(s);
+  } else {
+    const Vec2 before = sim_.truePose().position();
+    t = Clock::now();
+    sim_.step(s.action);
+    times_.sim += since(t);
+    const Vec2 after = sim_.truePose().position();
+    record_.pathLength += std::hypot(after.x - before.x, after.z - before.z);
+    observe(s.action);
+  }
+  if (progress_ >= record_.numTargets || steps_ >= config_.stepBudget) finish();
+  return true;
+}
+
+void EpisodeRunner::finish() {
+  finished_ = true;
+  if (!macros_.empty()) {
+    if (macros_.back().steps == 0) macros_.back().steps = steps_ - macros_.back().startStep;
+    macros_.back().done = true;
+  }
+  record_.actions = steps_;
+  record_.posRmse = errors_.positionRmse();
+  record_.yawRmseDeg = errors_.yawRmseDeg();
+  record_.objectsKnown = static_cast<int>(mapBuilder_.map().objects().size());
+  record_.backboneNodes = mapBuilder_.map().nodeCount();
+  scoreFounds(record_);
+  const double best = record_.optimalLength;
+  record_.spl = record_.success && std::isfinite(best)
+                    ? best / std::max(best, record_.pathLength)
+                    : 0.0;
+  record_.wallSeconds = since(started_);
+}
+
+EpisodeRecord EpisodeRunner::run(std::uint64_t seed, control::Policy& policy) {
+  begin(seed, policy);
+  while (step()) {
+  }
+  return record_;
+}
+
+double optimalTourLength(const sim::NavGrid& grid, const sim::EpisodeSpec& spec,
+                         double successRadius) {
+  double total = 0;
+  Vec2 from = spec.start().position();
+  for (const auto& t : spec.targets) {
+    const Vec2 centre{t.x, t.z};
+    const std::vector<float> field = grid.distanceFieldToRegion(centre, successRadius);
+    const double leg = grid.distanceAt(field, from);
+    if (!std::isfinite(leg)) return std::numeric_limits<double>::infinity();
+    total += leg;
+    // The next leg starts where this one could end nearest the target.
+    double bestD = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < grid.height(); ++j)
+      for (int i = 0; i < grid.width(); ++i) {
+        const sim::GridCell c{i, j};
+        if (!grid.navigable(c)) continue;
+        const Vec2 p = grid.cellCentre(c);
+        const double d = std::hypot(p.x - centre.x, p.z - centre.z);
+        if (d < bestD) {
+          bestD = d;
+          from = p;
+        }
+      }
+  }
+  return total;
+}
+
+}  // namespace toponav::experiment

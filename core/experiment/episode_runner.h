@@ -1,0 +1,130 @@
+#pragma once
+// One episode end to end (DESIGN.md data flow): the simulator renders, perception extracts the
+// objects, the localizer estimates the pose, the map builder writes the map, the controller
+// executes the macro the policy chose, and the evaluator — the only reader of the true pose
+// besides GT-Pose — scores every FOUND. Stepwise (begin / step) for the workbench, or whole
+// (run) for the command line and the experiments.
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/common/json_util.h"
+#include "core/control/controller.h"
+#include "core/control/policy.h"
+#include "core/experiment/metrics.h"
+#include "core/experiment/task.h"
+#include "core/localization/localizer.h"
+#include "core/map/map_builder.h"
+#include "core/perception/perception.h"
+#include "core/sim/episode.h"
+#include "core/sim/simulator.h"
+
+namespace toponav::experiment {
+
+struct RunnerConfig {
+  TaskType task = TaskType::One;
+  localization::PoseCondition condition = localization::PoseCondition::Full;
+  int stepBudget = 10000;  ///< elementary actions per episode
+  sim::TaskConfig targets;  ///< target models and placement (numTargets comes from `task`)
+  perception::PerceptionConfig perception;
+  localization::LocalizerConfig localizer;  ///< its condition is set from `condition`
+  map::MapBuilderConfig map;
+  control::ControllerConfig controller;
+};
+template <class V>
+void describe(V& v, RunnerConfig& c) {
+  v("task", c.task);
+  v("condition", c.condition);
+  v("stepBudget", c.stepBudget);
+  v("targets", c.targets);
+  v("perception", c.perception);
+  v("localizer", c.localizer);
+  v("map", c.map);
+  v("controller", c.controller);
+}
+
+/// Seconds spent per stage over an episode (for `toponav bench episode`).
+struct StageTimes {
+  double sim = 0, perception = 0, localizer = 0, map = 0, control = 0;
+};
+
+/// A macro boundary, as the learner needs it (semi-MDP transition parts).
+struct MacroRecord {
+  int startStep = 0;
+  int steps = 0;  ///< elementary actions of the macro (its duration k)
+  std::uint32_t chosen = 0;
+  int progressBefore = 0;
+  double reward = 0;
+  bool done = false;  ///< the episode ended with this macro
+};
+
+class EpisodeRunner {
+ public:
+  /// The simulator's scene must have room for the task's targets (LoadError otherwise, on
+  /// begin). The simulator's actuation is set noiseless for GT-Pose and restored otherwise.
+  EpisodeRunner(sim::Simulator& sim, const RunnerConfig& config);
+  ~EpisodeRunner();
+  const RunnerConfig& config() const { return config_; }
+
+  /// Places the episode for `seed` and starts it with `policy` (kept by reference until the
+  /// episode ends).
+  void begin(std::uint64_t seed, control::Policy& policy);
+  /// One elementary action. False once the episode has ended (nothing done then).
+  bool step();
+  bool finished() const { return finished_; }
+  /// begin + step until finished.
+  EpisodeRecord run(std::uint64_t seed, control::Policy& policy);
+
+  /// The record so far (complete once finished).
+  const EpisodeRecord& record() const { return record_; }
+  const std::vector<MacroRecord>& macros() const { return macros_; }
+  const StageTimes& times() const { return times_; }
+
+  // Live state, for the workbench and the oracle.
+  const sim::EpisodeSpec& spec() const { return spec_; }
+  int progressIndex() const { return progress_; }
+  /// Instance id of the current target (the last one once all are reached).
+  std::uint32_t currentTargetId() const;
+  const map::TopologicalMap& map() const { return mapBuilder_.map(); }
+  const localization::Localizer& localizer() const { return *localizer_; }
+  const control::Controller& controller() const { return controller_; }
+  const std::vector<perception::ObjectObservation>& objects() const { return objects_; }
+  Pose2 trueInStartFrame() const;
+  int steps() const { return steps_; }
+
+ private:
+  void observe(Action commanded);
+  void decide();
+  void onFound(const control::ControlStep& s);
+  void finish();
+
+  sim::Simulator& sim_;
+  RunnerConfig config_;
+  sim::ActuationConfig actuation_;  ///< the simulator's own, restored for noisy conditions
+  std::unique_ptr<sim::EpisodeFactory> factory_;
+  std::unique_ptr<localization::Localizer> localizer_;
+  map::MapBuilder mapBuilder_;
+  control::Controller controller_;
+  control::Policy* policy_ = nullptr;
+
+  sim::EpisodeSpec spec_;
+  EpisodeRecord record_;
+  std::vector<MacroRecord> macros_;
+  std::vector<perception::ObjectObservation> objects_;
+  PoseErrorAccumulator errors_;
+  StageTimes times_;
+  std::chrono::steady_clock::time_point started_;
+  int steps_ = 0;
+  int progress_ = 0;
+  bool finished_ = true;
+};
+
+/// Geodesic length of the optimal tour start → target 1 → … (each leg to the navigable region
+/// within successRadius of the target; later legs start from the navigable cell nearest to the
+/// previous target). +inf if a target is unreachable.
+double optimalTourLength(const sim::NavGrid& grid, const sim::EpisodeSpec& spec,
+                         double successRadius);
+
+}  // namespace toponav::experiment

@@ -1,0 +1,75 @@
+#include "core/experiment/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace toponav::experiment {
+
+void PoseErrorAccumulator::add(const Pose2& estimate, const Pose2& truth) {
+  const double dx = estimate.x() - truth.x(), dz = estimate.z() - truth.z();
+  const double dyaw = wrapAngle(estimate.yaw() - truth.yaw());
+  sumPos2_ += dx * dx + dz * dz;
+  sumYaw2_ += dyaw * dyaw;
+  ++n_;
+}
+
+double PoseErrorAccumulator::positionRmse() const { return n_ ? std::sqrt(sumPos2_ / n_) : 0.0; }
+double PoseErrorAccumulator::yawRmseDeg() const {
+  return n_ ? rad2deg(std::sqrt(sumYaw2_ / n_)) : 0.0;
+}
+
+void scoreFounds(EpisodeRecord& r) {
+  int reached = 0;
+  bool allGenuine = true;
+  for (const FoundRecord& f : r.founds) {
+    if (!f.reached) continue;
+    ++reached;
+    allGenuine = allGenuine && f.genuine;
+  }
+  r.targetsReached = reached;
+  r.progress = r.numTargets > 0 ? static_cast<double>(reached) / r.numTargets : 0.0;
+  r.success = reached >= r.numTargets;
+  r.genuine = r.success && allGenuine;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+Summary summarize(const std::vector<EpisodeRecord>& records) {
+  Summary s;
+  s.episodes = static_cast<int>(records.size());
+  if (records.empty()) return s;
+  std::vector<double> actions, macros, pos, yaw;
+  int success = 0, genuine = 0;
+  double spl = 0, progress = 0;
+  for (const EpisodeRecord& r : records) {
+    if (r.success) {
+      ++success;
+      actions.push_back(r.actions);
+      macros.push_back(r.macros);
+    }
+    if (r.genuine) ++genuine;
+    pos.push_back(r.posRmse);
+    yaw.push_back(r.yawRmseDeg);
+    spl += r.spl;
+    progress += r.progress;
+    for (const FoundRecord& f : r.founds) (f.cause == "arrived" ? s.foundsArrived : s.foundsGaveUp)++;
+  }
+  const double n = static_cast<double>(records.size());
+  s.successRate = success / n;
+  s.genuineRate = genuine / n;
+  s.actionsMedian = median(actions);
+  s.macrosMedian = median(macros);
+  s.posRmseMedian = median(pos);
+  s.yawRmseMedian = median(yaw);
+  s.splMean = spl / n;
+  s.progressMean = progress / n;
+  return s;
+}
+
+}  // namespace toponav::experiment

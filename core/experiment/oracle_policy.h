@@ -1,0 +1,31 @@
+#pragma once
+// The oracle (issue: episode runner): picks the true current target once the map knows it;
+// until then it explores by picking, uniformly, a known object it has not chosen yet this
+// episode (any known object once all were chosen). A ceiling for the learned policy and a
+// check of the controller; it reads the truth, so it lives here and not in core/control.
+
+#include <cstdint>
+#include <functional>
+#include <set>
+#include <string>
+
+#include "core/common/rng.h"
+#include "core/control/policy.h"
+
+namespace toponav::experiment {
+
+class OraclePolicy : public control::Policy {
+ public:
+  /// `currentTarget` returns the instance id of the current target (e.g. from an EpisodeRunner).
+  explicit OraclePolicy(std::function<std::uint32_t()> currentTarget);
+  std::string name() const override { return "oracle"; }
+  void reset(std::uint64_t episodeSeed) override;
+  std::uint32_t choose(const control::DecisionInput& input) override;
+
+ private:
+  std::function<std::uint32_t()> currentTarget_;
+  RandomStream rng_;
+  std::set<std::uint32_t> chosen_;
+};
+
+}  // namespace toponav::experiment

@@ -1,0 +1,129 @@
+// Metrics on constructed episode records (DESIGN.md "Definitions that the numbers depend on").
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/common/json_util.h"
+#include "core/experiment/episode_runner.h"
+#include "core/experiment/metrics.h"
+#include "core/experiment/task.h"
+
+using namespace toponav;
+using namespace toponav::experiment;
+
+namespace {
+
+FoundRecord found(int target, bool reached, bool arrived, bool atTarget) {
+  FoundRecord f;
+  f.targetIndex = target;
+  f.reached = reached;
+  f.cause = arrived ? "arrived" : "gave_up";
+  f.genuine = reached && arrived && atTarget;
+  return f;
+}
+
+EpisodeRecord episode(int numTargets, std::vector<FoundRecord> founds, int actions = 100) {
+  EpisodeRecord r;
+  r.numTargets = numTargets;
+  r.founds = std::move(founds);
+  r.actions = actions;
+  scoreFounds(r);
+  return r;
+}
+
+TEST(Metrics, SuccessGenuineAndGiveUp) {
+  // Arrived at the target: genuine success.
+  const auto a = episode(1, {found(0, true, true, true)});
+  EXPECT_TRUE(a.success);
+  EXPECT_TRUE(a.genuine);
+  // A give-up FOUND that happened to land within the radius: success, not genuine.
+  const auto b = episode(1, {found(0, false, false, false), found(0, true, false, false)});
+  EXPECT_TRUE(b.success);
+  EXPECT_FALSE(b.genuine);
+  // Arrived at another object near the target: success by the radius, not genuine.
+  const auto c = episode(1, {found(0, true, true, false)});
+  EXPECT_TRUE(c.success);
+  EXPECT_FALSE(c.genuine);
+  // Two targets, only the first reached: failure with progress 1/2.
+  const auto d = episode(2, {found(0, true, true, true), found(1, false, true, false)});
+  EXPECT_FALSE(d.success);
+  EXPECT_FALSE(d.genuine);
+  EXPECT_EQ(d.targetsReached, 1);
+  EXPECT_DOUBLE_EQ(d.progress, 0.5);
+  // Two targets, the second by a give-up: success, not genuine.
+  const auto e = episode(2, {found(0, true, true, true), found(1, true, false, false)});
+  EXPECT_TRUE(e.success);
+  EXPECT_FALSE(e.genuine);
+}
+
+TEST(Metrics, RewardsOfTheTaskTypes) {
+  EXPECT_EQ(numTargets(TaskType::One), 1);
+  EXPECT_EQ(numTargets(TaskType::ThreeTerminal), 3);
+  EXPECT_DOUBLE_EQ(rewardForReaching(TaskType::TwoImmediate, 0), 1.0);
+  EXPECT_DOUBLE_EQ(rewardForReaching(TaskType::TwoImmediate, 1), 1.0);
+  EXPECT_DOUBLE_EQ(rewardForReaching(TaskType::TwoTerminal, 0), 0.0);
+  EXPECT_DOUBLE_EQ(rewardForReaching(TaskType::TwoTerminal, 1), 1.0);
+  EXPECT_DOUBLE_EQ(rewardForReaching(TaskType::ThreeTerminal, 1), 0.0);
+  EXPECT_DOUBLE_EQ(rewardForReaching(TaskType::One, 0), 1.0);
+  EXPECT_EQ(enumFromName<TaskType>("3-immediate", "", "task"), TaskType::ThreeImmediate);
+}
+
+TEST(Metrics, PoseRmseInTheStartAlignedFrame) {
+  // The world start is somewhere else and rotated; the estimate lives in the start frame.
+  const Pose2 start(3.0, -2.0, deg2rad(70));
+  PoseErrorAccumulator acc;
+  // Step 1: estimate off by (0.3, 0.4) m and +10°. Step 2: exact. Step 3: off by -20° only,
+  // across the ±180° seam (wrapping must make it 20°, not 340°).
+  const Pose2 t1(1.0, 2.0, deg2rad(15)), t3(-0.5, 0.5, deg2rad(175));
+  acc.add(Pose2(1.3, 2.4, deg2rad(25)), start.between(start * t1));
+  acc.add(Pose2(2, 1, 0.3), start.between(start * Pose2(2, 1, 0.3)));
+  acc.add(Pose2(-0.5, 0.5, deg2rad(-165)), start.between(start * t3));
+  EXPECT_NEAR(acc.positionRmse(), std::sqrt(0.25 / 3), 1e-9);
+  EXPECT_NEAR(acc.yawRmseDeg(), std::sqrt((100.0 + 400.0) / 3), 1e-6);
+  EXPECT_EQ(PoseErrorAccumulator().positionRmse(), 0.0);
+}
+
+TEST(Metrics, MediansOverSuccessfulEpisodesOnly) {
+  std::vector<EpisodeRecord> rs;
+  rs.push_back(episode(1, {found(0, true, true, true)}, 100));
+  rs.push_back(episode(1, {found(0, true, false, false)}, 300));
+  rs.push_back(episode(1, {found(0, false, false, false)}, 10000));  // failure: not counted
+  rs.push_back(episode(1, {found(0, true, true, true)}, 200));
+  for (std::size_t i = 0; i < rs.size(); ++i) {
+    rs[i].posRmse = 1.0 + static_cast<double>(i);  // 1, 2, 3, 4: the failure counts here
+    rs[i].yawRmseDeg = 10.0 * static_cast<double>(i);
+  }
+  const Summary s = summarize(rs);
+  EXPECT_EQ(s.episodes, 4);
+  EXPECT_DOUBLE_EQ(s.successRate, 0.75);
+  EXPECT_DOUBLE_EQ(s.genuineRate, 0.5);
+  EXPECT_DOUBLE_EQ(s.actionsMedian, 200.0);
+  EXPECT_DOUBLE_EQ(s.posRmseMedian, 2.5);
+  EXPECT_DOUBLE_EQ(s.yawRmseMedian, 15.0);
+  EXPECT_EQ(s.foundsArrived, 2);
+  EXPECT_EQ(s.foundsGaveUp, 2);
+  EXPECT_TRUE(std::isnan(median({})));
+  EXPECT_DOUBLE_EQ(median({3, 1, 2}), 2.0);
+}
+
+TEST(Metrics, RecordAndConfigRoundTripThroughJson) {
+  EpisodeRecord r = episode(2, {found(0, true, true, true)}, 1234);
+  r.seed = 42;
+  r.scene = "Studio";
+  r.posRmse = 0.25;
+  JsonReadContext ctx;
+  EpisodeRecord back;
+  fromJson(toJson(r), back, ctx);
+  EXPECT_EQ(toJson(back), toJson(r));
+  RunnerConfig c;
+  c.task = TaskType::ThreeTerminal;
+  c.stepBudget = 777;
+  c.controller.arriveDistance = 0.5;
+  RunnerConfig cb;
+  fromJson(toJson(c), cb, ctx);
+  EXPECT_TRUE(ctx.warnings.empty());
+  EXPECT_EQ(toJson(cb), toJson(c));
+  EXPECT_EQ(cb.task, TaskType::ThreeTerminal);
+}
+
+}  // namespace

@@ -1,0 +1,5 @@
+file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${_tests})
+  get_filename_component(n ${src} NAME_WE)
+  toponav_test(map_${n} SOURCES ${src} DEPS toponav::map LABELS unit)
+endforeach()
