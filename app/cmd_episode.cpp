@@ -22,6 +22,7 @@ namespace {
 struct EpisodeOpts {
   std::string scene = "2BedroomApartment", task = "1", condition = "full", policy = "random";
   std::string out;
+  bool trace = false;
   std::uint64_t seed = 0;
   int episodes = 1, size = 128, budget = 10000;
 };
@@ -87,6 +88,25 @@ void printSummary(std::ostream& os, const EpisodeOpts& o, const experiment::Summ
      << std::setw(10) << s.progressMean << s.foundsArrived << "/" << s.foundsGaveUp << "\n";
 }
 
+/// Runs one episode, one CSV row per step.
+void writeTrace(experiment::EpisodeRunner& runner, std::uint64_t seed, control::Policy& policy,
+                std::ostream& csv) {
+  csv << "step,action,phase,macro_target,current_target,progress,true_x,true_z,true_yaw_deg,est_x,"
+         "est_z,est_yaw_deg,node,nodes,objects,collided\n"
+      << std::setprecision(5);
+  runner.begin(seed, policy);
+  while (runner.step()) {
+    const Pose2 t = runner.trueInStartFrame(), e = runner.localizer().pose();
+    csv << runner.steps() << ',' << actionChar(runner.lastControl().action) << ','
+        << enumName(runner.controller().phase()) << ','
+        << runner.controller().macroTarget() << ',' << runner.currentTargetId() << ','
+        << runner.progressIndex() << ',' << t.x() << ',' << t.z() << ',' << rad2deg(t.yaw())
+        << ',' << e.x() << ',' << e.z() << ',' << rad2deg(e.yaw()) << ','
+        << runner.map().currentNode() << ',' << runner.map().nodeCount() << ','
+        << runner.map().objects().size() << ',' << runner.collidedLast() << '\n';
+  }
+}
+
 }  // namespace
 
 Command addEpisode(CLI::App& app) {
@@ -101,6 +121,8 @@ Command addEpisode(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
   sub->add_option("--out", o->out, "output directory")->required();
+  sub->add_flag("--trace", o->trace,
+                "also write trace-<seed>.csv per episode: phase, action and poses per step");
   return {sub, [o] {
             sim::Simulator s(simConfig(*o));
             experiment::EpisodeRunner runner(s, runnerConfig(*o, o->condition));
@@ -113,7 +135,14 @@ Command addEpisode(CLI::App& app) {
             if (!lines) throw LoadError(linesPath.string(), "", "cannot write");
             std::vector<experiment::EpisodeRecord> records;
             for (int i = 0; i < o->episodes; ++i) {
-              const auto r = runner.run(o->seed + static_cast<std::uint64_t>(i), *policy);
+              const std::uint64_t seed = o->seed + static_cast<std::uint64_t>(i);
+              if (!o->trace) {
+                runner.run(seed, *policy);
+              } else {
+                std::ofstream csv(fs::path(o->out) / ("trace-" + std::to_string(seed) + ".csv"));
+                writeTrace(runner, seed, *policy, csv);
+              }
+              const auto& r = runner.record();
               lines << toJson(r).dump() << '\n' << std::flush;
               records.push_back(r);
               std::cerr << "episode " << (i + 1) << "/" << o->episodes << " seed " << r.seed

@@ -162,7 +162,7 @@ ControlStep Controller::next(const ControlInput& in) {
           lostSteps_ = 0;
           s = routeStep(in);
         } else {
-          s = {lastBearing_ >= 0 ? Action::TurnLeft : Action::TurnRight};
+          s = homeBlind(in);
         }
         break;
       }
@@ -224,7 +224,7 @@ ControlStep Controller::homeStep(const ControlInput& in,
   lostSteps_ = 0;
   const double d = cameraDistance(seen.point);
   const double b = cameraBearing(seen.point);
-  lastBearing_ = b;
+  homeGoal_ = in.estimate.transform({seen.point[0], -seen.point[2]});  // local: right, -forward
   const double tol = deg2rad(config_.homingToleranceDeg);
   if (d <= config_.arriveDistance) return found(FoundCause::Arrived, "arrived");
   const bool bumped = lastAction_ == Action::MoveForward && in.observation->collided;
@@ -244,6 +244,19 @@ ControlStep Controller::homeStep(const ControlInput& in,
     return stall(in, "stalled homing");
   }
   return face(b, tol);
+}
+
+ControlStep Controller::homeBlind(const ControlInput& in) {
+  const double d = dist(in.estimate.position(), homeGoal_);
+  if (d <= config_.arriveDistance) {
+    // Where it was, and not in view: look round for it.
+    phase_ = Phase::Search;
+    counter_ = config_.lookAroundTurns;
+    return searchStep(in);
+  }
+  const bool bumped = lastAction_ == Action::MoveForward && in.observation->collided;
+  if (bumped && ++bumps_ >= config_.maxBumps) return stall(in, "blocked homing");
+  return face(bearingTo(in.estimate, homeGoal_), deg2rad(config_.homingToleranceDeg));
 }
 
 ControlStep Controller::recoverStep(const ControlInput& in) {

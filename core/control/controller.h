@@ -5,6 +5,9 @@
 //   search  at the route's end, turn on the spot until the object is in view;
 //   home    once the object is in view and near: turn to centre its mask, step forward, and
 //           FOUND (`arrived`) when its depth is within arriveDistance or a centred step bumps;
+//           when it drops out of view (small objects fall under perception's pixel minimum
+//           near the image centre, where a wide lens shows them smallest), keep going to where
+//           it was last seen, and look round there;
 //   recover on a stall (no progress on the waypoint, repeated bumps): turn away and step, then
 //           re-plan; after maxRecoveries, or at the macro time-out, FOUND (`gave_up`).
 // Looking around (a full turn on the spot) happens at the start of an episode and after each
@@ -42,7 +45,7 @@ struct ControllerConfig {
   int maxRecoveries = 3;           ///< stalls per macro before it gives up
   int recoverTurns = 9;            ///< turns of a recovery (90°)
   int recoverSteps = 2;            ///< forward steps of a recovery
-  int lostPatience = 12;           ///< homing steps without seeing the target before re-planning
+  int lostPatience = 40;           ///< homing steps without seeing the target before re-planning
   int exploreSteps = 30;           ///< longest straight leg of an exploration walk
 };
 template <class V>
@@ -115,6 +118,7 @@ class Controller {
   ControlStep routeStep(const ControlInput& in);
   ControlStep searchStep(const ControlInput& in);
   ControlStep homeStep(const ControlInput& in, const perception::ObjectObservation& seen);
+  ControlStep homeBlind(const ControlInput& in);
   ControlStep recoverStep(const ControlInput& in);
   ControlStep exploreStep(const ControlInput& in);
   ControlStep found(FoundCause cause, const char* reason);
@@ -141,7 +145,7 @@ class Controller {
   int sinceProgress_ = 0;  ///< steps since the waypoint came closer
   double bestDistance_ = 0.0;
   bool homed_ = false;     ///< the target has been in view this macro
-  double lastBearing_ = 0.0;
+  Vec2 homeGoal_;           ///< where the target was last seen, map frame
   double lastDistance_ = 0.0;        ///< to the waypoint or target, the previous step
   Action lastAction_ = Action::Found;  ///< what the previous next() commanded
 };

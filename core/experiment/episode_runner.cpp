@@ -167,6 +167,7 @@ bool EpisodeRunner::step() {
   in.map = &mapBuilder_.map();
   const control::ControlStep s = controller_.next(in);
   times_.control += since(t);
+  lastControl_ = s;
   ++steps_;
   if (s.action == Action::Found) {
     // FOUND moves nothing: no new frame, no localizer step.

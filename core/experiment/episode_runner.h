@@ -93,6 +93,9 @@ class EpisodeRunner {
   const std::vector<perception::ObjectObservation>& objects() const { return objects_; }
   Pose2 trueInStartFrame() const;
   int steps() const { return steps_; }
+  /// The controller's latest command.
+  const control::ControlStep& lastControl() const { return lastControl_; }
+  bool collidedLast() const { return sim_.observation().collided; }
 
  private:
   void observe(Action commanded);
@@ -116,6 +119,7 @@ class EpisodeRunner {
   PoseErrorAccumulator errors_;
   StageTimes times_;
   std::chrono::steady_clock::time_point started_;
+  control::ControlStep lastControl_;
   int steps_ = 0;
   int progress_ = 0;
   bool finished_ = true;
