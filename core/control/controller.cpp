@@ -1,5 +1,6 @@
 #include "core/control/controller.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -39,6 +40,8 @@ bool Controller::startMacro(std::uint32_t objectId, const map::TopologicalMap& m
   phase_ = Phase::Route;
   path_.clear();
   goalNode_ = -1;
+  goalsTried_ = 0;
+  triedGoals_.clear();
   macroSteps_ = 0;
   recoveries_ = 0;
   bumps_ = 0;
@@ -100,6 +103,7 @@ bool Controller::plan(const ControlInput& in) {
   double bestCost = kInf, closestDist = kInf;
   for (int n : o->seenFrom) {
     if (!std::isfinite(d[static_cast<std::size_t>(n)])) continue;
+    if (std::find(triedGoals_.begin(), triedGoals_.end(), n) != triedGoals_.end()) continue;
     const double dObj = dist(m.node(n).pose.position(), ground(o->position));
     if (dObj <= config_.homingRange && d[static_cast<std::size_t>(n)] < bestCost) {
       best = n;
@@ -213,9 +217,13 @@ ControlStep Controller::routeStep(const ControlInput& in) {
 }
 
 ControlStep Controller::searchStep(const ControlInput& in) {
-  (void)in;
-  if (counter_-- <= 0) return found(FoundCause::GaveUp, "not in view at the goal");
-  return {Action::TurnLeft};
+  if (counter_-- > 0) return {Action::TurnLeft};
+  // Not here: another node that saw it, unless enough were tried.
+  triedGoals_.push_back(goalNode_);
+  if (++goalsTried_ >= config_.maxGoals || !plan(in))
+    return found(FoundCause::GaveUp, "not in view at the goal");
+  phase_ = Phase::Route;
+  return routeStep(in);
 }
 
 ControlStep Controller::homeStep(const ControlInput& in,

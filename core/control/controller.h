@@ -2,7 +2,8 @@
 // The macro-action executor (paper §3.7). A macro targets one object node:
 //   route   shortest backbone path to the node that saw the object from closest, waypoint by
 //           waypoint (turn to face, step);
-//   search  at the route's end, turn on the spot until the object is in view;
+//   search  at the route's end, turn on the spot until the object is in view; if it does not
+//           show (a drifted pose puts the node elsewhere), try the next node that saw it;
 //   home    once the object is in view and near: turn to centre its mask, step forward, and
 //           FOUND (`arrived`) when its depth is within arriveDistance or a centred step bumps;
 //           when it drops out of view (small objects fall under perception's pixel minimum
@@ -43,6 +44,7 @@ struct ControllerConfig {
   int stallWindow = 24;            ///< steps in which a waypoint must come 0.1 m closer
   int maxBumps = 3;                ///< consecutive bumps that count as a stall
   int maxRecoveries = 3;           ///< stalls per macro before it gives up
+  int maxGoals = 3;                ///< goal nodes searched before the macro gives up
   int recoverTurns = 9;            ///< turns of a recovery (90°)
   int recoverSteps = 2;            ///< forward steps of a recovery
   int lostPatience = 40;           ///< homing steps without seeing the target before re-planning
@@ -62,6 +64,7 @@ void describe(V& v, ControllerConfig& c) {
   v("stallWindow", c.stallWindow);
   v("maxBumps", c.maxBumps);
   v("maxRecoveries", c.maxRecoveries);
+  v("maxGoals", c.maxGoals);
   v("recoverTurns", c.recoverTurns);
   v("recoverSteps", c.recoverSteps);
   v("lostPatience", c.lostPatience);
@@ -135,6 +138,8 @@ class Controller {
   std::vector<int> path_;
   std::size_t waypoint_ = 0;
   int goalNode_ = -1;
+  int goalsTried_ = 0;     ///< goal nodes searched in vain this macro
+  std::vector<int> triedGoals_;
   int counter_ = 0;        ///< steps left in a look-around, search, recovery or walk leg
   int turnsLeft_ = 0;      ///< exploration: turns before the walk leg
   int macroSteps_ = 0;

@@ -12,23 +12,29 @@ OraclePolicy::OraclePolicy(std::function<std::uint32_t()> currentTarget)
 void OraclePolicy::reset(std::uint64_t episodeSeed) {
   rng_ = RandomStream(episodeSeed, "oracle-policy");
   chosen_.clear();
+  last_ = 0;
 }
 
 std::uint32_t OraclePolicy::choose(const control::DecisionInput& input) {
   TOPONAV_ASSERT(!input.objects.empty());
   const std::uint32_t target = currentTarget_();
+  // The target again, unless the last macro went for it and failed (it is still the current
+  // target): then explore once, so that a target the controller cannot reach from here does
+  // not swallow the budget.
+  const bool failedOnTarget = last_ == target;
   for (const auto* o : input.objects)
-    if (o->id == target) return target;
+    if (o->id == target && !failedOnTarget) return last_ = target;
   std::vector<std::uint32_t> fresh;
-  for (const auto* o : input.objects)
+  std::vector<std::uint32_t> others;
+  for (const auto* o : input.objects) {
+    if (o->id == target && input.objects.size() > 1) continue;
+    others.push_back(o->id);
     if (!chosen_.count(o->id)) fresh.push_back(o->id);
-  std::uint32_t pick;
-  if (fresh.empty())
-    pick = input.objects[rng_.index(input.objects.size())]->id;
-  else
-    pick = fresh[rng_.index(fresh.size())];
+  }
+  const std::vector<std::uint32_t>& from = fresh.empty() ? others : fresh;
+  const std::uint32_t pick = from[rng_.index(from.size())];
   chosen_.insert(pick);
-  return pick;
+  return last_ = pick;
 }
 
 }  // namespace toponav::experiment

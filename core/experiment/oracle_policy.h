@@ -1,7 +1,8 @@
 #pragma once
 // The oracle (issue: episode runner): picks the true current target once the map knows it;
 // until then it explores by picking, uniformly, a known object it has not chosen yet this
-// episode (any known object once all were chosen). A ceiling for the learned policy and a
+// episode (any known object once all were chosen); after a failed macro on the target it explores
+// once before trying again. A ceiling for the learned policy and a
 // check of the controller; it reads the truth, so it lives here and not in core/control.
 
 #include <cstdint>
@@ -26,6 +27,7 @@ class OraclePolicy : public control::Policy {
   std::function<std::uint32_t()> currentTarget_;
   RandomStream rng_;
   std::set<std::uint32_t> chosen_;
+  std::uint32_t last_ = 0;  ///< the previous choice
 };
 
 }  // namespace toponav::experiment

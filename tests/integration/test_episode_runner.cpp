@@ -1,0 +1,103 @@
+// The episode runner end to end in the default apartment with the catalog's target models:
+// the record agrees with itself and with the evaluator's definitions, GT-Pose has no pose
+// error, the oracle beats nothing-at-all, and an episode replays bit for bit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/assets/furniture_catalog.h"
+#include "core/common/json_util.h"
+#include "core/experiment/episode_runner.h"
+#include "core/experiment/oracle_policy.h"
+
+using namespace toponav;
+using namespace toponav::experiment;
+
+namespace {
+
+bool haveCatalog() { return !assets::FurnitureCatalog().entries().empty(); }
+
+sim::SimConfig smallSim() {
+  sim::SimConfig c;
+  c.render.width = c.render.height = 96;
+  return c;
+}
+
+void expectConsistent(const EpisodeRecord& r, const RunnerConfig& rc) {
+  EXPECT_LE(r.actions, rc.stepBudget);
+  EXPECT_GE(r.macros, static_cast<int>(r.founds.size()));
+  int reached = 0;
+  for (const FoundRecord& f : r.founds) {
+    EXPECT_EQ(f.reached, f.distanceToTarget <= rc.targets.successRadius);
+    EXPECT_EQ(f.targetIndex, reached);  // progress advances only on a reached target
+    if (f.genuine) {
+      EXPECT_EQ(f.cause, "arrived");
+    }
+    reached += f.reached;
+  }
+  EXPECT_EQ(r.targetsReached, reached);
+  EXPECT_EQ(r.success, reached == r.numTargets);
+  if (!r.success) {
+    EXPECT_EQ(r.actions, rc.stepBudget);
+  }
+  EXPECT_GE(r.spl, 0.0);
+  EXPECT_LE(r.spl, 1.0);
+  if (r.success) {
+    EXPECT_GT(r.spl, 0.0);
+  }
+  EXPECT_GT(r.optimalLength, 0.0);
+}
+
+TEST(EpisodeRunner, OracleUnderGtPoseReachesTheTargetsWithoutPoseError) {
+  if (!haveCatalog()) GTEST_SKIP() << "furniture catalogs missing: run scripts/setup.sh";
+  sim::Simulator sim(smallSim());
+  RunnerConfig rc;
+  rc.task = TaskType::TwoImmediate;
+  rc.condition = localization::PoseCondition::GtPose;
+  rc.stepBudget = 4000;
+  EpisodeRunner runner(sim, rc);
+  OraclePolicy oracle([&] { return runner.currentTargetId(); });
+  int successes = 0;
+  for (std::uint64_t seed : {11u, 12u}) {
+    const EpisodeRecord r = runner.run(seed, oracle);
+    expectConsistent(r, rc);
+    EXPECT_EQ(r.posRmse, 0.0);
+    EXPECT_EQ(r.yawRmseDeg, 0.0);
+    EXPECT_DOUBLE_EQ(r.reward, r.targetsReached);  // immediate: +1 per target
+    successes += r.success;
+  }
+  EXPECT_GE(successes, 1);
+}
+
+TEST(EpisodeRunner, FullConditionRecordsPoseErrorAndTerminalReward) {
+  if (!haveCatalog()) GTEST_SKIP() << "furniture catalogs missing: run scripts/setup.sh";
+  sim::Simulator sim(smallSim());
+  RunnerConfig rc;
+  rc.task = TaskType::TwoTerminal;
+  rc.stepBudget = 600;
+  EpisodeRunner runner(sim, rc);
+  control::RandomPolicy random;
+  const EpisodeRecord r = runner.run(5, random);
+  expectConsistent(r, rc);
+  EXPECT_GT(r.posRmse, 0.0);  // noisy actuation: the estimate is never exact
+  EXPECT_DOUBLE_EQ(r.reward, r.success ? 1.0 : 0.0);
+  EXPECT_GT(r.backboneNodes, 1);
+  EXPECT_GT(r.objectsKnown, 0);
+}
+
+TEST(EpisodeRunner, AnEpisodeReplaysIdentically) {
+  if (!haveCatalog()) GTEST_SKIP() << "furniture catalogs missing: run scripts/setup.sh";
+  sim::Simulator sim(smallSim());
+  RunnerConfig rc;
+  rc.stepBudget = 400;
+  EpisodeRunner runner(sim, rc);
+  control::RandomPolicy random;
+  EpisodeRecord a = runner.run(21, random);
+  EpisodeRecord b = runner.run(22, random);  // something else in between
+  EpisodeRecord c = runner.run(21, random);
+  a.wallSeconds = b.wallSeconds = c.wallSeconds = 0;
+  EXPECT_EQ(toJson(a), toJson(c));
+  EXPECT_NE(toJson(a), toJson(b));
+}
+
+}  // namespace
