@@ -76,16 +76,16 @@ std::string pct(double f) {
 
 void printSummary(std::ostream& os, const EpisodeOpts& o, const experiment::Summary& s) {
   os << std::fixed << std::setprecision(2);
-  os << "scene " << o.scene << ", task " << o.task << ", condition " << o.condition
-     << ", policy " << o.policy << ", " << s.episodes << " episodes\n"
+  os << "scene " << o.scene << ", task " << o.task << ", condition " << o.condition << ", policy "
+     << o.policy << ", " << s.episodes << " episodes\n"
      << std::left << std::setw(10) << "success" << std::setw(10) << "genuine" << std::setw(14)
      << "actions(med)" << std::setw(13) << "macros(med)" << std::setw(13) << "pos RMSE m"
      << std::setw(14) << "yaw RMSE deg" << std::setw(8) << "SPL" << std::setw(10) << "progress"
      << "FOUNDs arrived/gave_up\n"
-     << std::setw(10) << pct(s.successRate) << std::setw(10) << pct(s.genuineRate)
-     << std::setw(14) << s.actionsMedian << std::setw(13) << s.macrosMedian << std::setw(13)
-     << s.posRmseMedian << std::setw(14) << s.yawRmseMedian << std::setw(8) << s.splMean
-     << std::setw(10) << s.progressMean << s.foundsArrived << "/" << s.foundsGaveUp << "\n";
+     << std::setw(10) << pct(s.successRate) << std::setw(10) << pct(s.genuineRate) << std::setw(14)
+     << s.actionsMedian << std::setw(13) << s.macrosMedian << std::setw(13) << s.posRmseMedian
+     << std::setw(14) << s.yawRmseMedian << std::setw(8) << s.splMean << std::setw(10)
+     << s.progressMean << s.foundsArrived << "/" << s.foundsGaveUp << "\n";
 }
 
 /// Runs one episode, one CSV row per step.
@@ -98,10 +98,9 @@ void writeTrace(experiment::EpisodeRunner& runner, std::uint64_t seed, control::
   while (runner.step()) {
     const Pose2 t = runner.trueInStartFrame(), e = runner.localizer().pose();
     csv << runner.steps() << ',' << actionChar(runner.lastControl().action) << ','
-        << enumName(runner.controller().phase()) << ','
-        << runner.controller().macroTarget() << ',' << runner.currentTargetId() << ','
-        << runner.progressIndex() << ',' << t.x() << ',' << t.z() << ',' << rad2deg(t.yaw())
-        << ',' << e.x() << ',' << e.z() << ',' << rad2deg(e.yaw()) << ','
+        << enumName(runner.controller().phase()) << ',' << runner.controller().macroTarget() << ','
+        << runner.currentTargetId() << ',' << runner.progressIndex() << ',' << t.x() << ',' << t.z()
+        << ',' << rad2deg(t.yaw()) << ',' << e.x() << ',' << e.z() << ',' << rad2deg(e.yaw()) << ','
         << runner.map().currentNode() << ',' << runner.map().nodeCount() << ','
         << runner.map().objects().size() << ',' << runner.collidedLast() << '\n';
   }
@@ -124,6 +123,10 @@ Command addEpisode(CLI::App& app) {
   sub->add_flag("--trace", o->trace,
                 "also write trace-<seed>.csv per episode: phase, action and poses per step");
   return {sub, [o] {
+            // Before the (slow) scene load: a policy must be a known name or an existing path.
+            if (o->policy != "random" && o->policy != "oracle" && !fs::exists(o->policy))
+              throw LoadError(o->policy, "--policy",
+                              "expected random, oracle or the path of a trained checkpoint");
             sim::Simulator s(simConfig(*o));
             experiment::EpisodeRunner runner(s, runnerConfig(*o, o->condition));
             auto policy = makePolicy(o->policy, runner);
@@ -145,8 +148,10 @@ Command addEpisode(CLI::App& app) {
               const auto& r = runner.record();
               lines << toJson(r).dump() << '\n' << std::flush;
               records.push_back(r);
-              std::cerr << "episode " << (i + 1) << "/" << o->episodes << " seed " << r.seed
-                        << ": " << (r.genuine ? "genuine" : r.success ? "success" : "failure")
+              std::cerr << "episode " << (i + 1) << "/" << o->episodes << " seed " << r.seed << ": "
+                        << (r.genuine   ? "genuine"
+                            : r.success ? "success"
+                                        : "failure")
                         << ", " << r.actions << " actions, " << r.macros << " macros, "
                         << std::fixed << std::setprecision(1) << r.wallSeconds << " s\n";
             }
@@ -170,13 +175,13 @@ Command addBenchEpisode(CLI::App& bench) {
       ->check(CLI::Range(1, 1000));
   return {sub, [o] {
             sim::Simulator s(simConfig(*o));
-            std::cout << "bench episode: " << o->scene << ", " << o->size << "², task "
-                      << o->task << ", oracle policy, " << o->episodes
+            std::cout << "bench episode: " << o->scene << ", " << o->size << "², task " << o->task
+                      << ", oracle policy, " << o->episodes
                       << " episodes per condition (median over episodes)\n"
                       << std::left << std::setw(13) << "condition" << std::setw(10) << "sim ms"
-                      << std::setw(13) << "percept ms" << std::setw(10) << "loc ms"
-                      << std::setw(10) << "map ms" << std::setw(11) << "ctrl ms"
-                      << std::setw(15) << "(map+ctrl)/sim" << "episodes/min\n"
+                      << std::setw(13) << "percept ms" << std::setw(10) << "loc ms" << std::setw(10)
+                      << "map ms" << std::setw(11) << "ctrl ms" << std::setw(15) << "(map+ctrl)/sim"
+                      << "episodes/min\n"
                       << std::fixed;
             for (const char* cond : {"gt-pose", "full", "no-ekf", "motion-only"}) {
               experiment::EpisodeRunner runner(s, runnerConfig(*o, cond));
@@ -197,8 +202,8 @@ Command addBenchEpisode(CLI::App& bench) {
               std::cout << std::setw(13) << cond << std::setprecision(3) << std::setw(10)
                         << median(simMs) << std::setw(13) << median(perMs) << std::setw(10)
                         << median(locMs) << std::setw(10) << median(mapMs) << std::setw(11)
-                        << median(ctlMs) << std::setw(15) << median(ratio)
-                        << std::setprecision(1) << median(perMin) << "\n";
+                        << median(ctlMs) << std::setw(15) << median(ratio) << std::setprecision(1)
+                        << median(perMin) << "\n";
             }
             return 0;
           }};

@@ -125,8 +125,8 @@ bool Controller::plan(const ControlInput& in) {
 
 ControlStep Controller::next(const ControlInput& in) {
   TOPONAV_ASSERT(in.map && in.observation);
-  const bool inMacro = phase_ == Phase::Route || phase_ == Phase::Search ||
-                       phase_ == Phase::Home || phase_ == Phase::Recover;
+  const bool inMacro = phase_ == Phase::Route || phase_ == Phase::Search || phase_ == Phase::Home ||
+                       phase_ == Phase::Recover;
   ControlStep s;
   if (inMacro && ++macroSteps_ > config_.macroTimeout) {
     s = found(FoundCause::GaveUp, "timeout");

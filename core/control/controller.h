@@ -32,23 +32,23 @@
 namespace toponav::control {
 
 struct ControllerConfig {
-  double turnDeg = 10.0;           ///< degrees, the commanded turn
-  double faceToleranceDeg = 6.0;   ///< degrees; a waypoint farther off the heading is turned to
-  double waypointReached = 0.2;    ///< metres
-  double homingRange = 2.5;        ///< metres; a visible target this near switches to homing
-  double arriveDistance = 0.6;     ///< metres, camera to the target's median surface point
-  double homingToleranceDeg = 8.0; ///< degrees; the target's bearing beyond this is turned to
-  double goalNodeMaxDistance = 3.0;///< metres; goal nodes saw the object from at most this far
-  int lookAroundTurns = 36;        ///< turns of a look-around (36 × 10° = a full turn)
-  int macroTimeout = 800;          ///< elementary steps before a macro gives up
-  int stallWindow = 24;            ///< steps in which a waypoint must come 0.1 m closer
-  int maxBumps = 3;                ///< consecutive bumps that count as a stall
-  int maxRecoveries = 3;           ///< stalls per macro before it gives up
-  int maxGoals = 3;                ///< goal nodes searched before the macro gives up
-  int recoverTurns = 9;            ///< turns of a recovery (90°)
-  int recoverSteps = 2;            ///< forward steps of a recovery
-  int lostPatience = 40;           ///< homing steps without seeing the target before re-planning
-  int exploreSteps = 30;           ///< longest straight leg of an exploration walk
+  double turnDeg = 10.0;             ///< degrees, the commanded turn
+  double faceToleranceDeg = 6.0;     ///< degrees; a waypoint farther off the heading is turned to
+  double waypointReached = 0.2;      ///< metres
+  double homingRange = 2.5;          ///< metres; a visible target this near switches to homing
+  double arriveDistance = 0.6;       ///< metres, camera to the target's median surface point
+  double homingToleranceDeg = 8.0;   ///< degrees; the target's bearing beyond this is turned to
+  double goalNodeMaxDistance = 3.0;  ///< metres; goal nodes saw the object from at most this far
+  int lookAroundTurns = 36;          ///< turns of a look-around (36 × 10° = a full turn)
+  int macroTimeout = 800;            ///< elementary steps before a macro gives up
+  int stallWindow = 24;              ///< steps in which a waypoint must come 0.1 m closer
+  int maxBumps = 3;                  ///< consecutive bumps that count as a stall
+  int maxRecoveries = 3;             ///< stalls per macro before it gives up
+  int maxGoals = 3;                  ///< goal nodes searched before the macro gives up
+  int recoverTurns = 9;              ///< turns of a recovery (90°)
+  int recoverSteps = 2;              ///< forward steps of a recovery
+  int lostPatience = 40;             ///< homing steps without seeing the target before re-planning
+  int exploreSteps = 30;             ///< longest straight leg of an exploration walk
 };
 template <class V>
 void describe(V& v, ControllerConfig& c) {
@@ -86,8 +86,8 @@ struct ControlStep {
 
 /// What the controller sees each step (all from the agent's side).
 struct ControlInput {
-  Pose2 estimate;                                        ///< map frame
-  const Observation* observation = nullptr;              ///< for collided
+  Pose2 estimate;                            ///< map frame
+  const Observation* observation = nullptr;  ///< for collided
   const std::vector<perception::ObjectObservation>* objects = nullptr;
   const map::TopologicalMap* map = nullptr;
 };
@@ -138,10 +138,10 @@ class Controller {
   std::vector<int> path_;
   std::size_t waypoint_ = 0;
   int goalNode_ = -1;
-  int goalsTried_ = 0;     ///< goal nodes searched in vain this macro
+  int goalsTried_ = 0;  ///< goal nodes searched in vain this macro
   std::vector<int> triedGoals_;
-  int counter_ = 0;        ///< steps left in a look-around, search, recovery or walk leg
-  int turnsLeft_ = 0;      ///< exploration: turns before the walk leg
+  int counter_ = 0;    ///< steps left in a look-around, search, recovery or walk leg
+  int turnsLeft_ = 0;  ///< exploration: turns before the walk leg
   int macroSteps_ = 0;
   int recoveries_ = 0;
   int bumps_ = 0;
@@ -149,9 +149,9 @@ class Controller {
   int recoverDir_ = 1;     ///< +1 left, -1 right
   int sinceProgress_ = 0;  ///< steps since the waypoint came closer
   double bestDistance_ = 0.0;
-  bool homed_ = false;     ///< the target has been in view this macro
-  Vec2 homeGoal_;           ///< where the target was last seen, map frame
-  double lastDistance_ = 0.0;        ///< to the waypoint or target, the previous step
+  bool homed_ = false;                 ///< the target has been in view this macro
+  Vec2 homeGoal_;                      ///< where the target was last seen, map frame
+  double lastDistance_ = 0.0;          ///< to the waypoint or target, the previous step
   Action lastAction_ = Action::Found;  ///< what the previous next() commanded
 };
 

@@ -97,8 +97,7 @@ void EpisodeRunner::observe(Action commanded) {
   const auto& ls = localizer_->step(commanded, sim_.observation(), &truth);
   times_.localizer += since(t);
   t = Clock::now();
-  mapBuilder_.update(steps_, commanded, ls.estimate, ls.trustworthy, sim_.observation(),
-                     objects_);
+  mapBuilder_.update(steps_, commanded, ls.estimate, ls.trustworthy, sim_.observation(), objects_);
   times_.map += since(t);
   errors_.add(ls.estimate, truth);
 }
@@ -198,9 +197,8 @@ void EpisodeRunner::finish() {
   record_.backboneNodes = mapBuilder_.map().nodeCount();
   scoreFounds(record_);
   const double best = record_.optimalLength;
-  record_.spl = record_.success && std::isfinite(best)
-                    ? best / std::max(best, record_.pathLength)
-                    : 0.0;
+  record_.spl =
+      record_.success && std::isfinite(best) ? best / std::max(best, record_.pathLength) : 0.0;
   record_.wallSeconds = since(started_);
 }
 

@@ -58,7 +58,8 @@ Summary summarize(const std::vector<EpisodeRecord>& records) {
     yaw.push_back(r.yawRmseDeg);
     spl += r.spl;
     progress += r.progress;
-    for (const FoundRecord& f : r.founds) (f.cause == "arrived" ? s.foundsArrived : s.foundsGaveUp)++;
+    for (const FoundRecord& f : r.founds)
+      (f.cause == "arrived" ? s.foundsArrived : s.foundsGaveUp)++;
   }
   const double n = static_cast<double>(records.size());
   s.successRate = success / n;

@@ -44,19 +44,19 @@ struct EpisodeRecord {
   std::string condition;
   std::string policy;
   int numTargets = 1;
-  bool success = false;       ///< all targets reached in order within the budget
-  bool genuine = false;       ///< success, and every target-reaching FOUND genuine
+  bool success = false;  ///< all targets reached in order within the budget
+  bool genuine = false;  ///< success, and every target-reaching FOUND genuine
   int targetsReached = 0;
-  double progress = 0;        ///< targetsReached / numTargets (MultiON)
-  double spl = 0;             ///< success × optimal / max(optimal, walked) (MultiON)
-  double optimalLength = 0;   ///< metres, geodesic start → targets in order
-  double pathLength = 0;      ///< metres the agent really walked
-  int actions = 0;            ///< elementary actions, FOUND included
+  double progress = 0;       ///< targetsReached / numTargets (MultiON)
+  double spl = 0;            ///< success × optimal / max(optimal, walked) (MultiON)
+  double optimalLength = 0;  ///< metres, geodesic start → targets in order
+  double pathLength = 0;     ///< metres the agent really walked
+  int actions = 0;           ///< elementary actions, FOUND included
   int macros = 0;
-  double reward = 0;          ///< sum of rewards of the task type
-  double posRmse = 0;         ///< metres, estimate vs truth in the start-aligned frame
-  double yawRmseDeg = 0;      ///< degrees, wrapped
-  int objectsKnown = 0;       ///< object nodes at the end
+  double reward = 0;      ///< sum of rewards of the task type
+  double posRmse = 0;     ///< metres, estimate vs truth in the start-aligned frame
+  double yawRmseDeg = 0;  ///< degrees, wrapped
+  int objectsKnown = 0;   ///< object nodes at the end
   int backboneNodes = 0;
   double wallSeconds = 0;
   std::vector<FoundRecord> founds;
@@ -109,12 +109,12 @@ double median(std::vector<double> v);
 
 struct Summary {
   int episodes = 0;
-  double successRate = 0;   ///< fraction
-  double genuineRate = 0;   ///< fraction
-  double actionsMedian = 0; ///< over successful episodes; NaN if none
-  double macrosMedian = 0;  ///< over successful episodes; NaN if none
-  double posRmseMedian = 0; ///< metres, over all episodes
-  double yawRmseMedian = 0; ///< degrees, over all episodes
+  double successRate = 0;    ///< fraction
+  double genuineRate = 0;    ///< fraction
+  double actionsMedian = 0;  ///< over successful episodes; NaN if none
+  double macrosMedian = 0;   ///< over successful episodes; NaN if none
+  double posRmseMedian = 0;  ///< metres, over all episodes
+  double yawRmseMedian = 0;  ///< degrees, over all episodes
   double splMean = 0;
   double progressMean = 0;
   int foundsArrived = 0;

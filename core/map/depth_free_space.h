@@ -13,11 +13,11 @@
 namespace toponav::map {
 
 struct DepthFreeSpaceConfig {
-  double cameraHeight = 1.25;  ///< metres above the floor
-  double agentRadius = 0.1;    ///< metres; the body's half-width swept along the segment
-  double agentHeight = 1.5;    ///< metres; obstacles above this do not block
-  double margin = 0.1;         ///< metres; depth this much short of the expected still counts
-  double minDistance = 0.3;    ///< metres; nearer targets cannot be tested (below the view)
+  double cameraHeight = 1.25;    ///< metres above the floor
+  double agentRadius = 0.1;      ///< metres; the body's half-width swept along the segment
+  double agentHeight = 1.5;      ///< metres; obstacles above this do not block
+  double margin = 0.1;           ///< metres; depth this much short of the expected still counts
+  double minDistance = 0.3;      ///< metres; nearer targets cannot be tested (below the view)
   double floorClearance = 0.05;  ///< metres; rays that hit lower than this are the floor
 };
 template <class V>

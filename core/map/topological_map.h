@@ -73,8 +73,8 @@ struct Patch {
 };
 
 struct ObjectNode {
-  std::uint32_t id = 0;   ///< instance id from the semantic mask
-  Vec3 position;          ///< at the first write, never moved afterwards
+  std::uint32_t id = 0;        ///< instance id from the semantic mask
+  Vec3 position;               ///< at the first write, never moved afterwards
   std::vector<Patch> patches;  ///< at most maxPatches
   std::vector<int> seenFrom;   ///< backbone node indices, ascending, unique
   int firstStep = 0;

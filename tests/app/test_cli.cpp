@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace {
@@ -67,4 +68,35 @@ TEST(Workbench, OffscreenScreenshotIsWritten) {
   ASSERT_TRUE(fs::exists(png));
   EXPECT_GT(fs::file_size(png), 1000u);
   fs::remove(png);
+}
+
+TEST(Cli, EpisodeRejectsAnUnknownPolicyByName) {
+  const Result r = run(kCli + " episode --policy nosuchthing --budget 5 --size 32 --out " +
+                       (std::filesystem::temp_directory_path() / "toponav_cli_ep_bad").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("nosuchthing"), std::string::npos) << r.out;
+}
+
+TEST(Cli, EpisodeWritesOneRecordPerEpisode) {
+  const auto dir = std::filesystem::temp_directory_path() / "toponav_cli_ep";
+  std::filesystem::remove_all(dir);
+  const Result info = run(kCli + " info");
+  const auto at = info.out.find("Sweet Home 3D:");
+  const std::string data = at == std::string::npos ? "" : info.out.substr(at + 14);
+  const std::string folder =
+      data.substr(data.find_first_not_of(' '), data.find('\n') - data.find_first_not_of(' '));
+  if (!std::filesystem::exists(std::filesystem::path(folder) / "furniture"))
+    GTEST_SKIP() << "Sweet Home 3D data missing: run scripts/setup.sh";
+  const Result r = run(kCli + " episode --episodes 2 --budget 40 --size 48 --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream lines(dir / "episodes.jsonl");
+  int n = 0;
+  for (std::string line; std::getline(lines, line);) {
+    ++n;
+    EXPECT_NE(line.find("\"actions\":40"), std::string::npos) << line;  // budget used up
+  }
+  EXPECT_EQ(n, 2);
+  EXPECT_TRUE(std::filesystem::exists(dir / "summary.txt"));
+  EXPECT_NE(r.out.find("genuine"), std::string::npos) << r.out;
+  std::filesystem::remove_all(dir);
 }
