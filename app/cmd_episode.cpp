@@ -12,6 +12,7 @@
 #include "core/common/check.h"
 #include "core/experiment/episode_runner.h"
 #include "core/experiment/oracle_policy.h"
+#include "core/learning/dqn_policy.h"
 
 namespace toponav::app {
 
@@ -48,9 +49,8 @@ std::unique_ptr<control::Policy> makePolicy(const std::string& name,
   if (name == "oracle")
     return std::make_unique<experiment::OraclePolicy>(
         [&runner] { return runner.currentTargetId(); });
-  throw LoadError(name, "--policy",
-                  "expected random or oracle (trained checkpoints need the DQN module, which "
-                  "is not built yet)");
+  // Anything else is a checkpoint (DIR, DIR/policy.json or DIR/policy.pt), run greedily.
+  return learning::loadGreedyPolicy(name, experiment::numTargets(runner.config().task));
 }
 
 sim::SimConfig simConfig(const EpisodeOpts& o) {
@@ -115,7 +115,9 @@ Command addEpisode(CLI::App& app) {
   sub->add_option("--condition", o->condition, "full, no-ekf, motion-only or gt-pose")
       ->capture_default_str()
       ->check(CLI::IsMember({"full", "no-ekf", "motion-only", "gt-pose"}));
-  sub->add_option("--policy", o->policy, "random or oracle")->capture_default_str();
+  sub->add_option("--policy", o->policy,
+                  "random, oracle, or a trained checkpoint (DIR or DIR/policy.json), greedy")
+      ->capture_default_str();
   sub->add_option("--episodes", o->episodes, "number of episodes")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));

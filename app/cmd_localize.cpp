@@ -182,17 +182,87 @@ Recorded recordRoute(const std::string& scene, int size, int frames) {
   return r;
 }
 
+/// Milliseconds per frame of `pass` over all recorded frames.
+template <class F>
+double msPerFrame(const Recorded& rec, F&& pass) {
+  const auto t0 = Clock::now();
+  pass();
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count() / rec.frames.size();
+}
+
+struct BenchOpts {
+  std::string scene = "2BedroomApartment";
+  std::vector<int> sizes{128, 256};
+  int frames = 300, repeats = 5;
+};
+
+int benchLocalize(const BenchOpts& o) {
+  std::cout << "bench localize: " << o.scene << ", " << o.frames
+            << "-frame exploration route, median of " << o.repeats << " repeats\n"
+            << std::setw(6) << "size" << std::setw(10) << "ORB ms" << std::setw(14)
+            << "localizer ms" << std::setw(10) << "loc/ORB" << std::setw(15) << "perception ms"
+            << std::setw(13) << "ORB/mask ms" << std::setw(10) << "matches"
+            << "\n";
+  for (int size : o.sizes) {
+    const Recorded rec = recordRoute(o.scene, size, o.frames);
+    std::vector<double> orbMs, locMs, ratio, perMs, maskMs;
+    double matches = 0;
+    std::size_t sink = 0;
+    for (int r = 0; r < o.repeats; ++r) {
+      // The baseline is the localizer's own extraction (same config, same frames): grey
+      // conversion, ORB detect + describe, keypoints given to object masks with depth.
+      const localization::OrbExtractor orb(localization::LocalizerConfig{}.orb);
+      auto orbPass = [&] {
+        for (const auto& f : rec.frames) sink += orb.extract(f).size();
+      };
+      // Localizer::step only: perception is a stage of its own (the localizer does not read its
+      // output) and gets its own column.
+      localization::Localizer loc;
+      auto locPass = [&] {
+        loc.reset();
+        matches = 0;
+        loc.observeStart(rec.frames[0]);
+        for (std::size_t k = 1; k < rec.frames.size(); ++k)
+          matches += loc.step(rec.actions[k - 1], rec.frames[k]).matches;
+      };
+      // The two compared passes run back to back, in alternating order, so that load from other
+      // processes hits both alike; the ratio is taken within each repeat.
+      double tOrb = 0, tLoc = 0;
+      if (r % 2 == 0) {
+        tOrb = msPerFrame(rec, orbPass);
+        tLoc = msPerFrame(rec, locPass);
+      } else {
+        tLoc = msPerFrame(rec, locPass);
+        tOrb = msPerFrame(rec, orbPass);
+      }
+      orbMs.push_back(tOrb);
+      locMs.push_back(tLoc);
+      ratio.push_back(tLoc / tOrb);
+      perMs.push_back(msPerFrame(rec, [&] {
+        for (const auto& f : rec.frames) sink += perception::perceive(f).size();
+      }));
+      localization::OrbConfig oc;
+      oc.perMask = true;
+      const localization::OrbExtractor perMask(oc);
+      maskMs.push_back(msPerFrame(rec, [&] {
+        for (const auto& f : rec.frames) sink += perMask.extract(f).size();
+      }));
+    }
+    if (sink == 0) std::cout << "(no keypoints)\n";
+    std::cout << std::fixed << std::setw(6) << size << std::setprecision(3) << std::setw(10)
+              << median(orbMs) << std::setw(14) << median(locMs) << std::setw(10) << median(ratio)
+              << std::setw(15) << median(perMs) << std::setw(13) << median(maskMs) << std::setw(10)
+              << std::setprecision(1) << matches / rec.frames.size() << "\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 Command addBenchLocalize(CLI::App& bench) {
   auto* sub = bench.add_subcommand(
-      "localize", "Localizer step (perception + ORB + matching + Kabsch + EKF) vs ORB alone");
-  struct Opts {
-    std::string scene = "2BedroomApartment";
-    std::vector<int> sizes{128, 256};
-    int frames = 300, repeats = 5;
-  };
-  auto o = std::make_shared<Opts>();
+      "localize", "Localizer step (ORB + matching + Kabsch + EKF + gate) vs ORB alone");
+  auto o = std::make_shared<BenchOpts>();
   sub->add_option("--scene", o->scene, "example home name or path")->capture_default_str();
   sub->add_option("--sizes", o->sizes, "image sizes, pixels")
       ->delimiter(',')
@@ -203,53 +273,7 @@ Command addBenchLocalize(CLI::App& bench) {
   sub->add_option("--repeats", o->repeats, "repeats; medians are reported")
       ->capture_default_str()
       ->check(CLI::Range(1, 100));
-  return {
-      sub, [o] {
-        std::cout << "bench localize: " << o->scene << ", " << o->frames
-                  << "-frame exploration route, median of " << o->repeats << " repeats\n"
-                  << std::setw(6) << "size" << std::setw(14) << "ORB ms" << std::setw(16)
-                  << "ORB/mask ms" << std::setw(16) << "localizer ms" << std::setw(14) << "loc/ORB"
-                  << std::setw(12) << "matches"
-                  << "\n";
-        for (int size : o->sizes) {
-          const Recorded rec = recordRoute(o->scene, size, o->frames);
-          std::vector<double> orbMs, maskMs, locMs;
-          double matches = 0;
-          for (int r = 0; r < o->repeats; ++r) {
-            localization::OrbConfig oc;
-            const localization::OrbExtractor orb(oc);
-            auto t0 = Clock::now();
-            std::size_t sink = 0;
-            for (const auto& f : rec.frames) sink += orb.extract(f).size();
-            orbMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count() /
-                            rec.frames.size());
-            oc.perMask = true;
-            const localization::OrbExtractor perMask(oc);
-            t0 = Clock::now();
-            for (const auto& f : rec.frames) sink += perMask.extract(f).size();
-            maskMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count() /
-                             rec.frames.size());
-            localization::Localizer loc;
-            matches = 0;
-            t0 = Clock::now();
-            loc.observeStart(rec.frames[0]);
-            sink += perception::perceive(rec.frames[0]).size();
-            for (std::size_t k = 1; k < rec.frames.size(); ++k) {
-              sink += perception::perceive(rec.frames[k]).size();
-              matches += loc.step(rec.actions[k - 1], rec.frames[k]).matches;
-            }
-            locMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count() /
-                            rec.frames.size());
-            if (sink == 0) std::cout << "(no keypoints)\n";
-          }
-          const double orbT = median(orbMs), locT = median(locMs);
-          std::cout << std::fixed << std::setw(6) << size << std::setprecision(3) << std::setw(14)
-                    << orbT << std::setw(16) << median(maskMs) << std::setw(16) << locT
-                    << std::setw(14) << locT / orbT << std::setw(12) << std::setprecision(1)
-                    << matches / rec.frames.size() << "\n";
-        }
-        return 0;
-      }};
+  return {sub, [o] { return benchLocalize(*o); }};
 }
 
 }  // namespace toponav::app

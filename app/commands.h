@@ -25,6 +25,9 @@ Command addBenchLocalize(CLI::App& bench);
 Command addEpisode(CLI::App& app);
 /// `bench episode`, registered under the bench subcommand.
 Command addBenchEpisode(CLI::App& bench);
+Command addTrain(CLI::App& app);
+/// `bench train`, registered under the bench subcommand.
+Command addBenchTrain(CLI::App& bench);
 
 /// Median of benchmark repeats (non-empty).
 inline double median(std::vector<double> v) {

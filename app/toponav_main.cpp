@@ -43,7 +43,9 @@ int main(int argc, char** argv) {
                                          addBench(app),
                                          addBenchLocalize(*app.get_subcommand("bench")),
                                          addEpisode(app),
-                                         addBenchEpisode(*app.get_subcommand("bench"))};
+                                         addBenchEpisode(*app.get_subcommand("bench")),
+                                         addTrain(app),
+                                         addBenchTrain(*app.get_subcommand("bench"))};
 
   // CLI11 reports a mistyped subcommand only as "a subcommand is required"; name it instead.
   for (int i = 1; i < argc; ++i) {

@@ -28,8 +28,16 @@ int main(int argc, char** argv) {
                            "2BedroomApartment");
   QCommandLineOption seed("seed", "Episode seed.", "n", "0");
   QCommandLineOption size("size", "Camera image size, pixels.", "px", "256");
-  QCommandLineOption steps("steps", "With --screenshot: drive this many steps first.", "n", "0");
-  parser.addOptions({offscreen, screenshot, scene, seed, size, steps});
+  QCommandLineOption steps("steps", "With --screenshot: run this many episode steps first.", "n",
+                           "0");
+  QCommandLineOption condition("condition", "full, no-ekf, motion-only or gt-pose.", "name",
+                               "full");
+  QCommandLineOption task("task", "1, 2-immediate, 2-terminal, 3-immediate or 3-terminal.", "name",
+                          "1");
+  QCommandLineOption policy("policy", "oracle or random.", "name", "oracle");
+  QCommandLineOption budget("budget", "Elementary actions per episode.", "n", "10000");
+  parser.addOptions(
+      {offscreen, screenshot, scene, seed, size, steps, condition, task, policy, budget});
   parser.process(app);
 
   bool ok = true;
@@ -39,36 +47,47 @@ int main(int argc, char** argv) {
   if (!ok || sizeValue < 16 || sizeValue > 2048) parser.showHelp(2);
   const int stepCount = parser.value(steps).toInt(&ok);
   if (!ok || stepCount < 0) parser.showHelp(2);
+  toponav::widgets::EpisodeSettings settings;
+  settings.condition = parser.value(condition).toStdString();
+  settings.task = parser.value(task).toStdString();
+  settings.policy = parser.value(policy).toStdString();
+  settings.stepBudget = parser.value(budget).toInt(&ok);
+  if (!ok || settings.stepBudget < 1) parser.showHelp(2);
 
   toponav::widgets::MainWindow window;
+  window.setSettings(settings);
   window.show();
   window.openScene(parser.value(scene), sizeValue, seedValue);
 
   if (!parser.isSet(screenshot)) return app.exec();
 
-  // Headless: wait for the first view (or an error), drive, then write the window image.
+  // Headless: wait for the first view (or an error), run the steps, then write the window image.
   const QString path = parser.value(screenshot);
-  int remaining = stepCount, rc = 0;
+  int rc = 0;
+  bool started = false, done = false;
   auto finish = [&](int code) {
+    if (done) return;
+    done = true;
     rc = window.saveScreenshot(path) ? code : 1;
     if (rc == 0) std::printf("wrote %s\n", path.toLocal8Bit().constData());
     app.exit(rc);
   };
   QObject::connect(&window, &toponav::widgets::MainWindow::snapshotShown, &app, [&] {
-    if (remaining-- > 0) {
-      // A fixed pattern: mostly forward, turning when blocked.
-      const auto s = window.lastSnapshot();
-      emit window.stepRequested(s && s->collided ? 'L' : (remaining % 9 == 0 ? 'R' : 'F'));
-    } else {
-      QTimer::singleShot(0, &app, [&] { finish(0); });
+    const auto s = window.lastSnapshot();
+    if (!started && stepCount > 0) {
+      started = true;
+      emit window.stepManyRequested(stepCount);
+    } else if (s->step >= stepCount || s->finished) {
+      // Let the docks lay out and repaint before grabbing.
+      QTimer::singleShot(200, &app, [&] { finish(0); });
     }
   });
   QObject::connect(&window, &toponav::widgets::MainWindow::errorShown, &app, [&](const QString& m) {
     std::fprintf(stderr, "toponav-workbench: %s\n", m.toLocal8Bit().constData());
     finish(1);
   });
-  QTimer::singleShot(300000, &app, [&] {
-    std::fprintf(stderr, "toponav-workbench: no view after 300 s\n");
+  QTimer::singleShot(600000, &app, [&] {
+    std::fprintf(stderr, "toponav-workbench: not done after 600 s\n");
     finish(1);
   });
   return app.exec();

@@ -1,8 +1,13 @@
 set(CMAKE_AUTOMOC ON)
+find_package(QCustomPlotQt6 REQUIRED)
 add_library(toponav_widgets STATIC
+  drift_plots.cpp drift_plots.h
   main_window.cpp main_window.h
+  map_view.cpp map_view.h
   onboard_view.cpp onboard_view.h
-  sim_worker.cpp sim_worker.h)
+  sim_worker.cpp sim_worker.h
+  snapshot.cpp snapshot.h)
 add_library(toponav::widgets ALIAS toponav_widgets)
 target_include_directories(toponav_widgets PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(toponav_widgets PUBLIC toponav::sim Qt6::Widgets)
+target_link_libraries(toponav_widgets PUBLIC toponav::experiment Qt6::Widgets
+  QCustomPlotQt6::QCustomPlotQt6)

@@ -1,24 +1,49 @@
 #include "widgets/main_window.h"
 
 #include <QApplication>
+#include <QCloseEvent>
+#include <QComboBox>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QFileInfo>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPixmap>
 #include <QStatusBar>
+#include <QToolBar>
 
 #include "core/common/log.h"
 #include "core/common/paths.h"
 #include "core/common/version.h"
+#include "widgets/drift_plots.h"
+#include "widgets/map_view.h"
 #include "widgets/onboard_view.h"
 
 namespace toponav::widgets {
 
+namespace {
+QDockWidget* dock(QMainWindow* w, const QString& title, const char* name, QWidget* content) {
+  auto* d = new QDockWidget(title, w);
+  d->setObjectName(QString::fromLatin1(name));
+  d->setWidget(content);
+  return d;
+}
+
+QComboBox* combo(QWidget* parent, const QStringList& items, const QString& tip) {
+  auto* c = new QComboBox(parent);
+  c->addItems(items);
+  c->setToolTip(tip);
+  c->setFocusPolicy(Qt::ClickFocus);  // keep Space for stepping
+  return c;
+}
+}  // namespace
+
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   qRegisterMetaType<SnapshotPtr>("toponav::widgets::SnapshotPtr");
+  qRegisterMetaType<EpisodeSettings>("toponav::widgets::EpisodeSettings");
   setWindowTitle(QStringLiteral("toponav workbench %1").arg(QString::fromUtf8(kVersion)));
-  resize(1000, 620);
+  resize(1440, 900);
   setDockNestingEnabled(true);
   // Docks only; the central area stays empty.
   auto* centre = new QWidget(this);
@@ -26,42 +51,44 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setCentralWidget(centre);
 
   onboard_ = new OnboardView(this);
-  auto* viewDock = new QDockWidget(tr("Onboard view"), this);
-  viewDock->setObjectName("onboardDock");
-  viewDock->setWidget(onboard_);
-  addDockWidget(Qt::LeftDockWidgetArea, viewDock);
-
   summary_ = new QLabel(tr("No episode"), this);
   summary_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
   summary_->setMargin(8);
+  summary_->setWordWrap(true);
   summary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  auto* summaryDock = new QDockWidget(tr("Episode"), this);
-  summaryDock->setObjectName("episodeDock");
-  summaryDock->setWidget(summary_);
-  addDockWidget(Qt::RightDockWidgetArea, summaryDock);
+  map_ = new MapView(this);
+  plots_ = new DriftPlots(this);
+  connect(plots_, &DriftPlots::cursorMoved, map_, &MapView::setCursorStep);
+
+  QDockWidget* viewDock = dock(this, tr("Onboard view"), "onboardDock", onboard_);
+  QDockWidget* summaryDock = dock(this, tr("Episode"), "episodeDock", summary_);
+  QDockWidget* mapDock = dock(this, tr("Top-down map"), "mapDock", map_);
+  QDockWidget* plotDock = dock(this, tr("Drift"), "driftDock", plots_);
+  addDockWidget(Qt::LeftDockWidgetArea, viewDock);
+  splitDockWidget(viewDock, summaryDock, Qt::Vertical);
+  addDockWidget(Qt::RightDockWidgetArea, mapDock);
+  splitDockWidget(mapDock, plotDock, Qt::Horizontal);
+  resizeDocks({viewDock, mapDock, plotDock}, {330, 620, 480}, Qt::Horizontal);
+  resizeDocks({viewDock, summaryDock}, {380, 420}, Qt::Vertical);
 
   worker_ = new SimWorker;
   worker_->moveToThread(&thread_);
   connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
+  connect(this, &MainWindow::settingsRequested, worker_, &SimWorker::setSettings);
   connect(this, &MainWindow::loadRequested, worker_, &SimWorker::load);
   connect(this, &MainWindow::resetRequested, worker_, &SimWorker::reset);
-  connect(this, &MainWindow::stepRequested, worker_, &SimWorker::step);
-  connect(worker_, &SimWorker::snapshotReady, this, &MainWindow::showSnapshot);
+  connect(this, &MainWindow::stepManyRequested, worker_, &SimWorker::stepMany);
+  connect(this, &MainWindow::macroRequested, worker_, &SimWorker::stepMacro);
+  connect(this, &MainWindow::runRequested, worker_, &SimWorker::run);
+  connect(this, &MainWindow::pauseRequested, worker_, &SimWorker::pause);
+  connect(worker_, &SimWorker::snapshotAvailable, this, &MainWindow::takeSnapshot);
   connect(worker_, &SimWorker::failed, this, &MainWindow::showError);
+  connect(worker_, &SimWorker::runningChanged, this, &MainWindow::setRunning);
   thread_.start();
 
+  buildToolBar();
   auto* fileMenu = menuBar()->addMenu(tr("&File"));
-  fileMenu->addAction(tr("&Quit"), QKeySequence::Quit, qApp, &QApplication::quit);
-  auto* agentMenu = menuBar()->addMenu(tr("&Agent"));
-  agentMenu->addAction(tr("Move &forward"), QKeySequence(Qt::Key_W), this,
-                       [this] { emit stepRequested('F'); });
-  agentMenu->addAction(tr("Turn &left"), QKeySequence(Qt::Key_A), this,
-                       [this] { emit stepRequested('L'); });
-  agentMenu->addAction(tr("Turn &right"), QKeySequence(Qt::Key_D), this,
-                       [this] { emit stepRequested('R'); });
-  agentMenu->addSeparator();
-  agentMenu->addAction(tr("&New episode"), QKeySequence(Qt::Key_N), this,
-                       [this] { emit resetRequested(last_ ? last_->seed + 1 : 0); });
+  fileMenu->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
   auto* viewMenu = menuBar()->addMenu(tr("&View"));
   viewMenu->addAction(tr("&RGB"), QKeySequence(Qt::Key_1), this,
                       [this] { onboard_->setChannel(OnboardView::Channel::Rgb); });
@@ -69,43 +96,196 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
                       [this] { onboard_->setChannel(OnboardView::Channel::Depth); });
   viewMenu->addAction(tr("&Instance ids"), QKeySequence(Qt::Key_3), this,
                       [this] { onboard_->setChannel(OnboardView::Channel::Ids); });
+  viewMenu->addAction(tr("&Fit map"), QKeySequence(Qt::Key_F), map_, &MapView::fit);
+  viewMenu->addSeparator();
+  for (QDockWidget* d : {viewDock, summaryDock, mapDock, plotDock})
+    viewMenu->addAction(d->toggleViewAction());
   auto* helpMenu = menuBar()->addMenu(tr("&Help"));
   helpMenu->addAction(tr("&About"), this, [this] {
     QMessageBox::about(this, tr("About toponav"),
                        tr("toponav %1: macro-action topological navigation under noisy "
-                          "localization.\n\nW forward, A / D turn, N new episode, 1-3 channels.")
+                          "localization.\n\nSpace step, M macro, R run / pause, N new episode, "
+                          "1-3 camera channel, F fit map; wheel zooms and drag pans the map; "
+                          "click the plots to move the time cursor, right click to follow.")
                            .arg(QString::fromUtf8(kVersion)));
   });
 
   status_ = new QLabel(this);
-  status_->setText(tr("Data: %1").arg(QString::fromStdString(sweetHome3dDir())));
+  // The folder goes in the tooltip: screenshots of the window should not carry local paths.
+  const QString data = QString::fromStdString(sweetHome3dDir());
+  const bool found = QFileInfo::exists(data);
+  status_->setText(found ? tr("Sweet Home 3D data found")
+                         : tr("Sweet Home 3D data missing: run scripts/setup.sh"));
+  status_->setToolTip(data);
   statusBar()->addPermanentWidget(status_);
   statusBar()->showMessage(tr("Ready"));
 }
 
-MainWindow::~MainWindow() {
+void MainWindow::buildToolBar() {
+  auto* bar = addToolBar(tr("Episode"));
+  bar->setObjectName("episodeToolBar");
+  bar->setMovable(false);
+  auto* agentMenu = menuBar()->addMenu(tr("&Episode"));
+  auto add = [&](const QString& text, const QKeySequence& key, auto slot) {
+    QAction* a = agentMenu->addAction(text, key, this, slot);
+    a->setShortcutContext(Qt::ApplicationShortcut);
+    a->setToolTip(QStringLiteral("%1 (%2)").arg(text, key.toString()));
+    bar->addAction(a);
+    return a;
+  };
+  add(tr("Step"), QKeySequence(Qt::Key_Space), [this] { stepOnce(); });
+  add(tr("Macro"), QKeySequence(Qt::Key_M), [this] { stepMacro(); });
+  runAction_ = add(tr("Run"), QKeySequence(Qt::Key_R), [this] { toggleRun(); });
+  add(tr("New episode"), QKeySequence(Qt::Key_N), [this] { newEpisode(); });
+  bar->addSeparator();
+  bar->addWidget(new QLabel(tr(" speed "), bar));
+  speed_ = new QDoubleSpinBox(bar);
+  speed_->setRange(0, 2000);
+  speed_->setValue(30);
+  speed_->setSuffix(tr(" steps/s"));
+  speed_->setSpecialValueText(tr("max"));
+  speed_->setFocusPolicy(Qt::ClickFocus);
+  speed_->setToolTip(tr("Run speed (0 = as fast as possible); applies on the next Run"));
+  bar->addWidget(speed_);
+  bar->addSeparator();
+  bar->addWidget(new QLabel(tr(" condition "), bar));
+  condition_ = combo(bar, {"full", "no-ekf", "motion-only", "gt-pose"},
+                     tr("Pose condition; applies from the next episode (N)"));
+  bar->addWidget(condition_);
+  bar->addWidget(new QLabel(tr(" task "), bar));
+  task_ = combo(bar, {"1", "2-immediate", "2-terminal", "3-immediate", "3-terminal"},
+                tr("Task type; applies from the next episode (N)"));
+  bar->addWidget(task_);
+  bar->addWidget(new QLabel(tr(" policy "), bar));
+  policy_ = combo(bar, {"oracle", "random"}, tr("Macro policy; applies from the next episode (N)"));
+  bar->addWidget(policy_);
+  for (QComboBox* c : {condition_, task_, policy_})
+    connect(c, qOverload<int>(&QComboBox::activated), this,
+            [this] { emit settingsRequested(settings()); });
+}
+
+MainWindow::~MainWindow() { stopWorker(); }
+
+void MainWindow::stopWorker() {
+  if (!thread_.isRunning()) return;
+  worker_->requestStop();  // ends a running macro or run at its next step
   thread_.quit();
   thread_.wait();
 }
 
+void MainWindow::closeEvent(QCloseEvent* e) {
+  stopWorker();
+  e->accept();
+}
+
+EpisodeSettings MainWindow::settings() const {
+  EpisodeSettings s;
+  s.condition = condition_->currentText().toStdString();
+  s.task = task_->currentText().toStdString();
+  s.policy = policy_->currentText().toStdString();
+  s.stepBudget = stepBudget_;
+  return s;
+}
+
+void MainWindow::setSettings(const EpisodeSettings& s) {
+  auto pick = [](QComboBox* c, const std::string& v) {
+    const int i = c->findText(QString::fromStdString(v));
+    if (i >= 0) {
+      c->setCurrentIndex(i);
+    } else {
+      // Unknown names reach the worker, which reports them as an error.
+      c->addItem(QString::fromStdString(v));
+      c->setCurrentIndex(c->count() - 1);
+    }
+  };
+  pick(condition_, s.condition);
+  pick(task_, s.task);
+  pick(policy_, s.policy);
+  stepBudget_ = s.stepBudget;
+  emit settingsRequested(s);
+}
+
 void MainWindow::openScene(const QString& scene, int imageSize, quint64 seed) {
   statusBar()->showMessage(tr("Loading %1 ...").arg(scene));
+  nextSeed_ = seed + 1;
+  emit settingsRequested(settings());
   emit loadRequested(scene, imageSize, seed);
+}
+
+void MainWindow::toggleRun() {
+  if (running_)
+    emit pauseRequested();
+  else
+    emit runRequested(speed_->value());
+}
+
+void MainWindow::newEpisode() {
+  emit settingsRequested(settings());
+  emit resetRequested(last_ ? last_->seed + 1 : nextSeed_++);
+}
+
+void MainWindow::setRunning(bool on) {
+  running_ = on;
+  runAction_->setText(on ? tr("Pause") : tr("Run"));
+}
+
+void MainWindow::takeSnapshot() {
+  if (SnapshotPtr s = worker_->takeSnapshot()) showSnapshot(std::move(s));
 }
 
 void MainWindow::showSnapshot(SnapshotPtr s) {
   last_ = s;
   onboard_->show(s);
-  summary_->setText(tr("<b>%1</b><br>episode seed %2<br>step %3<br>true pose x %4 m, z %5 m, "
-                       "yaw %6°<br>%7<br>objects in view: %8")
-                        .arg(s->scene)
-                        .arg(s->seed)
-                        .arg(s->step)
-                        .arg(s->truePose.x(), 0, 'f', 2)
-                        .arg(s->truePose.z(), 0, 'f', 2)
-                        .arg(rad2deg(s->truePose.yaw()), 0, 'f', 1)
-                        .arg(s->collided ? tr("<font color=red>collided</font>") : tr("free"))
-                        .arg(s->visibleObjects));
+  map_->show(s);
+  plots_->show(s);
+  const StepSample* m = s->samples.empty() ? nullptr : &s->samples.back();
+  const QString measured = !m || !m->measured
+                               ? tr("no measurement")
+                               : (m->accepted ? tr("<font color=green>accepted</font>")
+                                              : tr("<font color=red>rejected by the gate</font>"));
+  QString state = s->finished ? (s->success ? tr("<font color=green><b>success</b></font>")
+                                            : tr("<font color=red><b>failed</b></font>"))
+                              : s->phase;
+  summary_->setText(
+      tr("<b>%1</b><br>seed %2 · %3 · task %4 · %5<br><br>"
+         "step <b>%6</b> · %7<br>macro target %8 · current target %9<br>"
+         "progress %10 / %11 · macros %12 · FOUNDs %13 (%14 arrived)<br>%15<br><br>"
+         "<b>true</b> x %16 m, z %17 m, yaw %18°<br><b>estimate</b> x %19 m, z %20 m, yaw %21° "
+         "<i>(start frame)</i><br>error %22 m, %23° · σ %24 m, %25°<br>%26 matches, %27<br>"
+         "RMSE so far %28 m, %29°<br><br>%30 · objects in view %31<br>map: %32 nodes, %33 "
+         "objects")
+          .arg(s->scene)
+          .arg(s->seed)
+          .arg(QString::fromStdString(s->settings.condition),
+               QString::fromStdString(s->settings.task), QString::fromStdString(s->settings.policy))
+          .arg(s->step)
+          .arg(state)
+          .arg(s->macroTarget)
+          .arg(s->currentTarget)
+          .arg(s->progress)
+          .arg(s->numTargets)
+          .arg(s->macros)
+          .arg(s->founds)
+          .arg(s->foundsArrived)
+          .arg(s->lastFound.isEmpty() ? tr("no FOUND yet") : tr("last FOUND: ") + s->lastFound)
+          .arg(s->trueStart.x(), 0, 'f', 2)
+          .arg(s->trueStart.z(), 0, 'f', 2)
+          .arg(rad2deg(s->trueStart.yaw()), 0, 'f', 1)
+          .arg(s->estStart.x(), 0, 'f', 2)
+          .arg(s->estStart.z(), 0, 'f', 2)
+          .arg(rad2deg(s->estStart.yaw()), 0, 'f', 1)
+          .arg(m ? m->posError : 0.0, 0, 'f', 3)
+          .arg(m ? m->yawErrorDeg : 0.0, 0, 'f', 2)
+          .arg(m ? m->sigmaPos : 0.0, 0, 'f', 3)
+          .arg(m ? m->sigmaYawDeg : 0.0, 0, 'f', 2)
+          .arg(m ? m->matches : 0)
+          .arg(measured)
+          .arg(s->posRmse, 0, 'f', 3)
+          .arg(s->yawRmseDeg, 0, 'f', 2)
+          .arg(s->collided ? tr("<font color=red>collided</font>") : tr("free"))
+          .arg(s->visibleObjects)
+          .arg(s->nodes.size())
+          .arg(s->objects.size()));
   statusBar()->showMessage(tr("%1, step %2").arg(s->scene).arg(s->step));
   emit snapshotShown();
 }

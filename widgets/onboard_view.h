@@ -3,7 +3,7 @@
 
 #include <QWidget>
 
-#include "widgets/sim_worker.h"
+#include "widgets/snapshot.h"
 
 class QComboBox;
 class QLabel;

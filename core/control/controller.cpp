@@ -238,7 +238,7 @@ ControlStep Controller::homeStep(const ControlInput& in,
   const bool bumped = lastAction_ == Action::MoveForward && in.observation->collided;
   if (bumped) {
     // Touching it, centred: as close as the body allows.
-    if (std::fabs(b) <= tol && d <= config_.arriveDistance + 0.5)
+    if (std::fabs(b) <= tol && d <= config_.contactDistance)
       return found(FoundCause::Arrived, "arrived (contact)");
     if (d > lastDistance_ - 0.05 && ++bumps_ >= config_.maxBumps) return stall(in, "blocked");
   } else if (lastAction_ == Action::MoveForward) {

@@ -32,23 +32,23 @@
 namespace toponav::control {
 
 struct ControllerConfig {
-  double turnDeg = 10.0;             ///< degrees, the commanded turn
-  double faceToleranceDeg = 6.0;     ///< degrees; a waypoint farther off the heading is turned to
-  double waypointReached = 0.2;      ///< metres
-  double homingRange = 2.5;          ///< metres; a visible target this near switches to homing
-  double arriveDistance = 0.6;       ///< metres, camera to the target's median surface point
-  double homingToleranceDeg = 8.0;   ///< degrees; the target's bearing beyond this is turned to
-  double goalNodeMaxDistance = 3.0;  ///< metres; goal nodes saw the object from at most this far
-  int lookAroundTurns = 36;          ///< turns of a look-around (36 × 10° = a full turn)
-  int macroTimeout = 800;            ///< elementary steps before a macro gives up
-  int stallWindow = 24;              ///< steps in which a waypoint must come 0.1 m closer
-  int maxBumps = 3;                  ///< consecutive bumps that count as a stall
-  int maxRecoveries = 3;             ///< stalls per macro before it gives up
-  int maxGoals = 3;                  ///< goal nodes searched before the macro gives up
-  int recoverTurns = 9;              ///< turns of a recovery (90°)
-  int recoverSteps = 2;              ///< forward steps of a recovery
-  int lostPatience = 40;             ///< homing steps without seeing the target before re-planning
-  int exploreSteps = 30;             ///< longest straight leg of an exploration walk
+  double turnDeg = 10.0;            ///< degrees, the commanded turn
+  double faceToleranceDeg = 6.0;    ///< degrees; a waypoint farther off the heading is turned to
+  double waypointReached = 0.2;     ///< metres
+  double homingRange = 2.5;         ///< metres; a visible target this near switches to homing
+  double arriveDistance = 0.6;      ///< metres, camera to the target's median surface point
+  double contactDistance = 1.1;     ///< metres; a centred bump this near the target arrives too
+  double homingToleranceDeg = 8.0;  ///< degrees; the target's bearing beyond this is turned to
+  int lookAroundTurns = 36;         ///< turns of a look-around (36 × 10° = a full turn)
+  int macroTimeout = 800;           ///< elementary steps before a macro gives up
+  int stallWindow = 24;             ///< steps in which a waypoint must come 0.1 m closer
+  int maxBumps = 3;                 ///< consecutive bumps that count as a stall
+  int maxRecoveries = 3;            ///< stalls per macro before it gives up
+  int maxGoals = 3;                 ///< goal nodes searched before the macro gives up
+  int recoverTurns = 9;             ///< turns of a recovery (90°)
+  int recoverSteps = 2;             ///< forward steps of a recovery
+  int lostPatience = 40;            ///< homing steps without seeing the target before re-planning
+  int exploreSteps = 30;            ///< longest straight leg of an exploration walk
 };
 template <class V>
 void describe(V& v, ControllerConfig& c) {
@@ -57,8 +57,8 @@ void describe(V& v, ControllerConfig& c) {
   v("waypointReached", c.waypointReached);
   v("homingRange", c.homingRange);
   v("arriveDistance", c.arriveDistance);
+  v("contactDistance", c.contactDistance);
   v("homingToleranceDeg", c.homingToleranceDeg);
-  v("goalNodeMaxDistance", c.goalNodeMaxDistance);
   v("lookAroundTurns", c.lookAroundTurns);
   v("macroTimeout", c.macroTimeout);
   v("stallWindow", c.stallWindow);

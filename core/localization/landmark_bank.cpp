@@ -10,8 +10,84 @@
 
 namespace toponav::localization {
 
+namespace {
+
+// The build targets baseline x86-64 (no -mpopcnt), where __builtin_popcountll is a libgcc call;
+// the matching loop is compiled a second time for CPUs with POPCNT and chosen at run time.
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#define TOPONAV_HAVE_POPCNT_PATH 1
+const bool kCpuHasPopcnt = (__builtin_cpu_init(), __builtin_cpu_supports("popcnt"));
+#define TOPONAV_TARGET_POPCNT __attribute__((target("popcnt")))
+#else
+#define TOPONAV_HAVE_POPCNT_PATH 0
+#endif
+
+/// Best and second-best distance of one descriptor over the anchors born before `frame`.
+struct BestTwo {
+  int best = std::numeric_limits<int>::max();
+  int second = std::numeric_limits<int>::max();
+  int index = -1;
+  void consider(int d, int a) {
+    if (d < best) {
+      second = best;
+      best = d;
+      index = a;
+    } else if (d < second) {
+      second = d;
+    }
+  }
+};
+
+BestTwo bestTwoPortable(const Descriptor& q, const std::vector<Anchor>& bank, int frame) {
+  BestTwo b;
+  for (std::size_t a = 0; a < bank.size(); ++a) {
+    if (bank[a].created >= frame) continue;  // born in this frame: not a correspondence
+    b.consider(cv::hal::normHamming(q.data(), bank[a].descriptor.data(), 32), static_cast<int>(a));
+  }
+  return b;
+}
+
+#if TOPONAV_HAVE_POPCNT_PATH
+TOPONAV_TARGET_POPCNT inline int hammingPopcnt(const std::uint64_t q[4], const Descriptor& d) {
+  std::uint64_t x[4];
+  std::memcpy(x, d.data(), sizeof x);
+  return __builtin_popcountll(q[0] ^ x[0]) + __builtin_popcountll(q[1] ^ x[1]) +
+         __builtin_popcountll(q[2] ^ x[2]) + __builtin_popcountll(q[3] ^ x[3]);
+}
+
+TOPONAV_TARGET_POPCNT BestTwo bestTwoPopcnt(const Descriptor& q, const std::vector<Anchor>& bank,
+                                            int frame) {
+  std::uint64_t q4[4];
+  std::memcpy(q4, q.data(), sizeof q4);
+  BestTwo b;
+  for (std::size_t a = 0; a < bank.size(); ++a) {
+    if (bank[a].created >= frame) continue;  // born in this frame: not a correspondence
+    b.consider(hammingPopcnt(q4, bank[a].descriptor), static_cast<int>(a));
+  }
+  return b;
+}
+#endif
+
+BestTwo bestTwo(const Descriptor& q, const std::vector<Anchor>& bank, int frame) {
+#if TOPONAV_HAVE_POPCNT_PATH
+  if (kCpuHasPopcnt) return bestTwoPopcnt(q, bank, frame);
+#endif
+  return bestTwoPortable(q, bank, frame);
+}
+
+}  // namespace
+
+static_assert(sizeof(Descriptor) == 32, "ORB descriptors are 256 bits");
+
 int hamming(const Descriptor& a, const Descriptor& b) {
-  // OpenCV's SIMD popcount; std::bitset::count falls back to a slow libgcc call without -mpopcnt.
+#if TOPONAV_HAVE_POPCNT_PATH
+  if (kCpuHasPopcnt) {
+    std::uint64_t q[4];
+    std::memcpy(q, a.data(), sizeof q);
+    return hammingPopcnt(q, b);
+  }
+#endif
+  // OpenCV's SIMD popcount (std::bitset::count is a slow libgcc call without -mpopcnt).
   return cv::hal::normHamming(a.data(), b.data(), static_cast<int>(a.size()));
 }
 
@@ -88,22 +164,12 @@ std::vector<Match> LandmarkBank::match(std::uint32_t object,
   if (it == banks_.end()) return out;
   std::vector<Anchor>& bank = it->second;
   std::vector<Match> candidates;
+  candidates.reserve(keypoints.size());
   for (std::size_t k = 0; k < keypoints.size(); ++k) {
-    int best = std::numeric_limits<int>::max(), second = best, bestIdx = -1;
-    for (std::size_t a = 0; a < bank.size(); ++a) {
-      if (bank[a].created >= frame) continue;  // born in this frame: not a correspondence
-      const int d = hamming(keypoints[k]->descriptor, bank[a].descriptor);
-      if (d < best) {
-        second = best;
-        best = d;
-        bestIdx = static_cast<int>(a);
-      } else if (d < second) {
-        second = d;
-      }
-    }
-    if (bestIdx < 0 || best > cfg_.maxHamming) continue;
-    if (second != std::numeric_limits<int>::max() && best > cfg_.ratio * second) continue;
-    candidates.push_back({static_cast<int>(k), bestIdx, best});
+    const BestTwo b = bestTwo(keypoints[k]->descriptor, bank, frame);
+    if (b.index < 0 || b.best > cfg_.maxHamming) continue;
+    if (b.second != std::numeric_limits<int>::max() && b.best > cfg_.ratio * b.second) continue;
+    candidates.push_back({static_cast<int>(k), b.index, b.best});
   }
   // One keypoint per anchor: keep the closest.
   std::sort(candidates.begin(), candidates.end(),

@@ -1,6 +1,8 @@
 #include "core/localization/localizer.h"
 
+#include <algorithm>
 #include <map>
+#include <numeric>
 
 #include "core/common/check.h"
 
@@ -94,22 +96,32 @@ void Localizer::measure(const Observation& obs) {
   kps_ = orb_.extract(obs);
   const std::vector<Keypoint>& kps = kps_;
   last_.keypoints = static_cast<int>(kps.size());
-  std::map<std::uint32_t, std::vector<int>> byObject;
-  for (int i = 0; i < static_cast<int>(kps.size()); ++i) byObject[kps[i].object].push_back(i);
+  // Keypoints grouped by object (ascending id, frame order inside a group), one sort instead of
+  // a map of vectors per frame.
+  std::vector<int> order(kps.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return kps[a].object != kps[b].object ? kps[a].object < kps[b].object : a < b;
+  });
 
   std::vector<Correspondence> pairs;
   matched_.assign(kps.size(), 0);
-  std::vector<char>& matched = matched_;
-  for (const auto& [id, idx] : byObject) {
-    std::vector<const Keypoint*> list;
-    for (int i : idx) list.push_back(&kps[i]);
+  std::vector<const Keypoint*> list;
+  list.reserve(kps.size());
+  for (std::size_t g = 0; g < order.size();) {
+    const std::uint32_t id = kps[order[g]].object;
+    std::size_t end = g;
+    list.clear();
+    while (end < order.size() && kps[order[end]].object == id) list.push_back(&kps[order[end++]]);
     const auto ms = bank_.match(id, list, frame_);
     if (!ms.empty()) ++last_.objectsMatched;
+    const std::vector<Anchor>& anchors = bank_.anchors(id);
     for (const Match& mm : ms) {
-      const Anchor& a = bank_.anchors(id)[mm.anchor];
+      const Anchor& a = anchors[mm.anchor];
       pairs.push_back({groundLocal(list[mm.keypoint]->camera), {a.map[0], a.map[2]}});
-      matched[idx[mm.keypoint]] = 1;
+      matched_[order[g + mm.keypoint]] = 1;
     }
+    g = end;
   }
   last_.matches = static_cast<int>(pairs.size());
 

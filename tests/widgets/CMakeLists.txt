@@ -2,3 +2,7 @@ toponav_test(test_widgets
   SOURCES test_main_window.cpp
   DEPS toponav::widgets Qt6::Widgets Qt6::Test
   LABELS gui)
+toponav_test(test_widget_snapshot
+  SOURCES test_snapshot.cpp
+  DEPS toponav::widgets
+  LABELS gui)

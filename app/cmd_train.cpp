@@ -1,0 +1,197 @@
+// toponav train: trains the macro-action DQN for one scene, task and pose condition; writes a
+// learning curve and checkpoints. toponav bench train: environment steps/s while training vs
+// plain episodes (the learning overhead).
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "app/commands.h"
+#include "core/common/check.h"
+#include "core/common/json_util.h"
+#include "core/experiment/episode_runner.h"
+#include "core/experiment/trainer.h"
+
+namespace toponav::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct TrainOpts {
+  std::string scene = "2BedroomApartment", task = "1", condition = "full", out, config;
+  std::uint64_t seed = 0;
+  int episodes = 300, size = 128, budget = 10000, evalEvery = -1, evalEpisodes = -1, threads = 1;
+};
+
+void addOptions(CLI::App* sub, TrainOpts& o) {
+  sub->add_option("--scene", o.scene, "example home name or path")->capture_default_str();
+  sub->add_option("--task", o.task, "1, 2-immediate, 2-terminal, 3-immediate or 3-terminal")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"1", "2-immediate", "2-terminal", "3-immediate", "3-terminal"}));
+  sub->add_option("--condition", o.condition, "full, no-ekf, motion-only or gt-pose")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"full", "no-ekf", "motion-only", "gt-pose"}));
+  sub->add_option("--seed", o.seed, "training seed (weights, exploration, episodes)")
+      ->capture_default_str();
+  sub->add_option("--size", o.size, "image size, pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(32, 1024));
+  sub->add_option("--budget", o.budget, "elementary actions per episode")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  sub->add_option("--threads", o.threads, "torch threads")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+}
+
+experiment::RunnerConfig runnerConfig(const TrainOpts& o) {
+  experiment::RunnerConfig rc;
+  rc.task = enumFromName<experiment::TaskType>(o.task, "", "--task");
+  rc.condition = enumFromName<localization::PoseCondition>(o.condition, "", "--condition");
+  rc.stepBudget = o.budget;
+  return rc;
+}
+
+sim::SimConfig simConfig(const TrainOpts& o) {
+  sim::SimConfig sc;
+  sc.scene = o.scene;
+  sc.render.width = sc.render.height = o.size;
+  return sc;
+}
+
+experiment::TrainerConfig trainerConfig(const TrainOpts& o) {
+  experiment::TrainerConfig tc;
+  if (!o.config.empty()) {
+    JsonReadContext ctx{o.config, {}};
+    fromJson(readJsonFile(o.config), tc, ctx);
+  }
+  tc.episodes = o.episodes;
+  tc.dqn.seed = o.seed;
+  tc.dqn.threads = o.threads;
+  if (o.evalEvery >= 0) tc.evalEvery = o.evalEvery;
+  if (o.evalEpisodes >= 0) tc.evalEpisodes = o.evalEpisodes;
+  return tc;
+}
+
+learning::CheckpointInfo provenance(const TrainOpts& o) {
+  learning::CheckpointInfo info;
+  info.scenes = {o.scene};
+  info.task = o.task;
+  info.condition = o.condition;
+  info.seed = o.seed;
+  return info;
+}
+
+std::string duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  const long long t = static_cast<long long>(s + 0.5);
+  std::ostringstream os;
+  if (t >= 3600)
+    os << t / 3600 << "h" << std::setw(2) << std::setfill('0') << (t / 60) % 60 << "m";
+  else if (t >= 60)
+    os << t / 60 << "m" << std::setw(2) << std::setfill('0') << t % 60 << "s";
+  else
+    os << t << "s";
+  return os.str();
+}
+
+}  // namespace
+
+Command addTrain(CLI::App& app) {
+  auto* sub = app.add_subcommand(
+      "train", "Train the macro-action DQN; learning_curve.csv and checkpoints in --out");
+  auto o = std::make_shared<TrainOpts>();
+  addOptions(sub, *o);
+  sub->add_option("--episodes", o->episodes, "training episodes")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000000));
+  sub->add_option("--eval-every", o->evalEvery,
+                  "episodes between greedy evaluations (default: the config's, 50)");
+  sub->add_option("--eval-episodes", o->evalEpisodes,
+                  "greedy episodes per evaluation (default: the config's, 10)");
+  sub->add_option("--config", o->config, "trainer config JSON (TrainerConfig fields)");
+  sub->add_option("--out", o->out, "output directory")->required();
+  return {sub, [o] {
+            sim::Simulator s(simConfig(*o));
+            experiment::EpisodeRunner runner(s, runnerConfig(*o));
+            experiment::Trainer trainer(runner, trainerConfig(*o), provenance(*o));
+            const auto start = Clock::now();
+            trainer.run(
+                o->out, [](const experiment::TrainProgress& p, const experiment::TrainRow& row) {
+                  std::cerr << "\rtrain " << p.episode << "/" << p.episodes << std::fixed
+                            << std::setprecision(1) << "  success " << 100 * p.successRate
+                            << "% genuine " << 100 * p.genuineRate << "%  T "
+                            << std::setprecision(3) << p.temperature << std::setprecision(0) << "  "
+                            << p.stepsPerSecond << " steps/s  ETA " << duration(p.etaSeconds);
+                  if (p.lastEvalGenuine >= 0)
+                    std::cerr << std::setprecision(0) << "  eval genuine "
+                              << 100 * p.lastEvalGenuine << "%";
+                  std::cerr << "   " << std::flush;
+                  if (row.evalGenuine >= 0) std::cerr << "\n";
+                });
+            const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+            std::cerr << "\n";
+            std::cout << "trained " << o->episodes << " episodes in " << duration(wall) << " ("
+                      << std::fixed << std::setprecision(0) << wall << " s; "
+                      << trainer.trainSteps() << " environment steps, "
+                      << trainer.learner().updates() << " updates); checkpoint "
+                      << (std::filesystem::path(o->out) / "policy.json").string() << "\n";
+            return 0;
+          }};
+}
+
+Command addBenchTrain(CLI::App& bench) {
+  auto* sub = bench.add_subcommand(
+      "train", "Environment steps/s while training the DQN vs plain Random-Macro episodes");
+  auto o = std::make_shared<TrainOpts>();
+  o->episodes = 5;
+  o->budget = 3000;
+  addOptions(sub, *o);
+  sub->add_option("--episodes", o->episodes, "episodes per mode")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  return {sub, [o] {
+            sim::Simulator s(simConfig(*o));
+            experiment::EpisodeRunner runner(s, runnerConfig(*o));
+            auto rate = [](long long steps, double secs) { return steps / std::max(1e-9, secs); };
+            // Plain: Random-Macro on the training seeds.
+            control::RandomPolicy random;
+            long long plainSteps = 0;
+            double plainSecs = 0;
+            for (int i = 0; i < o->episodes; ++i) {
+              const auto r = runner.run(experiment::trainEpisodeSeed(o->seed, i), random);
+              plainSteps += r.actions;
+              plainSecs += r.wallSeconds;
+            }
+            // Training: updates from the first batch on (no long warm-up), no evaluation.
+            experiment::TrainerConfig tc = trainerConfig(*o);
+            tc.dqn.warmupTransitions = tc.dqn.batchSize;
+            tc.evalEvery = 0;
+            experiment::Trainer trainer(runner, tc, provenance(*o));
+            for (int i = 0; i < o->episodes; ++i) trainer.trainEpisode(i);
+            const double plain = rate(plainSteps, plainSecs);
+            const double train = rate(trainer.trainSteps(), trainer.trainSeconds());
+            std::cout << "bench train: " << o->scene << ", " << o->size << "², task " << o->task
+                      << ", " << o->condition << ", " << o->episodes << " episodes per mode, "
+                      << "batch " << tc.dqn.batchSize << ", " << tc.updatesPerMacro
+                      << " update(s) per macro\n"
+                      << std::left << std::setw(26) << "mode" << std::setw(10) << "steps"
+                      << std::setw(10) << "seconds"
+                      << "steps/s\n"
+                      << std::fixed << std::setprecision(1) << std::setw(26)
+                      << "plain (Random-Macro)" << std::setw(10) << plainSteps << std::setw(10)
+                      << plainSecs << plain << "\n"
+                      << std::setw(26) << "training (DQN, Boltzmann)" << std::setw(10)
+                      << trainer.trainSteps() << std::setw(10) << trainer.trainSeconds() << train
+                      << "\n"
+                      << std::setprecision(3) << "ratio training/plain: " << train / plain
+                      << "  (target >= 0.667); " << trainer.learner().updates() << " updates\n";
+            return 0;
+          }};
+}
+
+}  // namespace toponav::app

@@ -1,0 +1,118 @@
+#pragma once
+// Trains the macro-action DQN on EpisodeRunner episodes (paper §3.2, §4): a Boltzmann DqnPolicy
+// with a cooling temperature chooses the macros; each finished macro becomes a semi-MDP
+// transition (decision state, chosen object, the macro's reward, the next decision state, the
+// steps in between) and the learner makes a few updates right away. Periodic greedy evaluation
+// episodes on fixed seeds, a learning-curve CSV and checkpoints (latest and best) in a directory.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "core/common/json_util.h"
+#include "core/experiment/episode_runner.h"
+#include "core/experiment/metrics.h"
+#include "core/learning/checkpoint.h"
+#include "core/learning/dqn_learner.h"
+#include "core/learning/dqn_policy.h"
+
+namespace toponav::experiment {
+
+struct TrainerConfig {
+  learning::DqnConfig dqn;
+  int episodes = 300;             ///< training episodes
+  double temperatureStart = 0.3;  ///< Q units, Boltzmann temperature of the first episode
+  double temperatureEnd = 0.02;   ///< Q units, reached after annealFraction of the episodes
+  double annealFraction = 0.6;    ///< of the episodes; geometric cooling, then constant
+  int updatesPerMacro = 1;        ///< learner updates after each finished macro
+  int evalEvery = 50;             ///< training episodes between greedy evaluations (0: none)
+  int evalEpisodes = 10;          ///< greedy episodes per evaluation
+  std::uint64_t evalSeed = 500;   ///< first evaluation seed (then +1, ...)
+  int checkpointEvery = 50;       ///< episodes between checkpoints of the latest weights
+};
+template <class V>
+void describe(V& v, TrainerConfig& c) {
+  v("dqn", c.dqn);
+  v("episodes", c.episodes);
+  v("temperatureStart", c.temperatureStart);
+  v("temperatureEnd", c.temperatureEnd);
+  v("annealFraction", c.annealFraction);
+  v("updatesPerMacro", c.updatesPerMacro);
+  v("evalEvery", c.evalEvery);
+  v("evalEpisodes", c.evalEpisodes);
+  v("evalSeed", c.evalSeed);
+  v("checkpointEvery", c.checkpointEvery);
+}
+
+/// One row of the learning curve.
+struct TrainRow {
+  int episode = 0;  ///< 1-based
+  std::uint64_t seed = 0;
+  bool success = false;
+  bool genuine = false;
+  double reward = 0;
+  int actions = 0;
+  int macros = 0;
+  double temperature = 0;
+  double loss = 0;          ///< mean Huber loss of the episode's updates (NaN: none)
+  int updates = 0;          ///< learner updates in the episode
+  double evalSuccess = -1;  ///< fraction, after this episode's evaluation (-1: none)
+  double evalGenuine = -1;  ///< fraction
+  double seconds = 0;       ///< wall time of the training episode (updates included)
+};
+
+/// Running totals, reported after every training episode.
+struct TrainProgress {
+  int episode = 0, episodes = 0;
+  double successRate = 0, genuineRate = 0;  ///< fractions, over the training episodes so far
+  double temperature = 0;
+  double stepsPerSecond = 0;  ///< environment steps per second of training time
+  double etaSeconds = 0;
+  double lastEvalGenuine = -1;
+};
+
+/// Seed of training episode `index` (0-based) for a training seed: disjoint from evaluation
+/// seeds below 10^6.
+std::uint64_t trainEpisodeSeed(std::uint64_t trainSeed, int index);
+
+class Trainer {
+ public:
+  /// `runner` is kept by reference. `provenance` names scenes, task, condition and seed; the
+  /// trainer fills in the episodes, time and evaluation result when it saves.
+  Trainer(EpisodeRunner& runner, const TrainerConfig& config, learning::CheckpointInfo provenance);
+  ~Trainer();
+  const TrainerConfig& config() const { return config_; }
+  learning::DqnLearner& learner() { return *learner_; }
+
+  /// Temperature of training episode `index` (0-based).
+  double temperature(int index) const;
+  /// One Boltzmann training episode with its updates.
+  TrainRow trainEpisode(int index);
+  /// Greedy episodes on the evaluation seeds.
+  Summary evaluate();
+  /// The whole schedule; writes learning_curve.csv, train_config.json, the latest checkpoint
+  /// (outDir/policy.*) and the best by greedy genuine success (outDir/best/policy.*).
+  void run(const std::string& outDir,
+           const std::function<void(const TrainProgress&, const TrainRow&)>& onEpisode = {});
+
+  /// Environment steps and seconds spent in training episodes so far.
+  long long trainSteps() const { return trainSteps_; }
+  double trainSeconds() const { return trainSeconds_; }
+
+ private:
+  void addTransition(std::size_t i, learning::StatePtr next, bool done);
+  void save(const std::string& dir, int episodes, const Summary* eval);
+
+  EpisodeRunner& runner_;
+  TrainerConfig config_;
+  learning::CheckpointInfo provenance_;
+  std::unique_ptr<learning::DqnLearner> learner_;
+  learning::DqnPolicy policy_;
+  double lossSum_ = 0;
+  int lossCount_ = 0;
+  long long trainSteps_ = 0;
+  double trainSeconds_ = 0;
+};
+
+}  // namespace toponav::experiment

@@ -1,0 +1,101 @@
+#include "core/learning/dqn_policy.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/common/check.h"
+#include "core/learning/checkpoint.h"
+
+namespace toponav::learning {
+
+int greedyIndex(const std::vector<float>& q) {
+  TOPONAV_ASSERT(!q.empty());
+  return static_cast<int>(std::max_element(q.begin(), q.end()) - q.begin());
+}
+
+int boltzmannIndex(const std::vector<float>& q, double temperature, double u) {
+  TOPONAV_ASSERT(!q.empty() && temperature > 0);
+  const double top = *std::max_element(q.begin(), q.end());  // shift for stable exp
+  std::vector<double> w(q.size());
+  double sum = 0;
+  for (std::size_t i = 0; i < q.size(); ++i) sum += w[i] = std::exp((q[i] - top) / temperature);
+  double acc = 0;
+  const double pick = u * sum;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    acc += w[i];
+    if (pick < acc) return static_cast<int>(i);
+  }
+  return static_cast<int>(q.size()) - 1;
+}
+
+DqnPolicy::DqnPolicy(const QNetwork& net, bool record)
+    : net_(net), recorder_(net.config().patchSize), record_(record) {}
+
+DqnPolicy::DqnPolicy(std::unique_ptr<const QNetwork> net, bool record)
+    : owned_(std::move(net)), net_(*owned_), recorder_(net_.config().patchSize), record_(record) {}
+
+void DqnPolicy::reset(std::uint64_t episodeSeed) {
+  rng_ = RandomStream(episodeSeed, "dqn-policy");
+  recorder_.reset();
+  decisions_.clear();
+  chosen_.clear();
+  chosenProgress_ = -1;
+}
+
+control::DecisionInput DqnPolicy::candidates(const control::DecisionInput& input) {
+  if (input.progressIndex != chosenProgress_) {
+    chosen_.clear();
+    chosenProgress_ = input.progressIndex;
+  }
+  if (!excludeChosen_) return input;
+  control::DecisionInput out = input;
+  out.objects.clear();
+  for (const auto* o : input.objects)
+    if (!chosen_.count(o->id)) out.objects.push_back(o);
+  if (out.objects.empty()) {  // every known object was chosen: start over
+    chosen_.clear();
+    out.objects = input.objects;
+  }
+  return out;
+}
+
+StatePtr DqnPolicy::capture(const map::TopologicalMap& map, const std::vector<float>& progress,
+                            int progressIndex, int step) {
+  control::DecisionInput in;
+  for (const auto& o : map.objects()) in.objects.push_back(&o);
+  in.progress = progress;
+  in.progressIndex = progressIndex;
+  in.step = step;
+  if (in.objects.empty()) return recorder_.capture(in);
+  // Same candidate rule as choose(), without touching the chosen set.
+  const auto savedChosen = chosen_;
+  const int savedProgress = chosenProgress_;
+  StatePtr s = recorder_.capture(candidates(in));
+  chosen_ = savedChosen;
+  chosenProgress_ = savedProgress;
+  return s;
+}
+
+std::uint32_t DqnPolicy::choose(const control::DecisionInput& input) {
+  TOPONAV_ASSERT(!input.objects.empty());
+  StatePtr state = recorder_.capture(candidates(input));
+  std::vector<float> q = net_.evaluate(*state);
+  const int a = temperature_ > 0 ? boltzmannIndex(q, temperature_, rng_.uniform()) : greedyIndex(q);
+  const std::uint32_t id = state->objects[static_cast<std::size_t>(a)].id;
+  chosen_.insert(id);
+  if (record_) decisions_.push_back({std::move(state), a, std::move(q)});
+  return id;
+}
+
+std::unique_ptr<DqnPolicy> loadGreedyPolicy(const std::string& path, int numTargets) {
+  Checkpoint c = loadCheckpoint(path);
+  if (c.net->config().numTargets != numTargets)
+    throw LoadError(c.json, "network.numTargets",
+                    "the checkpoint was trained for " + std::to_string(c.net->config().numTargets) +
+                        " target(s), the task has " + std::to_string(numTargets));
+  auto p = std::make_unique<DqnPolicy>(std::unique_ptr<const QNetwork>(std::move(c.net)));
+  p->setTemperature(0);
+  return p;
+}
+
+}  // namespace toponav::learning

@@ -1,0 +1,10 @@
+file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${_tests})
+  get_filename_component(n ${src} NAME_WE)
+  if(n STREQUAL "test_trainer")
+    # The trainer sits in experiment/ and runs real episodes: an integration test.
+    toponav_test(learning_${n} SOURCES ${src} DEPS toponav::experiment LABELS integration)
+  else()
+    toponav_test(learning_${n} SOURCES ${src} DEPS toponav::learning LABELS unit)
+  endif()
+endforeach()

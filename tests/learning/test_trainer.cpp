@@ -1,0 +1,151 @@
+// The trainer on real episodes (default apartment, small images, short budgets): one transition
+// per macro, chained states, durations that add up to the episode's steps, the episode's rewards,
+// done only on completion; a learning curve and loadable checkpoints from run().
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/assets/furniture_catalog.h"
+#include "core/experiment/trainer.h"
+
+using namespace toponav;
+using namespace toponav::experiment;
+namespace fs = std::filesystem;
+
+namespace {
+
+bool haveCatalog() { return !assets::FurnitureCatalog().entries().empty(); }
+
+sim::SimConfig smallSim() {
+  sim::SimConfig c;
+  c.render.width = c.render.height = 64;
+  return c;
+}
+
+TrainerConfig smallTrainer() {
+  TrainerConfig c;
+  c.dqn.network.patchSize = 16;
+  c.dqn.network.convChannels = {8, 16};
+  c.dqn.network.featureSize = 16;
+  c.dqn.batchSize = 4;
+  c.dqn.warmupTransitions = 4;
+  c.dqn.threads = 1;
+  c.episodes = 2;
+  c.evalEvery = 2;
+  c.evalEpisodes = 1;
+  c.evalSeed = 77;
+  c.checkpointEvery = 1;
+  return c;
+}
+
+learning::CheckpointInfo info() {
+  learning::CheckpointInfo i;
+  i.scenes = {"2BedroomApartment"};
+  i.task = "2-immediate";
+  i.condition = "gt-pose";
+  i.seed = 3;
+  return i;
+}
+
+}  // namespace
+
+TEST(Trainer, TransitionsFollowTheEpisodesMacros) {
+  if (!haveCatalog()) GTEST_SKIP() << "furniture catalogs missing: run scripts/setup.sh";
+  sim::Simulator sim(smallSim());
+  RunnerConfig rc;
+  rc.task = TaskType::TwoImmediate;
+  rc.condition = localization::PoseCondition::GtPose;
+  rc.stepBudget = 700;
+  EpisodeRunner runner(sim, rc);
+  Trainer trainer(runner, smallTrainer(), info());
+  EXPECT_EQ(trainer.config().dqn.network.numTargets, 2);  // N_T from the task
+  EXPECT_DOUBLE_EQ(trainer.temperature(0), trainer.config().temperatureStart);
+  EXPECT_LT(trainer.temperature(1), trainer.temperature(0));
+  std::size_t before = 0;
+  for (int e = 0; e < 2; ++e) {
+    const TrainRow row = trainer.trainEpisode(e);
+    const EpisodeRecord& r = runner.record();
+    const auto& replay = trainer.learner().replay();
+    ASSERT_EQ(replay.size() - before, static_cast<std::size_t>(r.macros)) << "episode " << e;
+    ASSERT_GT(r.macros, 0);
+    double reward = 0;
+    int steps = 0;
+    for (std::size_t i = before; i < replay.size(); ++i) {
+      const learning::Transition& t = replay.at(i);
+      reward += t.reward;
+      steps += t.duration;
+      EXPECT_EQ(t.state->objects[static_cast<std::size_t>(t.action)].id,
+                runner.macros()[i - before].chosen);
+      EXPECT_EQ(t.state->progress,
+                control::progressOneHot(runner.macros()[i - before].progressBefore, 2));
+      if (i + 1 < replay.size()) {
+        EXPECT_FALSE(t.done);
+        EXPECT_EQ(t.next.get(), replay.at(i + 1).state.get());  // chained
+      }
+    }
+    const learning::Transition& last = replay.at(replay.size() - 1);
+    EXPECT_EQ(last.done, r.success);
+    if (!last.done) {
+      ASSERT_TRUE(last.next);
+      // The candidates of a next decision: known objects, not the one just chosen.
+      EXPECT_GT(last.next->objects.size(), 0u);
+      EXPECT_LE(last.next->objects.size(), static_cast<std::size_t>(r.objectsKnown));
+      if (r.objectsKnown > 1)
+        for (const auto& o : last.next->objects) EXPECT_NE(o.id, runner.macros().back().chosen);
+      EXPECT_EQ(last.next->progress, control::progressOneHot(r.targetsReached, 2));
+    }
+    EXPECT_DOUBLE_EQ(reward, r.reward);
+    EXPECT_EQ(steps, r.actions - replay.at(before).state->step);
+    EXPECT_EQ(row.actions, r.actions);
+    EXPECT_EQ(row.seed, trainEpisodeSeed(3, e));
+    before = replay.size();
+  }
+  EXPECT_GT(trainer.learner().updates(), 0);
+}
+
+TEST(Trainer, RunWritesTheCurveAndLoadableCheckpoints) {
+  if (!haveCatalog()) GTEST_SKIP() << "furniture catalogs missing: run scripts/setup.sh";
+  sim::Simulator sim(smallSim());
+  RunnerConfig rc;
+  rc.task = TaskType::One;
+  rc.condition = localization::PoseCondition::GtPose;
+  rc.stepBudget = 400;
+  EpisodeRunner runner(sim, rc);
+  TrainerConfig tc = smallTrainer();
+  Trainer trainer(runner, tc, info());
+  const fs::path dir = fs::temp_directory_path() / "toponav-trainer-test";
+  fs::remove_all(dir);
+  int calls = 0;
+  trainer.run(dir.string(), [&](const TrainProgress& p, const TrainRow& row) {
+    ++calls;
+    EXPECT_EQ(p.episode, row.episode);
+    EXPECT_GT(p.stepsPerSecond, 0);
+  });
+  EXPECT_EQ(calls, 2);
+  std::ifstream csv(dir / "learning_curve.csv");
+  std::string line;
+  int lines = 0;
+  while (std::getline(csv, line)) ++lines;
+  EXPECT_EQ(lines, 3);  // header + 2 episodes
+  for (const fs::path& ck : {dir, dir / "best"}) {
+    learning::Checkpoint c = learning::loadCheckpoint(ck.string());
+    EXPECT_EQ(c.info.condition, "gt-pose");
+    EXPECT_EQ(c.info.episodes, 2);
+    EXPECT_GE(c.info.evalGenuine, 0.0);
+    EXPECT_EQ(c.net->config().numTargets, 1);
+    EXPECT_EQ(c.training["episodes"], 2);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(TrainerConfig, JsonRoundTrip) {
+  TrainerConfig c = smallTrainer();
+  c.temperatureEnd = 0.01;
+  c.evalSeed = 9;
+  JsonReadContext ctx;
+  TrainerConfig back;
+  fromJson(toJson(c), back, ctx);
+  EXPECT_EQ(toJson(back), toJson(c));
+  EXPECT_TRUE(ctx.warnings.empty());
+}

@@ -1,0 +1,70 @@
+#include <gtest/gtest.h>
+
+#include "core/common/check.h"
+#include "widgets/snapshot.h"
+
+using namespace toponav::widgets;
+
+namespace {
+std::shared_ptr<FrameSnapshot> snap(int episode, std::initializer_list<int> steps) {
+  auto s = std::make_shared<FrameSnapshot>();
+  s->episode = episode;
+  for (int k : steps) {
+    StepSample m;
+    m.step = k;
+    s->samples.push_back(m);
+  }
+  if (!s->samples.empty()) s->step = s->samples.back().step;
+  return s;
+}
+std::vector<int> steps(const SnapshotPtr& s) {
+  std::vector<int> v;
+  for (const auto& m : s->samples) v.push_back(m.step);
+  return v;
+}
+}  // namespace
+
+TEST(EpisodeSettings, JsonRoundTrip) {
+  EpisodeSettings a;
+  a.condition = "no-ekf";
+  a.task = "3-terminal";
+  a.policy = "random";
+  a.stepBudget = 1234;
+  const toponav::Json j = toponav::toJson(a);
+  EpisodeSettings b;
+  toponav::JsonReadContext ctx;
+  toponav::fromJson(j, b, ctx);
+  EXPECT_EQ(b.condition, "no-ekf");
+  EXPECT_EQ(b.task, "3-terminal");
+  EXPECT_EQ(b.policy, "random");
+  EXPECT_EQ(b.stepBudget, 1234);
+  toponav::Json bad = j;
+  bad["stepBudget"] = "many";
+  EXPECT_THROW(toponav::fromJson(bad, b, ctx), toponav::LoadError);
+}
+
+TEST(SnapshotMailbox, NewestWinsAndKeepsEveryStep) {
+  SnapshotMailbox box;
+  EXPECT_EQ(box.take(), nullptr);
+  EXPECT_TRUE(box.put(snap(1, {0})));
+  // Not taken yet: the newer one replaces it, with the older samples in front.
+  EXPECT_FALSE(box.put(snap(1, {1, 2})));
+  EXPECT_FALSE(box.put(snap(1, {3})));
+  SnapshotPtr s = box.take();
+  ASSERT_NE(s, nullptr);
+  EXPECT_EQ(s->step, 3);
+  EXPECT_EQ(steps(s), (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_EQ(box.take(), nullptr);
+  // Taken: the next one starts afresh.
+  EXPECT_TRUE(box.put(snap(1, {4})));
+  EXPECT_EQ(steps(box.take()), (std::vector<int>{4}));
+}
+
+TEST(SnapshotMailbox, ANewEpisodeDropsTheOldSamples) {
+  SnapshotMailbox box;
+  box.put(snap(1, {5, 6}));
+  box.put(snap(2, {0}));
+  const SnapshotPtr s = box.take();
+  EXPECT_EQ(s->episode, 2);
+  EXPECT_EQ(steps(s), (std::vector<int>{0}));
+}

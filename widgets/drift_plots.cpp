@@ -1,0 +1,151 @@
+#include "widgets/drift_plots.h"
+
+#include <qcustomplot.h>
+
+#include <QPainter>
+#include <QVBoxLayout>
+#include <algorithm>
+#include <cmath>
+
+namespace toponav::widgets {
+
+namespace {
+
+QCPGraph* addLine(QCustomPlot* p, const QString& name, const QColor& c, Qt::PenStyle style) {
+  QCPGraph* g = p->addGraph();
+  g->setName(name);
+  g->setPen(QPen(c, 1.5, style));
+  g->setAdaptiveSampling(true);
+  return g;
+}
+
+QCPGraph* addMarks(QCustomPlot* p, const QString& name, const QColor& c,
+                   QCPScatterStyle::ScatterShape shape) {
+  QCPGraph* g = p->addGraph();
+  g->setName(name);
+  g->setLineStyle(QCPGraph::lsNone);
+  g->setPen(QPen(c, 1.5));
+  g->setScatterStyle(QCPScatterStyle(shape, c, 5));
+  return g;
+}
+
+}  // namespace
+
+DriftPlots::DriftPlots(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->setSpacing(0);
+  const QString yLabels[3] = {tr("position (m)"), tr("heading (°)"), tr("matches")};
+  for (int r = 0; r < 3; ++r) {
+    auto* p = new QCustomPlot(this);
+    p->setMinimumHeight(90);
+    p->yAxis->setLabel(yLabels[r]);
+    p->axisRect()->setAutoMargins(QCP::msTop | QCP::msBottom | QCP::msRight);
+    p->axisRect()->setMargins(QMargins(62, 4, 8, 4));
+    p->legend->setVisible(true);
+    p->legend->setFont(QFont(font().family(), 8));
+    p->legend->setRowSpacing(-3);
+    p->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignLeft);
+    if (r == MatchesRow) p->xAxis->setLabel(tr("elementary step"));
+    auto* c = new QCPItemStraightLine(p);
+    c->setPen(QPen(QColor(90, 90, 90), 1, Qt::DotLine));
+    c->point1->setCoords(0, 0);
+    c->point2->setCoords(0, 1);
+    cursors_[r] = c;
+    connect(p, &QCustomPlot::mousePress, this, [this, p](QMouseEvent* e) {
+      if (e->button() == Qt::RightButton) {
+        following_ = true;
+        setCursorStep(lastStep_);
+      } else {
+        mouseAt(p, e->position().x());
+      }
+    });
+    connect(p, &QCustomPlot::mouseMove, this, [this, p](QMouseEvent* e) {
+      if (e->buttons() & Qt::LeftButton) mouseAt(p, e->position().x());
+    });
+    layout->addWidget(p, 1);
+    plots_[r] = p;
+  }
+  addLine(plots_[PositionRow], tr("position error"), QColor(200, 40, 40), Qt::SolidLine);
+  addLine(plots_[PositionRow], tr("EKF σ (major axis)"), QColor(40, 90, 200), Qt::DashLine);
+  addLine(plots_[HeadingRow], tr("heading error"), QColor(200, 40, 40), Qt::SolidLine);
+  addLine(plots_[HeadingRow], tr("EKF yaw σ"), QColor(40, 90, 200), Qt::DashLine);
+  QCPGraph* m = addLine(plots_[MatchesRow], tr("matches"), QColor(110, 110, 110), Qt::SolidLine);
+  m->setLineStyle(QCPGraph::lsStepCenter);
+  addMarks(plots_[MatchesRow], tr("accepted"), QColor(30, 160, 60), QCPScatterStyle::ssDisc);
+  addMarks(plots_[MatchesRow], tr("rejected"), QColor(220, 30, 30), QCPScatterStyle::ssCross);
+  for (QCustomPlot* p : plots_) p->xAxis->setRange(0, 10);
+  setMinimumSize(360, 300);
+}
+
+int DriftPlots::pointCount(Row r) const { return plots_[r]->graph(0)->dataCount(); }
+
+void DriftPlots::clear() {
+  for (QCustomPlot* p : plots_)
+    for (int g = 0; g < p->graphCount(); ++g) p->graph(g)->data()->clear();
+  lastStep_ = 0;
+  following_ = true;
+}
+
+void DriftPlots::show(SnapshotPtr s) {
+  if (!s) return;
+  if (s->episode != episode_) {
+    episode_ = s->episode;
+    clear();
+  }
+  QCustomPlot* pos = plots_[PositionRow];
+  QCustomPlot* head = plots_[HeadingRow];
+  QCustomPlot* mat = plots_[MatchesRow];
+  for (const StepSample& m : s->samples) {
+    const double x = m.step;
+    pos->graph(0)->addData(x, m.posError);
+    pos->graph(1)->addData(x, m.sigmaPos);
+    head->graph(0)->addData(x, m.yawErrorDeg);
+    head->graph(1)->addData(x, m.sigmaYawDeg);
+    mat->graph(0)->addData(x, m.matches);
+    if (m.measured) mat->graph(m.accepted ? 1 : 2)->addData(x, m.matches);
+    lastStep_ = m.step;
+  }
+  for (QCustomPlot* p : plots_) {
+    p->xAxis->setRange(0, std::max(10, lastStep_));
+    bool found = false;
+    QCPRange y(0, 0.1);
+    for (int g = 0; g < p->graphCount(); ++g) {
+      const QCPRange r = p->graph(g)->getValueRange(found);
+      if (found) y.expand(r);
+    }
+    const double pad = 0.08 * (y.upper - y.lower);
+    p->yAxis->setRange(p == head ? y.lower - pad : 0.0, y.upper + pad);
+  }
+  if (following_) setCursorStep(lastStep_);
+  for (QCustomPlot* p : plots_) p->replot(QCustomPlot::rpQueuedReplot);
+}
+
+void DriftPlots::setCursorStep(int step) {
+  cursor_ = step;
+  for (int r = 0; r < 3; ++r) {
+    cursors_[r]->point1->setCoords(step, 0);
+    cursors_[r]->point2->setCoords(step, 1);
+    plots_[r]->replot(QCustomPlot::rpQueuedReplot);
+  }
+  emit cursorMoved(step);
+}
+
+void DriftPlots::mouseAt(QCustomPlot* p, double pixelX) {
+  const int step =
+      std::clamp(static_cast<int>(std::lround(p->xAxis->pixelToCoord(pixelX))), 0, lastStep_);
+  following_ = step >= lastStep_;
+  setCursorStep(step);
+}
+
+bool DriftPlots::savePng(const QString& path, int width, int height) const {
+  QImage img(width, height, QImage::Format_RGB32);
+  img.fill(Qt::white);
+  QPainter painter(&img);
+  const int h = height / 3;
+  for (int r = 0; r < 3; ++r) painter.drawPixmap(0, r * h, plots_[r]->toPixmap(width, h));
+  painter.end();
+  return img.save(path, "PNG");
+}
+
+}  // namespace toponav::widgets

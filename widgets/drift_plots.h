@@ -1,0 +1,48 @@
+#pragma once
+// Drift plots (QCustomPlot), one row each over the elementary step: position error with the
+// EKF's position σ, heading error with the yaw σ, and Kabsch matches per step with accepted
+// (green) and gated-out (red) measurements. A vertical time cursor is shared by all rows: it
+// follows the newest step, or the mouse while a button is held; cursorMoved() reports it.
+
+#include <QWidget>
+#include <array>
+
+#include "widgets/snapshot.h"
+
+class QCustomPlot;
+class QCPItemStraightLine;
+
+namespace toponav::widgets {
+
+class DriftPlots : public QWidget {
+  Q_OBJECT
+ public:
+  explicit DriftPlots(QWidget* parent = nullptr);
+  enum Row { PositionRow, HeadingRow, MatchesRow };
+  QCustomPlot* plot(Row r) const { return plots_[r]; }
+  /// Data points of the first graph of every row (all rows have one per step).
+  int pointCount(Row r) const;
+  int cursorStep() const { return cursor_; }
+  /// Writes the three rows as one PNG; false if it cannot.
+  bool savePng(const QString& path, int width, int height) const;
+
+ public slots:
+  void show(toponav::widgets::SnapshotPtr snapshot);
+  void setCursorStep(int step);
+
+ signals:
+  void cursorMoved(int step);
+
+ private:
+  void clear();
+  void mouseAt(QCustomPlot* p, double pixelX);
+
+  std::array<QCustomPlot*, 3> plots_{};
+  std::array<QCPItemStraightLine*, 3> cursors_{};
+  int episode_ = -1;
+  int cursor_ = -1;
+  int lastStep_ = 0;
+  bool following_ = true;  ///< the cursor tracks the newest step
+};
+
+}  // namespace toponav::widgets

@@ -1,0 +1,238 @@
+#include "widgets/map_view.h"
+
+#include <QMouseEvent>
+#include <QPainter>
+#include <QPainterPath>
+#include <QWheelEvent>
+#include <algorithm>
+#include <cmath>
+
+namespace toponav::widgets {
+
+namespace {
+const QColor kTrue(20, 120, 220);
+const QColor kEst(230, 90, 20);
+const QColor kGraph(120, 120, 120);
+const QColor kRoute(40, 170, 60);
+// χ²(2, 0.95): the 95 % ellipse of a 2-D Gaussian is at sqrt(5.991) σ.
+constexpr double kChi2_95 = 5.991;
+}  // namespace
+
+MapView::MapView(QWidget* parent) : QWidget(parent) {
+  setMinimumSize(320, 280);
+  setMouseTracking(false);
+  setAutoFillBackground(false);
+}
+
+void MapView::show(SnapshotPtr s) {
+  if (!s) return;
+  if (s->episode != episode_) {
+    episode_ = s->episode;
+    truePath_.clear();
+    estPath_.clear();
+    steps_.clear();
+  }
+  for (const StepSample& m : s->samples) {
+    truePath_.push_back({m.trueWorld.x(), m.trueWorld.z()});
+    estPath_.push_back({m.estWorld.x(), m.estWorld.z()});
+    steps_.push_back(m.step);
+  }
+  snap_ = std::move(s);
+  update();
+}
+
+void MapView::setCursorStep(int step) {
+  cursorStep_ = step;
+  update();
+}
+
+void MapView::fit() {
+  zoom_ = 1.0;
+  pan_ = {};
+  update();
+}
+
+QTransform MapView::worldToScreen() const {
+  QRectF world(0, 0, 10, 10);
+  if (snap_ && snap_->plan && !snap_->plan->occupancy.isNull()) {
+    const FloorPlan& f = *snap_->plan;
+    world = QRectF(f.originX, f.originZ, f.occupancy.width() * f.cellSize,
+                   f.occupancy.height() * f.cellSize);
+  }
+  const double margin = 8;
+  const double s =
+      std::min((width() - 2 * margin) / world.width(), (height() - 2 * margin) / world.height()) *
+      zoom_;
+  QTransform t;
+  t.translate(width() / 2.0 + pan_.x(), height() / 2.0 + pan_.y());
+  t.scale(s, s);
+  t.translate(-world.center().x(), -world.center().y());
+  return t;
+}
+
+void MapView::drawPose(QPainter& p, const QTransform& t, const Pose2& pose, const QColor& c) const {
+  const QPointF at = t.map(QPointF(pose.x(), pose.z()));
+  // Forward is (-sin ψ, -cos ψ) in (x, z).
+  const QPointF tip = t.map(
+      QPointF(pose.x() - 0.35 * std::sin(pose.yaw()), pose.z() - 0.35 * std::cos(pose.yaw())));
+  p.setPen(QPen(c.darker(130), 2));
+  p.setBrush(c);
+  p.drawEllipse(at, 5, 5);
+  p.drawLine(at, tip);
+}
+
+void MapView::drawEllipse(QPainter& p, const QTransform& t) const {
+  const auto& c = snap_->covXzWorld;
+  const double a = c[0], b = c[1], d = c[3];
+  if (a + d <= 1e-12) return;
+  const double m = 0.5 * (a + d), r = std::sqrt(0.25 * (a - d) * (a - d) + b * b);
+  const double l1 = std::max(0.0, m + r), l2 = std::max(0.0, m - r);
+  const double angle = 0.5 * std::atan2(2 * b, a - d);  // major axis from +x towards +z
+  const double k = std::sqrt(kChi2_95);
+  QTransform e;
+  e.translate(snap_->estWorld.x(), snap_->estWorld.z());
+  e.rotateRadians(angle);
+  p.save();
+  p.setTransform(e * t);
+  p.setPen(QPen(kEst, 0));  // cosmetic pen
+  p.setBrush(QColor(kEst.red(), kEst.green(), kEst.blue(), 50));
+  p.drawEllipse(QPointF(0, 0), k * std::sqrt(l1), k * std::sqrt(l2));
+  p.restore();
+}
+
+void MapView::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.fillRect(rect(), QColor(60, 60, 64));
+  if (!snap_) {
+    p.setPen(Qt::white);
+    p.drawText(rect(), Qt::AlignCenter, tr("No episode yet"));
+    return;
+  }
+  p.setRenderHint(QPainter::Antialiasing);
+  const QTransform t = worldToScreen();
+  if (snap_->plan && !snap_->plan->occupancy.isNull()) {
+    const FloorPlan& f = *snap_->plan;
+    p.save();
+    p.setTransform(t);
+    p.setRenderHint(QPainter::SmoothPixmapTransform, false);
+    p.drawImage(QRectF(f.originX, f.originZ, f.occupancy.width() * f.cellSize,
+                       f.occupancy.height() * f.cellSize),
+                f.occupancy);
+    p.restore();
+  }
+  // Backbone graph.
+  auto node = [&](int i) {
+    const MapNodeView& n = snap_->nodes[static_cast<std::size_t>(i)];
+    return t.map(QPointF(n.x, n.z));
+  };
+  p.setPen(QPen(kGraph, 1));
+  for (const MapEdgeView& e : snap_->edges) p.drawLine(node(e.a), node(e.b));
+  p.setBrush(kGraph);
+  for (std::size_t i = 0; i < snap_->nodes.size(); ++i) p.drawEllipse(node(int(i)), 1.8, 1.8);
+  // Planned route.
+  if (snap_->route.size() > 1) {
+    QPolygonF route;
+    for (int i : snap_->route)
+      if (i >= 0 && i < int(snap_->nodes.size())) route << node(i);
+    p.setPen(QPen(kRoute, 3, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+    p.setBrush(Qt::NoBrush);
+    p.drawPolyline(route);
+  }
+  // Paths.
+  p.setBrush(Qt::NoBrush);
+  p.setPen(QPen(kTrue, 2));
+  p.drawPolyline(t.map(QPolygonF(truePath_)));
+  p.setPen(QPen(kEst, 2, Qt::DashLine));
+  p.drawPolyline(t.map(QPolygonF(estPath_)));
+  // True targets: squares, numbered in task order.
+  QFont small = font();
+  small.setPointSizeF(small.pointSizeF() * 0.85);
+  p.setFont(small);
+  for (std::size_t k = 0; k < snap_->targets.size(); ++k) {
+    const TargetTruth& g = snap_->targets[k];
+    const QPointF at = t.map(QPointF(g.x, g.z));
+    const bool current = g.id == snap_->currentTarget && !snap_->success;
+    p.setPen(QPen(Qt::black, 1));
+    p.setBrush(current ? QColor(255, 200, 0) : QColor(200, 200, 120));
+    p.drawRect(QRectF(at - QPointF(6, 6), QSizeF(12, 12)));
+    p.drawText(at + QPointF(8, -6), tr("T%1").arg(k + 1));
+  }
+  // Object nodes, where the map put them.
+  for (const ObjectView& o : snap_->objects) {
+    const QPointF at = t.map(QPointF(o.x, o.z));
+    p.setPen(QPen(Qt::black, 1));
+    p.setBrush(o.target ? QColor(240, 40, 160) : QColor(150, 90, 200));
+    const double r = o.target ? 5 : 3.5;
+    p.drawEllipse(at, r, r);
+    if (o.macroTarget) {
+      p.setPen(QPen(kRoute, 2.5));
+      p.setBrush(Qt::NoBrush);
+      p.drawEllipse(at, r + 5, r + 5);
+    }
+  }
+  drawEllipse(p, t);
+  drawPose(p, t, snap_->trueWorld, kTrue);
+  drawPose(p, t, snap_->estWorld, kEst);
+  if (cursorStep_ >= 0) {
+    const auto it = std::lower_bound(steps_.begin(), steps_.end(), cursorStep_);
+    if (it != steps_.end() && *it == cursorStep_) {
+      const int i = int(it - steps_.begin());
+      p.setPen(QPen(Qt::white, 1.5));
+      p.setBrush(Qt::NoBrush);
+      p.drawEllipse(t.map(truePath_[i]), 8, 8);
+      p.drawEllipse(t.map(estPath_[i]), 8, 8);
+      p.drawLine(t.map(truePath_[i]), t.map(estPath_[i]));
+    }
+  }
+  // Legend.
+  p.resetTransform();
+  p.setFont(small);
+  const QFontMetrics fm(small);
+  const int lh = fm.height() + 2;
+  QRect box(8, 8, 150, 7 * lh + 8);
+  p.setPen(Qt::NoPen);
+  p.setBrush(QColor(255, 255, 255, 215));
+  p.drawRoundedRect(box, 4, 4);
+  auto row = [&](int i, const QPen& pen, const QString& label, bool dot) {
+    const int y = box.top() + 4 + i * lh + lh / 2;
+    p.setPen(pen);
+    if (dot) {
+      p.setBrush(pen.color());
+      p.drawEllipse(QPointF(box.left() + 18, y), 4, 4);
+    } else {
+      p.drawLine(box.left() + 8, y, box.left() + 28, y);
+    }
+    p.setPen(Qt::black);
+    p.drawText(box.left() + 36, y + fm.ascent() / 2 - 1, label);
+  };
+  row(0, QPen(kTrue, 2), tr("true path"), false);
+  row(1, QPen(kEst, 2, Qt::DashLine), tr("estimate"), false);
+  row(2, QPen(kRoute, 3), tr("planned route"), false);
+  row(3, QPen(kGraph, 1), tr("backbone"), false);
+  row(4, QPen(QColor(150, 90, 200), 1), tr("object node"), true);
+  row(5, QPen(QColor(240, 40, 160), 1), tr("object node: a target"), true);
+  row(6, QPen(QColor(255, 200, 0), 1), tr("true target (current)"), true);
+}
+
+void MapView::wheelEvent(QWheelEvent* e) {
+  const double f = std::pow(1.0015, e->angleDelta().y());
+  const double nz = std::clamp(zoom_ * f, 0.2, 50.0);
+  // Keep the point under the cursor fixed.
+  const QPointF c = e->position() - QPointF(width() / 2.0, height() / 2.0);
+  pan_ = c - (c - pan_) * (nz / zoom_);
+  zoom_ = nz;
+  update();
+}
+
+void MapView::mousePressEvent(QMouseEvent* e) { dragFrom_ = e->position(); }
+
+void MapView::mouseMoveEvent(QMouseEvent* e) {
+  if (!(e->buttons() & Qt::LeftButton)) return;
+  pan_ += e->position() - dragFrom_;
+  dragFrom_ = e->position();
+  update();
+}
+
+void MapView::mouseDoubleClickEvent(QMouseEvent*) { fit(); }
+
+}  // namespace toponav::widgets

@@ -1,0 +1,53 @@
+#pragma once
+// Top-down map: the nav grid's occupancy image as the floor plan, the true path (solid) and the
+// estimated path (dashed, start ∘ estimate), the current poses with the EKF's 95 % position
+// ellipse, the backbone graph, object nodes, true targets and the planned route. Drawn in world
+// metres with x to the right and z down (Sweet Home 3D's plan view). Wheel zooms at the cursor,
+// drag pans, double click fits the plan.
+
+#include <QPointF>
+#include <QVector>
+#include <QWidget>
+
+#include "widgets/snapshot.h"
+
+namespace toponav::widgets {
+
+class MapView : public QWidget {
+  Q_OBJECT
+ public:
+  explicit MapView(QWidget* parent = nullptr);
+  int truePathSize() const { return static_cast<int>(truePath_.size()); }
+  int estimatedPathSize() const { return static_cast<int>(estPath_.size()); }
+  /// Zoom factor over the fitted view (1 = whole plan).
+  double zoom() const { return zoom_; }
+
+ public slots:
+  void show(toponav::widgets::SnapshotPtr snapshot);
+  /// Marks the poses of step `step` (the plots' time cursor); -1 clears.
+  void setCursorStep(int step);
+  void fit();
+
+ protected:
+  void paintEvent(QPaintEvent*) override;
+  void wheelEvent(QWheelEvent* e) override;
+  void mousePressEvent(QMouseEvent* e) override;
+  void mouseMoveEvent(QMouseEvent* e) override;
+  void mouseDoubleClickEvent(QMouseEvent* e) override;
+
+ private:
+  QTransform worldToScreen() const;
+  void drawPose(QPainter& p, const QTransform& t, const Pose2& pose, const QColor& c) const;
+  void drawEllipse(QPainter& p, const QTransform& t) const;
+
+  SnapshotPtr snap_;
+  int episode_ = -1;
+  QVector<QPointF> truePath_, estPath_;  ///< world metres (x, z)
+  QVector<int> steps_;                   ///< step of each path point
+  int cursorStep_ = -1;
+  double zoom_ = 1.0;
+  QPointF pan_;  ///< pixels
+  QPointF dragFrom_;
+};
+
+}  // namespace toponav::widgets

@@ -1,0 +1,125 @@
+#pragma once
+// What the worker publishes after a command (DESIGN.md convention 7): an immutable snapshot that
+// the GUI shows and never writes back. Per-step data for paths and plots travels as StepSamples
+// (only the steps since the previous snapshot the GUI took), so a snapshot stays O(map size)
+// and the GUI accumulates the history itself.
+
+#include <QImage>
+#include <QMetaType>
+#include <QString>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "core/common/json_util.h"
+#include "core/common/pose2.h"
+
+namespace toponav::widgets {
+
+/// What the worker runs: one episode setting, applied at the next load or reset.
+struct EpisodeSettings {
+  std::string condition = "full";  ///< full, no-ekf, motion-only or gt-pose
+  std::string task = "1";          ///< 1, 2-immediate, 2-terminal, 3-immediate or 3-terminal
+  std::string policy = "oracle";   ///< oracle or random
+  int stepBudget = 10000;          ///< elementary actions per episode
+};
+template <class V>
+void describe(V& v, EpisodeSettings& c) {
+  v("condition", c.condition);
+  v("task", c.task);
+  v("policy", c.policy);
+  v("stepBudget", c.stepBudget);
+}
+
+/// One elementary step (or the start, step 0), as the plots and paths need it.
+struct StepSample {
+  int step = 0;
+  Pose2 trueWorld, estWorld;  ///< world frame (estimate: start ∘ estimate)
+  double posError = 0;        ///< metres, start-aligned frame
+  double yawErrorDeg = 0;     ///< degrees, wrapped
+  double sigmaPos = 0;        ///< metres, 1σ along the major axis of the position covariance
+  double sigmaYawDeg = 0;     ///< degrees, 1σ
+  int matches = 0;            ///< re-found anchors used by Kabsch
+  bool measured = false;      ///< Kabsch produced a measurement
+  bool accepted = false;      ///< ... and the gate let it in
+  char action = '-';          ///< commanded action ('-' at the start)
+};
+
+struct MapNodeView {
+  double x = 0, z = 0;  ///< metres, world frame (map position through the start pose)
+};
+struct MapEdgeView {
+  int a = 0, b = 0;  ///< node indices, a < b
+};
+struct ObjectView {
+  std::uint32_t id = 0;
+  double x = 0, z = 0;       ///< metres, world frame (where the map put it)
+  bool target = false;       ///< one of the episode's targets
+  bool current = false;      ///< the current target
+  bool macroTarget = false;  ///< what the running macro homes on
+};
+struct TargetTruth {
+  std::uint32_t id = 0;
+  double x = 0, z = 0;  ///< metres, world frame, true placement
+};
+
+/// The floor plan, made once per load and shared by every snapshot of that scene.
+struct FloorPlan {
+  QImage occupancy;        ///< row 0 = lowest z; 255 free, 110 blocked indoors, 0 outdoors
+  double originX = 0;      ///< metres, corner of cell (0, 0)
+  double originZ = 0;      ///< metres
+  double cellSize = 0.05;  ///< metres
+};
+
+struct FrameSnapshot {
+  QString scene;
+  std::uint64_t seed = 0;
+  int episode = 0;  ///< increments on every load / reset: the GUI clears its history on a change
+  int step = 0;
+  bool finished = false;
+  bool collided = false;
+  EpisodeSettings settings;
+  QImage rgb, depth, ids;  ///< depth as grey (0-5 m), ids colourised
+  int visibleObjects = 0;  ///< objects (not structure) with pixels in view
+  std::shared_ptr<const FloorPlan> plan;
+  Pose2 start;                         ///< world pose of the map frame
+  Pose2 trueWorld, estWorld;           ///< world frame
+  Pose2 trueStart, estStart;           ///< start-aligned (map) frame
+  std::array<double, 4> covXzWorld{};  ///< position covariance in world axes, row-major, m²
+  double sigmaYawDeg = 0;              ///< degrees
+  std::vector<MapNodeView> nodes;
+  std::vector<MapEdgeView> edges;
+  std::vector<ObjectView> objects;
+  std::vector<TargetTruth> targets;  ///< in task order
+  std::vector<int> route;            ///< node indices of the planned route
+  QString phase;                     ///< the controller's phase
+  std::uint32_t macroTarget = 0;
+  std::uint32_t currentTarget = 0;
+  int progress = 0, numTargets = 1;
+  int macros = 0, founds = 0, foundsArrived = 0;
+  double posRmse = 0, yawRmseDeg = 0;  ///< so far: metres, degrees
+  QString lastFound;                   ///< the latest FOUND, described
+  bool success = false;
+  std::vector<StepSample> samples;  ///< steps since the previous snapshot taken, ascending
+};
+using SnapshotPtr = std::shared_ptr<const FrameSnapshot>;
+
+/// Newest wins: the worker puts, the GUI takes. A snapshot that replaces one not yet taken
+/// inherits its samples (same episode), so the history never loses a step.
+class SnapshotMailbox {
+ public:
+  /// True if the box was empty (the taker needs a notification).
+  bool put(std::shared_ptr<FrameSnapshot> s);
+  SnapshotPtr take();
+
+ private:
+  std::mutex mutex_;
+  SnapshotPtr pending_;
+};
+
+}  // namespace toponav::widgets
+
+Q_DECLARE_METATYPE(toponav::widgets::SnapshotPtr)
+Q_DECLARE_METATYPE(toponav::widgets::EpisodeSettings)
