@@ -1,12 +1,16 @@
 #pragma once
 // The benchmark baseline for the renderer ("raw buffer limit"): the very triangles a Renderer
 // would draw for a frame (after culling, simplification and glass skipping, in world space)
-// in ONE non-indexed vertex buffer, drawn with a position-only shader that writes a constant
-// colour, a constant id and linear depth into the same three-target framebuffer, at the same
-// resolution, read back with the same three glReadPixels. The renderer's frame time divided by
-// this one's measures what materials, per-object draws and shading cost on top.
+// in ONE indexed vertex buffer with one vertex per distinct position, drawn in one call with a
+// position-only shader that writes a constant colour, a constant id and linear depth into the
+// same three-target framebuffer, at the same resolution, read back with the same three
+// glReadPixels. The renderer's frame time divided by this one's measures what finding the
+// visible objects, materials, draws and shading cost on top.
+// (Until the renderer rework the buffer was not indexed: three vertices per triangle made the
+// "limit" 4-8 % slower than it need be at 128 x 128, flattering the ratio.)
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "core/common/observation.h"
@@ -36,11 +40,12 @@ class RawTriangleBaseline {
   Renderer& renderer_;
   RenderTarget target_;
   RenderCamera camera_;
-  unsigned program_ = 0, vao_ = 0, vbo_ = 0;
+  unsigned program_ = 0, vao_ = 0, vbo_ = 0, ibo_ = 0;
   int uViewProj_ = -1, uCamPos_ = -1, uCamForward_ = -1;
-  std::size_t capacity_ = 0;  // bytes allocated in vbo_
   std::size_t triangles_ = 0;
-  std::vector<float> xyz_;
+  std::vector<float> xyz_;              // the frame's triangles, 9 floats each
+  std::vector<float> vertices_;         // distinct positions, 3 floats each
+  std::vector<std::uint32_t> indices_;  // 3 per triangle
 };
 
 }  // namespace toponav::sim

@@ -6,7 +6,6 @@
 #include <cstddef>
 
 #include "core/common/check.h"
-#include "core/sim/render_gl.h"
 
 namespace toponav::sim {
 
@@ -30,11 +29,7 @@ RenderMesh::RenderMesh(const assets::Mesh& mesh, const SimplifyOptions& simplify
   static_assert(sizeof(assets::Vertex) == 8 * sizeof(float), "Vertex must be 8 packed floats");
   TOPONAV_ASSERT(simplify.levels >= 1);
   sourceTriangles_ = mesh.triangleCount();
-  positions_.reserve(mesh.vertices.size() * 3);
-  for (const auto& v : mesh.vertices) {
-    positions_.insert(positions_.end(), {v.px, v.py, v.pz});
-    localBounds_.add(v.px, v.py, v.pz);
-  }
+  for (const auto& v : mesh.vertices) localBounds_.add(v.px, v.py, v.pz);
   for (const auto& sub : mesh.parts) {
     TOPONAV_ASSERT_MSG(sub.indexCount % 3 == 0 &&
                            std::size_t(sub.firstIndex) + sub.indexCount <= mesh.indices.size(),
@@ -97,36 +92,26 @@ RenderMesh::RenderMesh(const assets::Mesh& mesh, const SimplifyOptions& simplify
     errors_.push_back(error * scale);
   }
 
-  glGenVertexArrays(1, &vao_);
-  glBindVertexArray(vao_);
-  glGenBuffers(1, &vbo_);
-  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh.vertices.size() * sizeof(assets::Vertex)),
-               mesh.vertices.data(), GL_STATIC_DRAW);
-  glGenBuffers(1, &ibo_);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo_);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices_.size() * sizeof(std::uint32_t)),
-               indices_.data(), GL_STATIC_DRAW);
-  const GLsizei stride = sizeof(assets::Vertex);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride,
-                        reinterpret_cast<const void*>(offsetof(assets::Vertex, px)));
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
-                        reinterpret_cast<const void*>(offsetof(assets::Vertex, nx)));
-  glEnableVertexAttribArray(2);
-  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride,
-                        reinterpret_cast<const void*>(offsetof(assets::Vertex, u)));
-  glBindVertexArray(0);
+  // One copy of each vertex per part that uses it (all levels of a part share them), so that
+  // a vertex carries its part's material.
+  std::vector<int> owner(mesh.vertices.size(), -1);
+  std::vector<std::uint32_t> copyOf(mesh.vertices.size(), 0);
+  const std::size_t partCount = levels_.empty() ? 0 : levels_.front().size();
+  for (std::size_t j = 0; j < partCount; ++j)
+    for (auto& level : levels_) {
+      const Part& part = level[j];
+      for (std::uint32_t i = part.firstIndex; i < part.firstIndex + part.indexCount; ++i) {
+        const std::uint32_t v = indices_[i];
+        if (owner[v] != int(j)) {
+          owner[v] = int(j);
+          copyOf[v] = std::uint32_t(vertices_.size());
+          vertices_.push_back(mesh.vertices[v]);
+          vertexMaterial_.push_back(part.material);
+        }
+        indices_[i] = copyOf[v];
+      }
+    }
 }
-
-RenderMesh::~RenderMesh() {
-  if (ibo_) glDeleteBuffers(1, &ibo_);
-  if (vbo_) glDeleteBuffers(1, &vbo_);
-  if (vao_) glDeleteVertexArrays(1, &vao_);
-}
-
-void RenderMesh::bind() const { glBindVertexArray(vao_); }
 
 int RenderMesh::levelFor(float maxError) const {
   int level = 0;
@@ -143,9 +128,9 @@ std::size_t RenderMesh::triangles(int level) const {
 void RenderMesh::appendTriangles(const Part& part, const assets::Mat4& m,
                                  std::vector<float>& out) const {
   for (std::uint32_t i = part.firstIndex; i < part.firstIndex + part.indexCount; ++i) {
-    const float* p = &positions_[std::size_t(indices_[i]) * 3];
+    const assets::Vertex& v = vertices_[indices_[i]];
     for (int r = 0; r < 3; ++r)
-      out.push_back(m[r] * p[0] + m[4 + r] * p[1] + m[8 + r] * p[2] + m[12 + r]);
+      out.push_back(m[r] * v.px + m[4 + r] * v.py + m[8 + r] * v.pz + m[12 + r]);
   }
 }
 

@@ -1,10 +1,11 @@
 #pragma once
-// One object's geometry on the GPU: a vertex array with its vertex and index buffers, uploaded
-// once, and a chain of levels of detail. Level 0 is the mesh simplified to `targetError`, each
-// further level allows `errorStep` times more; every SubMesh is simplified on its own with
-// meshoptimizer, so material seams stay put (uv seams inside a SubMesh are kept by meshopt).
-// A CPU copy of positions and drawn indices serves the raw-triangle baseline. The GL context
-// must be current for every call.
+// One object's geometry for the renderer, on the CPU: its vertices and a chain of levels of
+// detail. Level 0 is the mesh simplified to `targetError`, each further level allows
+// `errorStep` times more; every SubMesh is simplified on its own with meshoptimizer, so
+// material seams stay put (uv seams inside a SubMesh are kept by meshopt). A vertex belongs to
+// one part only (corners shared by two SubMeshes are copied), so it can carry the part's
+// material into the shared vertex buffer (render_batch.h). The drawn triangles in world space
+// also serve occlusion culling and the raw-triangle baseline.
 
 #include <cstdint>
 #include <vector>
@@ -30,13 +31,10 @@ class RenderMesh {
   };
 
   RenderMesh(const assets::Mesh& mesh, const SimplifyOptions& simplify);
-  ~RenderMesh();
-  RenderMesh(const RenderMesh&) = delete;
-  RenderMesh& operator=(const RenderMesh&) = delete;
 
-  void bind() const;
   int levels() const { return static_cast<int>(levels_.size()); }
-  /// The parts of one level, in SubMesh order (empty SubMeshes are left out).
+  /// The parts of one level, in SubMesh order (empty SubMeshes are left out); their indices
+  /// point into vertices().
   const std::vector<Part>& parts(int level = 0) const { return levels_[std::size_t(level)]; }
   /// Geometric error of a level, metres in the local frame (0 for the unsimplified mesh).
   float levelError(int level) const { return errors_[std::size_t(level)]; }
@@ -49,11 +47,15 @@ class RenderMesh {
   /// Appends the part's triangles, transformed to world space by `m`, as 9 floats each.
   void appendTriangles(const Part& part, const assets::Mat4& m, std::vector<float>& out) const;
 
+  const std::vector<assets::Vertex>& vertices() const { return vertices_; }   ///< local frame
+  const std::vector<int>& vertexMaterial() const { return vertexMaterial_; }  ///< per vertex
+  const std::vector<std::uint32_t>& indices() const { return indices_; }      ///< all levels
+
  private:
-  unsigned vao_ = 0, vbo_ = 0, ibo_ = 0;
   std::vector<std::vector<Part>> levels_;
   std::vector<float> errors_;
-  std::vector<float> positions_;        // 3 per vertex, local frame
+  std::vector<assets::Vertex> vertices_;
+  std::vector<int> vertexMaterial_;
   std::vector<std::uint32_t> indices_;  // all levels, one after the other
   std::size_t sourceTriangles_ = 0;
   assets::Aabb localBounds_;

@@ -4,152 +4,62 @@ namespace toponav::sim::shaders {
 
 namespace {
 
-// Vertex attributes follow assets::Vertex: position, normal, uv (8 floats).
-// The varyings are few and packed: vSurf holds the surface coordinate and the optical-axis
-// depth, vLight the exposed light colour (only when LIT), vMat the instance id and the albedo
-// (RGB8) or texture layer. (Per-pixel lighting, with normal and position interpolated, cost more
-// than all other shading together.)
-//   Plain: vSurf = depth   Detail: vSurf = (p.xyz, depth)   Textured: vSurf = (u, v, depth)
+// Vertex attributes follow assets::Vertex (position, normal, uv) plus the baked light
+// (render_lighting.h) on both sides of the vertex. Colour, light and the detail's fade are
+// finished per vertex, so the fragment stage reads few varyings and unpacks nothing:
+//   Plain:    vA = (albedo * light, depth)
+//   Detail:   vA = (albedo * light, cells per pixel / depth), vSurf = (lattice position, depth)
+//   Textured: vA = (light, layer),         vSurf = (u, v, depth)
+// and the instance id as a flat uint.
 const char* const kVertexBody = R"(
-#if SHADING == 1
-#define SURF vec4
-#elif SHADING == 2
+#if SHADING == 2
 #define SURF vec3
 #else
-#define SURF float
+#define SURF vec4
 #endif
-
-layout(location = 0) in vec3 aPos;
+layout(location = 0) in vec3 aPos;  // object frame
 layout(location = 1) in vec3 aNormal;
 layout(location = 2) in vec2 aUv;
+layout(location = 3) in vec2 aLight;   // front (along the normal), back
+layout(location = 4) in uvec2 aObject;  // slot, material (RGB8 albedo or texture layer)
 
+// Per slot (render_batch.h): the model matrix's rows, then its inverse's rows (w of the first:
+// the instance id).
+uniform samplerBuffer uSlots;
 uniform mat4 uViewProj;
 uniform vec3 uCamPos;
 uniform vec3 uCamForward;
-uniform mat4 uModel;
-uniform uint uId;
-uniform uint uMaterial;  // RGB8 albedo, or the texture array layer
+flat out uint vId;
+out vec4 vA;
+#if SHADING != 0
 out SURF vSurf;
-flat out uvec2 vMat;
-#if LIT
-out vec3 vLight;
 #endif
-#if SHADING == 1
-uniform float uDetailFreq;  // 1/m
-// The noise lattice is rotated so that axis-aligned walls and boxes do not show its grid.
-const mat3 kTwist = mat3(0.788, 0.489, -0.374, -0.329, 0.848, 0.415, 0.521, -0.204, 0.829);
-#endif
-
 #if LIT
-uniform mat3 uNormalMat;
-uniform vec3 uSunDir;  // unit vector towards the sun
-uniform float uSun;
-uniform int uNumLights;
-uniform vec3 uLightPos[16];
-uniform float uRoomLight;
-uniform float uFalloff;  // 1/m^2
 uniform vec3 uAmbient;
 uniform vec3 uLightTint;
-
-float shade(vec3 w) {
-  vec3 n = uNormalMat * aNormal;
-  float len = length(n);
-  vec3 toCam = uCamPos - w;
-  n = len > 1e-6 ? n / len : normalize(toCam);
-  if (dot(n, toCam) < 0.0) n = -n;  // two-sided: models are not consistently wound
-  float s = uSun * max(dot(n, uSunDir), 0.0);
-  for (int i = 0; i < uNumLights; ++i) {
-    vec3 l = uLightPos[i] - w;
-    float d2 = max(dot(l, l), 1e-4);
-    s += uRoomLight * max(dot(n, l), 0.0) * inversesqrt(d2) / (1.0 + uFalloff * d2);
-  }
-  return s;
-}
 #endif
-
-void main() {
-  vec4 w = uModel * vec4(aPos, 1.0);
-  float depth = dot(w.xyz - uCamPos, uCamForward);
-#if LIT
-  // Soft exposure instead of a hard clip: bright walls keep their colour and detail. Applied
-  // per vertex: a vec3 exp per pixel cost as much as the rest of the plain shading.
-  vLight = vec3(1.0) - exp(-1.6 * (uAmbient + shade(w.xyz) * uLightTint));
-#endif
-  vMat = uvec2(uId, uMaterial);
 #if SHADING == 1
-  // Object-space position in noise-lattice units: the detail rides on the object.
-  vSurf = vec4(kTwist * aPos * uDetailFreq, depth);
-#elif SHADING == 2
-  // uv has v = 0 at the image bottom; the layers store the top row first.
-  vSurf = vec3(aUv.x, 1.0 - aUv.y, depth);
-#else
-  vSurf = depth;
-#endif
-  gl_Position = uViewProj * w;
-}
-)";
+uniform float uDetailFreq;  // lattice cells per metre
+uniform vec3 uCamRight;
+uniform vec3 uCamDown;
+uniform vec2 uPixel;  // (1/fx, 1/fy): metres per pixel at unit depth
+// The noise lattice is rotated so that axis-aligned walls and boxes do not show its grid.
+const mat3 kTwist = mat3(0.788, 0.489, -0.374, -0.329, 0.848, 0.415, 0.521, -0.204, 0.829);
 
-const char* const kFragmentBody = R"(
-#if SHADING == 1
-#define SURF vec4
-#define DEPTH vSurf.w
-#elif SHADING == 2
-#define SURF vec3
-#define DEPTH vSurf.z
-#else
-#define SURF float
-#define DEPTH vSurf
-#endif
-
-in SURF vSurf;
-flat in uvec2 vMat;
-uniform float uFar;
-layout(location = 0) out vec4 oColour;
-layout(location = 1) out uint oId;
-layout(location = 2) out float oDepth;
-
-#if SHADING == 2
-uniform sampler2DArray uTextures;
-#endif
-#if LIT
-in vec3 vLight;
-#endif
-
-#if SHADING == 1
-uniform float uDetailStrength;  // peak fraction of the albedo
-
-// Value noise in [-1, 1]: smooth (C1) trilinear interpolation of hashed lattice values. The
-// axis products are shared by the eight corners; each corner's key (xor of the products) pays
-// one more multiply, whose top 16 bits are the value (a full finaliser cost twice as much).
-float lattice(uint h) {
-  return float((h * 0x7feb352du) >> 16) * (2.0 / 65535.0) - 1.0;
-}
-float valueNoise(vec3 p) {
-  vec3 i = floor(p);
-  vec3 f = p - i;
-  vec3 s = f * f * (3.0 - 2.0 * f);
-  uvec3 k = uvec3(ivec3(i)) * uvec3(0x8da6b343u, 0xd8163841u, 0xcb1ab31fu);
-  uvec3 k1 = k + uvec3(0x8da6b343u, 0xd8163841u, 0xcb1ab31fu);
-  float x00 = mix(lattice(k.x ^ k.y ^ k.z), lattice(k1.x ^ k.y ^ k.z), s.x);
-  float x10 = mix(lattice(k.x ^ k1.y ^ k.z), lattice(k1.x ^ k1.y ^ k.z), s.x);
-  float x01 = mix(lattice(k.x ^ k.y ^ k1.z), lattice(k1.x ^ k.y ^ k1.z), s.x);
-  float x11 = mix(lattice(k.x ^ k1.y ^ k1.z), lattice(k1.x ^ k1.y ^ k1.z), s.x);
-  return mix(mix(x00, x10, s.y), mix(x01, x11, s.y), s.z);
-}
-
-// Two octaves of noise at lattice coordinate p (one unit = one period of the lower octave); an
-// octave fades out once its period drops below about two pixels (like a mipmap), so the
-// pattern is the same surface seen from any viewpoint.
-float detail(vec3 p) {
-  vec3 dx = dFdx(p), dy = dFdy(p);
-  float footprint = sqrt(max(dot(dx, dx), dot(dy, dy)));  // periods per pixel
-  float w0 = clamp(3.0 - 6.0 * footprint, 0.0, 1.0);  // 1 at >= 3 px per period, 0 at 2
-  float n = 0.65 * w0 * valueNoise(p);
-#if OCTAVES > 1
-  float w1 = clamp(3.0 - 16.2 * footprint, 0.0, 1.0);  // the upper octave, 2.7 times finer
-  n += 0.45 * w1 * valueNoise(p * 2.7 + vec3(17.31));
-#endif
-  return clamp(n * 3.0, -1.0, 1.0);  // value noise rarely nears its bounds: stretch, then clip
+// Lattice cells per pixel per metre of depth, for the plane through the vertex with its normal:
+// the surface under a one-pixel step in x and in y, taken back to the object's frame, over the
+// depth. On a plane this is the norm of an affine function of the position, close to linear, so
+// it interpolates well over large triangles (the footprint itself grows with depth squared on
+// oblique floors, and interpolated it faded near detail out), also from vertices behind the
+// camera; the fragment multiplies by its depth. Linear interpolation of a convex function errs
+// on the large side: the detail fades a little early rather than aliases.
+float cellsPerPixelPerMetre(vec3 rel, vec3 n, mat3 toLocal) {
+  float h = dot(n, rel);
+  float lim = 1e-3 * length(n) * length(rel);  // grazing: ~1000 times the facing footprint
+  h = h < 0.0 ? min(h, -lim) : max(h, lim);
+  vec3 lu = toLocal * (uPixel.x * (uCamRight - rel * (dot(n, uCamRight) / h)));
+  vec3 lv = toLocal * (uPixel.y * (uCamDown - rel * (dot(n, uCamDown) / h)));
+  return uDetailFreq * sqrt(max(dot(lu, lu), dot(lv, lv)));
 }
 #endif
 
@@ -158,27 +68,117 @@ vec3 unpackRgb8(uint c) {
 }
 
 void main() {
-#if SHADING == 2
-  vec3 albedo = texture(uTextures, vec3(vSurf.xy, float(vMat.y))).rgb;
-#elif SHADING == 1
-  vec3 albedo = unpackRgb8(vMat.y) * (1.0 + uDetailStrength * detail(vSurf.xyz));
-#else
-  vec3 albedo = unpackRgb8(vMat.y);
+  int slot = int(aObject.x) * 6;
+  vec4 p = vec4(aPos, 1.0);
+  vec4 w = vec4(dot(texelFetch(uSlots, slot), p), dot(texelFetch(uSlots, slot + 1), p),
+                dot(texelFetch(uSlots, slot + 2), p), 1.0);
+  vec4 inv0 = texelFetch(uSlots, slot + 3);
+  vId = uint(inv0.w + 0.5);
+  vec3 rel = w.xyz - uCamPos;
+  float depth = dot(rel, uCamForward);
+#if LIT || SHADING == 1
+  // Rows of the model matrix's inverse: toLocal maps world directions into the object frame,
+  // its transpose maps object normals into the world.
+  mat3 toLocal = transpose(mat3(inv0.xyz, texelFetch(uSlots, slot + 4).xyz,
+                                texelFetch(uSlots, slot + 5).xyz));
+  vec3 n = transpose(toLocal) * aNormal;
 #endif
 #if LIT
-  vec3 colour = albedo * vLight;
+  // Soft exposure instead of a hard clip: bright walls keep their colour and detail.
+  float s = dot(n, rel) <= 0.0 ? aLight.x : aLight.y;
+  vec3 light = vec3(1.0) - exp(-1.6 * (uAmbient + s * uLightTint));
 #else
-  vec3 colour = albedo;
+  vec3 light = vec3(1.0);
 #endif
-  oColour = vec4(clamp(colour, 0.0, 1.0), 1.0);
-  oId = vMat.x;
-  oDepth = min(DEPTH, uFar);
+#if SHADING == 2
+  vA = vec4(light, float(aObject.y));
+  // uv has v = 0 at the image bottom; the layers store the top row first.
+  vSurf = vec3(aUv.x, 1.0 - aUv.y, depth);
+#elif SHADING == 1
+  vA = vec4(unpackRgb8(aObject.y) * light, cellsPerPixelPerMetre(rel, n, toLocal));
+  // Object-space position in lattice units: the detail rides on the object.
+  vSurf = vec4(kTwist * aPos * uDetailFreq, depth);
+#else
+  vA = vec4(unpackRgb8(aObject.y) * light, depth);
+#endif
+  gl_Position = uViewProj * w;
+}
+)";
+
+const char* const kFragmentBody = R"(
+#if SHADING == 2
+#define SURF vec3
+#else
+#define SURF vec4
+#endif
+flat in uint vId;
+in vec4 vA;
+#if SHADING != 0
+in SURF vSurf;
+#endif
+uniform float uFar;
+layout(location = 0) out vec4 oColour;
+layout(location = 1) out uint oId;
+layout(location = 2) out float oDepth;
+
+#if SHADING == 2
+uniform sampler2DArray uTextures;
+#endif
+
+#if SHADING == 1
+uniform float uDetailStrength;  // peak fraction of the albedo
+
+// Cell noise in [-1, 1]: one hashed value per lattice cell, no interpolation. The products
+// with odd constants are xor-ed into a key; one more multiply mixes it, and its top 16 bits are
+// the value. Flat cells with sharp borders are the cheapest detail there is on llvmpipe (a
+// smooth value-noise octave reads 8 lattice values and cost 4 times as much) and give ORB
+// corners where cells meet.
+float cell(vec3 p) {
+  uvec3 k = uvec3(ivec3(floor(p))) * uvec3(0x8da6b343u, 0xd8163841u, 0xcb1ab31fu);
+  return float(((k.x ^ k.y ^ k.z) * 0x7feb352du) >> 16) * (2.0 / 65535.0) - 1.0;
+}
+
+// An octave fades out once its cells shrink below about two pixels (like a mipmap), so the
+// pattern is the same surface seen from any viewpoint.
+float detail() {
+  float footprint = vA.w * vSurf.w;                   // lattice cells per pixel
+  float w0 = clamp(3.0 - 6.0 * footprint, 0.0, 1.0);  // 1 at >= 3 px per cell, 0 at <= 2 px
+#if OCTAVES > 1
+  float n = 0.6 * w0 * cell(vSurf.xyz);
+#if FINE
+  // A finer octave, 2.7 times the frequency, with its own fade. The program without it draws
+  // the objects too far away for it to show (its weight is 0 there: the same image).
+  float w1 = clamp(3.0 - 16.2 * footprint, 0.0, 1.0);
+  n += 0.4 * w1 * cell(vSurf.xyz * 2.7 + vec3(17.31));
+#endif
+#else
+  float n = w0 * cell(vSurf.xyz);
+#endif
+  // Stretched, then clipped: neighbouring cells differ enough for ORB's FAST threshold.
+  return clamp(2.0 * n, -1.0, 1.0);
+}
+#endif
+
+void main() {
+  // Colour targets are 8-bit normalised: the conversion clamps to [0, 1].
+#if SHADING == 2
+  oColour = vec4(texture(uTextures, vec3(vSurf.xy, vA.w)).rgb * vA.rgb, 1.0);
+  oDepth = min(vSurf.z, uFar);
+#elif SHADING == 1
+  oColour = vec4(vA.rgb * (1.0 + uDetailStrength * detail()), 1.0);
+  oDepth = min(vSurf.w, uFar);
+#else
+  oColour = vec4(vA.rgb, 1.0);
+  oDepth = min(vA.w, uFar);
+#endif
+  oId = vId;
 }
 )";
 
 std::string header(Shading shading, const ShaderOptions& o) {
   return "#version 330 core\n#define SHADING " + std::to_string(int(shading)) + "\n#define LIT " +
-         (o.lit ? "1" : "0") + "\n#define OCTAVES " + std::to_string(o.detailOctaves) + "\n";
+         (o.lit ? "1" : "0") + "\n#define OCTAVES " + std::to_string(o.detailOctaves) +
+         "\n#define FINE " + (o.fineOctave ? "1" : "0") + "\n";
 }
 
 }  // namespace

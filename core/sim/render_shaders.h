@@ -8,10 +8,12 @@
 //    as a flat varying, and all textures live in ONE texture array;
 //  - branches only mask lanes, so a shader pays for every path it contains: each shading kind
 //    gets its own program (draws are grouped by kind, three switches per frame at most);
-//  - per-pixel cost grows with each interpolated component and each transcendental: lighting,
-//    exposure curve included, is per vertex into one RGB factor;
-//  - a 3D texture fetch (even 32³, no mipmaps) costs more than hashing the noise lattice, so the
-//    procedural detail stays analytic, with a one-multiply hash.
+//  - per-pixel cost grows with each interpolated component and each operation: colour, light
+//    (baked per vertex, render_lighting.h) and the detail's fade are finished per vertex, and
+//    screen-space derivatives (dFdx/dFdy cost as much as a noise octave) are not used;
+//  - a texture fetch (a 3D noise texture, or a 2D one in the texture array) costs more than
+//    hashing the noise lattice, so the procedural detail stays analytic: cell noise, one hash per
+//    octave and no interpolation.
 
 #include <string>
 
@@ -21,13 +23,11 @@ namespace toponav::sim::shaders {
 enum class Shading { Plain = 0, Detail = 1, Textured = 2 };
 constexpr int kShadingCount = 3;
 
-/// Maximum number of room point lights the vertex shader loops over.
-constexpr int kMaxRoomLights = 16;
-
 /// Compile-time switches of the scene program.
 struct ShaderOptions {
-  bool lit = true;        ///< ambient + sun + room lights, per vertex
-  int detailOctaves = 2;  ///< 1 or 2 octaves of procedural noise
+  bool lit = true;         ///< ambient + baked per-vertex light (attribute 3)
+  int detailOctaves = 2;   ///< 1 or 2 octaves of procedural noise
+  bool fineOctave = true;  ///< false: leave out the second octave (its weight is 0 anyway)
 };
 
 std::string sceneVertex(Shading shading, const ShaderOptions& options);

@@ -1,12 +1,15 @@
 #include "core/sim/renderer.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
 #include "core/common/check.h"
 #include "core/common/log.h"
+#include "core/sim/render_batch.h"
 #include "core/sim/render_gl.h"
+#include "core/sim/render_lighting.h"
 #include "core/sim/render_mesh.h"
 #include "core/sim/render_shaders.h"
 
@@ -47,30 +50,6 @@ assets::Aabb transformBox(const assets::Aabb& b, const assets::Mat4& m) {
   return out;
 }
 
-// Area centroid of a room outline (vertex mean if degenerate).
-std::array<float, 3> roomLight(const assets::Room& room) {
-  double a = 0, cx = 0, cz = 0, mx = 0, mz = 0;
-  const auto& p = room.polygon;
-  for (std::size_t i = 0, n = p.size(); i < n; ++i) {
-    const auto& q = p[i];
-    const auto& r = p[(i + 1) % n];
-    const double cross = q.x * r.z - r.x * q.z;
-    a += cross;
-    cx += (q.x + r.x) * cross;
-    cz += (q.z + r.z) * cross;
-    mx += q.x;
-    mz += q.z;
-  }
-  double x = mx / double(p.size()), z = mz / double(p.size());
-  if (std::abs(a) > 1e-9) {
-    x = cx / (3 * a);
-    z = cz / (3 * a);
-  }
-  // Just under the ceiling, so the ceiling itself is lit only at grazing angles.
-  const double y = room.ceilingY - std::min(0.1, 0.25 * (room.ceilingY - room.floorY));
-  return {float(x), float(y), float(z)};
-}
-
 }  // namespace
 
 void checkRenderConfig(const RenderConfig& c, const std::string& file, const std::string& path) {
@@ -82,8 +61,8 @@ void checkRenderConfig(const RenderConfig& c, const std::string& file, const std
   require(c.hfovDeg > 0 && c.hfovDeg < 180, file, f("hfovDeg"), "must be in (0, 180) degrees");
   require(c.nearClip > 0, file, f("nearClip"), "must be > 0 metres");
   require(c.farClip > c.nearClip, file, f("farClip"), "must be greater than nearClip");
-  require(c.maxRoomLights >= 0 && c.maxRoomLights <= shaders::kMaxRoomLights, file,
-          f("maxRoomLights"), "must be in 0..16");
+  require(c.maxRoomLights >= 0 && c.maxRoomLights <= kMaxRoomLights, file, f("maxRoomLights"),
+          "must be in 0..16");
   require(c.detailStrength >= 0 && c.detailStrength < 1, file, f("detailStrength"),
           "must be in [0, 1)");
   require(c.detailFrequency > 0, file, f("detailFrequency"), "must be > 0 per metre");
@@ -93,6 +72,7 @@ void checkRenderConfig(const RenderConfig& c, const std::string& file, const std
   require(c.lodLevels >= 1 && c.lodLevels <= 8, file, f("lodLevels"), "must be in 1..8");
   require(c.lodErrorStep >= 1, file, f("lodErrorStep"), "must be >= 1");
   require(c.lodPixelError >= 0, file, f("lodPixelError"), "must be >= 0 pixels");
+  require(c.occlusionCells >= 1, file, f("occlusionCells"), "must be >= 1");
   require(c.textureSize >= 1 && c.textureSize <= 4096, file, f("textureSize"),
           "must be in 1..4096 pixels");
 }
@@ -105,7 +85,8 @@ Renderer::Renderer(const assets::Scene& scene, const RenderConfig& config)
   ambient_[0] = scene.ambientLight.r, ambient_[1] = scene.ambientLight.g;
   ambient_[2] = scene.ambientLight.b;
   target_.resize(config_.width, config_.height);
-  for (int k = 0; k < shaders::kShadingCount; ++k) buildProgram(shaders::Shading(k));
+  buffer_ = std::make_unique<SceneBuffer>();
+  for (int k = 0; k < kPrograms; ++k) buildProgram(k);
   std::vector<int> layerOf(scene.textures.size());
   for (std::size_t i = 0; i < scene.textures.size(); ++i)
     layerOf[i] = textures_.add(scene.textures[i]);
@@ -117,8 +98,14 @@ Renderer::Renderer(const assets::Scene& scene, const RenderConfig& config)
                        layerOf.size());
     materials_.push_back(gpuMaterial(m, hasTexture ? layerOf[std::size_t(m.texture)] : -1));
   }
+  // Sun from above, slightly off vertical, so walls facing different ways differ in shade.
+  light_.sunDir = {0.32f, 0.89f, 0.32f};
+  light_.sun = float(config_.sunIntensity);
+  light_.room = float(config_.roomLightIntensity);
+  light_.falloff = float(config_.roomLightFalloff);
+  light_.maxLights = config_.maxRoomLights;
   for (const auto& room : scene.rooms)
-    if (room.polygon.size() >= 3) roomLights_.push_back(roomLight(room));
+    if (room.polygon.size() >= 3) light_.roomLights.push_back(roomLightPosition(room));
   for (const auto& o : scene.objects) {
     TOPONAV_ASSERT_MSG(o.id >= 1 && find(o.id) < 0,
                        "object ids must be >= 1 and unique, got " << o.id);
@@ -134,6 +121,7 @@ Renderer::Renderer(const assets::Scene& scene, const RenderConfig& config)
 Renderer::~Renderer() {
   context_->makeCurrent();
   instances_.clear();
+  buffer_.reset();
   for (auto& p : programs_)
     if (p.id) glDeleteProgram(p.id);
 }
@@ -151,45 +139,40 @@ Renderer::GpuMaterial Renderer::gpuMaterial(const assets::Material& m, int layer
   return g;
 }
 
-void Renderer::buildProgram(shaders::Shading shading) {
+void Renderer::buildProgram(int index) {
   const bool lit = config_.lighting;
-  const std::string name = "scene(shading " + std::to_string(int(shading)) + ")";
-  Program& p = programs_[int(shading)];
+  const shaders::Shading shading = index == kPlain      ? shaders::Shading::Plain
+                                   : index == kTextured ? shaders::Shading::Textured
+                                                        : shaders::Shading::Detail;
+  const bool detail = shading == shaders::Shading::Detail;
+  const std::string name = "scene(program " + std::to_string(index) + ")";
+  Program& p = programs_[index];
   shaders::ShaderOptions options;
   options.lit = lit;
   options.detailOctaves = config_.detailOctaves;
+  options.fineOctave = index != kDetailFar;
   p.id = gl::linkProgram(shaders::sceneVertex(shading, options).c_str(),
                          shaders::sceneFragment(shading, options).c_str(), name);
   const GLuint id = p.id;
   p.viewProj = gl::uniform(id, "uViewProj");
   p.camPos = gl::uniform(id, "uCamPos");
   p.camForward = gl::uniform(id, "uCamForward");
-  p.model = gl::uniform(id, "uModel");
-  p.objectId = gl::uniform(id, "uId");
-  const bool textured = shading == shaders::Shading::Textured;
-  p.material = gl::uniform(id, "uMaterial");
-  p.normalMat = gl::uniform(id, "uNormalMat", lit);
-  p.lightCount = gl::uniform(id, "uNumLights", lit);
-  p.lightPos = gl::uniform(id, "uLightPos", lit);
+  p.camRight = gl::uniform(id, "uCamRight", detail);
+  p.camDown = gl::uniform(id, "uCamDown", detail);
   // Uniforms that never change: set once here.
   glUseProgram(id);
   glUniform1f(gl::uniform(id, "uFar"), float(config_.farClip));
-  if (textured) glUniform1i(gl::uniform(id, "uTextures"), 0);
-  if (shading == shaders::Shading::Detail) {
+  glUniform1i(gl::uniform(id, "uSlots"), kSlotUnit);
+  if (shading == shaders::Shading::Textured) glUniform1i(gl::uniform(id, "uTextures"), 0);
+  if (detail) {
     glUniform1f(gl::uniform(id, "uDetailFreq"), float(config_.detailFrequency));
     glUniform1f(gl::uniform(id, "uDetailStrength"), float(config_.detailStrength));
+    p.pixel = gl::uniform(id, "uPixel");
   }
   if (lit) {
     glUniform3fv(gl::uniform(id, "uAmbient"), 1, ambient_);
-    // Sun from above, slightly off vertical, so walls facing different ways differ in shade.
-    const float sun[3] = {0.32f, 0.89f, 0.32f};
-    glUniform3fv(gl::uniform(id, "uSunDir"), 1, sun);
-    glUniform1f(gl::uniform(id, "uSun"), float(config_.sunIntensity));
-    glUniform1f(gl::uniform(id, "uRoomLight"), float(config_.roomLightIntensity));
-    glUniform1f(gl::uniform(id, "uFalloff"), float(config_.roomLightFalloff));
     const float tint[3] = {1.0f, 0.97f, 0.9f};  // a warm white
     glUniform3fv(gl::uniform(id, "uLightTint"), 1, tint);
-    glUniform1i(p.lightCount, 0);
   }
 }
 
@@ -209,7 +192,21 @@ void Renderer::upload(const assets::SceneObject& o) {
   Instance in;
   in.id = o.id;
   in.occluder = o.kind == assets::ObjectKind::Wall;
+  in.structure = o.kind == assets::ObjectKind::Wall || o.kind == assets::ObjectKind::Floor ||
+                 o.kind == assets::ObjectKind::Ceiling;
   in.mesh = std::make_unique<RenderMesh>(o.mesh, so);
+  in.slot = buffer_->addSlot();
+  const auto& vertices = in.mesh->vertices();
+  std::vector<SceneBuffer::Vertex> gpu(vertices.size());
+  for (std::size_t v = 0; v < vertices.size(); ++v) {
+    const assets::Vertex& a = vertices[v];
+    gpu[v] = {{a.px, a.py, a.pz},
+              {a.nx, a.ny, a.nz},
+              {a.u, a.v},
+              std::uint32_t(in.slot),
+              materials_[std::size_t(in.mesh->vertexMaterial()[v])].packed};
+  }
+  in.firstVertex = buffer_->addVertices(gpu, std::vector<float>(vertices.size() * 2, 0.0f));
   updateInstanceTransform(in, o.transform);
   instances_.push_back(std::move(in));
 }
@@ -221,13 +218,30 @@ void Renderer::updateInstanceTransform(Instance& in, const assets::Mat4& m) {
   for (int c = 0; c < 3; ++c)
     in.scale = std::max(in.scale, std::sqrt(m[c * 4] * m[c * 4] + m[c * 4 + 1] * m[c * 4 + 1] +
                                             m[c * 4 + 2] * m[c * 4 + 2]));
+  // Largest singular value, bounded by Gershgorin's circles of M^T M (exact for a rotation
+  // times an axis scale).
+  double circle = 0;
+  for (int i = 0; i < 3; ++i) {
+    double row = 0;
+    for (int j = 0; j < 3; ++j) {
+      double mtm = 0;  // (M^T M)_ij: column i dot column j
+      for (int r = 0; r < 3; ++r) mtm += double(m[i * 4 + r]) * m[j * 4 + r];
+      row += std::abs(mtm);
+    }
+    circle = std::max(circle, row);
+  }
+  in.stretch = float(std::sqrt(circle) * (1 + 1e-6));
   in.bounds = transformBox(in.mesh->localBounds(), m);
+  buffer_->setSlot(in.slot, m, in.normalMat, unsigned(in.id));
+  if (config_.lighting) {
+    bakeVertexLight(light_, in.mesh->vertices(), m, in.normalMat, lightScratch_);
+    buffer_->setLight(in.firstVertex, lightScratch_);
+  }
   if (in.occluder) {
-    in.occluderXyz.clear();
+    std::vector<float> xyz;  // the drawn triangles in world space
     for (const auto& part : in.mesh->parts(0))
-      if (!materials_[std::size_t(part.material)].skip)
-        in.mesh->appendTriangles(part, m, in.occluderXyz);
-    in.occluderOutline = outlineEdges(in.occluderXyz);
+      if (!materials_[std::size_t(part.material)].skip) in.mesh->appendTriangles(part, m, xyz);
+    in.occluders = occluderPolygons(xyz);
   }
 }
 
@@ -259,12 +273,13 @@ void Renderer::selectVisible(const RenderCamera& cam, std::vector<Visible>& out,
   // Front to back: llvmpipe tests depth before shading, so near objects hide the rest cheaply.
   std::sort(sortScratch_.begin(), sortScratch_.end());
   if (config_.occlusionCulling) {
-    occlusion_.begin(cam, intrinsics_, config_.nearClip);
+    // Cells of a power-of-two size, so that the buffer is at most occlusionCells across.
+    int cell = 1;
+    while ((intrinsics_.width + cell - 1) / cell > config_.occlusionCells) cell *= 2;
+    occlusion_.begin(cam, intrinsics_, config_.nearClip, cell);
     for (const auto& e : sortScratch_) {
       const Instance& in = instances_[std::size_t(e.second)];
-      if (in.occluder)
-        occlusion_.addOccluders(in.occluderXyz.data(), in.occluderOutline.data(),
-                                in.occluderOutline.size());
+      if (in.occluder) occlusion_.addOccluders(in.occluders);
     }
     occlusion_.finish();
     const auto hidden = [&](const std::pair<float, int>& e) {
@@ -287,54 +302,73 @@ void Renderer::selectVisible(const RenderCamera& cam, std::vector<Visible>& out,
   }
 }
 
-void Renderer::chooseRoomLights(const float camPos[3]) {
-  const std::size_t n =
-      std::min<std::size_t>(roomLights_.size(), std::size_t(config_.maxRoomLights));
-  lightCandidates_.resize(roomLights_.size());
-  for (std::size_t i = 0; i < roomLights_.size(); ++i) lightCandidates_[i] = int(i);
-  if (n < roomLights_.size()) {
-    const auto dist = [&](int i) {
-      const auto& p = roomLights_[std::size_t(i)];
-      const float dx = p[0] - camPos[0], dz = p[2] - camPos[2];
-      return dx * dx + dz * dz;
-    };
-    std::nth_element(lightCandidates_.begin(), lightCandidates_.begin() + long(n),
-                     lightCandidates_.end(), [&](int a, int b) {
-                       const float da = dist(a), db = dist(b);
-                       return da < db || (da == db && a < b);
-                     });
+int Renderer::detailProgramFor(const Instance& in, const RenderCamera& cam) const {
+  // A lower bound of the detail's footprint (lattice cells per pixel) anywhere on the object: a
+  // one-pixel step moves a surface at depth z by at least z / (sqrt(2) f) within a 90-degree
+  // field of view (more off axis and on oblique surfaces), and the object's frame shrinks it by
+  // at most the transform's largest singular value. Where the bound
+  // fades an octave out entirely (shaders: 0 at >= 1/2 and >= 3/16.2 cells per pixel), the
+  // program without it draws the same image for less.
+  float zmin = 1e30f;
+  for (int i = 0; i < 8; ++i) {
+    const float p[3] = {(i & 1) ? in.bounds.hi[0] : in.bounds.lo[0],
+                        (i & 2) ? in.bounds.hi[1] : in.bounds.lo[1],
+                        (i & 4) ? in.bounds.hi[2] : in.bounds.lo[2]};
+    float z = 0;
+    for (int k = 0; k < 3; ++k) z += (p[k] - cam.position[k]) * cam.forward[k];
+    zmin = std::min(zmin, z);
   }
-  lightCandidates_.resize(n);
-  std::sort(lightCandidates_.begin(), lightCandidates_.end());
-  if (lightCandidates_ == lightSet_ && lightVersion_ > 0) return;
-  lightSet_.swap(lightCandidates_);
-  lightPositions_.clear();
-  for (int i : lightSet_)
-    lightPositions_.insert(lightPositions_.end(), roomLights_[std::size_t(i)].begin(),
-                           roomLights_[std::size_t(i)].end());
-  ++lightVersion_;
+  const double f = std::max(intrinsics_.fx, intrinsics_.fy);
+  const double bound = config_.detailFrequency * std::max(0.0f, zmin) /
+                       (std::sqrt(2.0) * f * std::max(in.stretch, 1e-6f));
+  const double margin = 1.01;  // against rounding in the shader
+  if (bound >= 0.5 * margin) return kPlain;
+  if (config_.detailOctaves > 1 && bound >= 3.0 / 16.2 * margin) return kDetailFar;
+  return kDetail;
 }
 
 void Renderer::render(const Pose2& pose, double cameraHeight, Observation& out) {
   context_->makeCurrent();
   const RenderCamera cam = camera(pose, cameraHeight);
   stats_ = RenderStats{};
+  const auto t0 = std::chrono::steady_clock::now();
   selectVisible(cam, visible_, &stats_);
-  // Group the parts by shading kind (one program each), keeping front-to-back order within.
-  for (auto& list : drawLists_) list.clear();
+  stats_.cullSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // The parts' indices, grouped by program (one draw each), front to back within a program.
+  for (auto& list : indexLists_) list.clear();
   for (const Visible& v : visible_) {
-    const auto& parts = instances_[std::size_t(v.instance)].mesh->parts(v.level);
+    const Instance& in = instances_[std::size_t(v.instance)];
+    const auto& indices = in.mesh->indices();
+    const int detailProgram =
+        in.structure && !config_.structureDetail ? kPlain : detailProgramFor(in, cam);
     bool any = false;
-    for (std::size_t k = 0; k < parts.size(); ++k) {
-      const GpuMaterial& m = materials_[std::size_t(parts[k].material)];
-      if (m.skip || parts[k].indexCount == 0) continue;
-      drawLists_[int(m.shading)].push_back({v.instance, v.level, int(k)});
-      stats_.trianglesDrawn += parts[k].indexCount / 3;
+    for (const auto& part : in.mesh->parts(v.level)) {
+      const GpuMaterial& m = materials_[std::size_t(part.material)];
+      if (m.skip || part.indexCount == 0) continue;
+      const int program = m.shading == shaders::Shading::Plain      ? kPlain
+                          : m.shading == shaders::Shading::Textured ? kTextured
+                                                                    : detailProgram;
+      auto& list = indexLists_[program];
+      const std::size_t at = list.size();
+      list.resize(at + part.indexCount);
+      const std::uint32_t* from = indices.data() + part.firstIndex;
+      for (std::uint32_t i = 0; i < part.indexCount; ++i) list[at + i] = from[i] + in.firstVertex;
+      stats_.trianglesDrawn += part.indexCount / 3;
       any = true;
     }
     stats_.objectsDrawn += any;
   }
-  if (config_.lighting) chooseRoomLights(cam.position);
+  frameIndices_.clear();
+  std::size_t first[kPrograms];
+  for (int k = 0; k < kPrograms; ++k) {
+    first[k] = frameIndices_.size();
+    frameIndices_.insert(frameIndices_.end(), indexLists_[k].begin(), indexLists_[k].end());
+  }
+  // The detail's footprint: the camera's down axis (pitch 0: forward x right) and pixel size.
+  const float down[3] = {cam.forward[1] * cam.right[2] - cam.forward[2] * cam.right[1],
+                         cam.forward[2] * cam.right[0] - cam.forward[0] * cam.right[2],
+                         cam.forward[0] * cam.right[1] - cam.forward[1] * cam.right[0]};
+  const float pixel[2] = {float(1.0 / intrinsics_.fx), float(1.0 / intrinsics_.fy)};
 
   target_.bind();
   target_.clear(sky_);
@@ -342,39 +376,24 @@ void Renderer::render(const Pose2& pose, double cameraHeight, Observation& out) 
   glDepthFunc(GL_LESS);
   glDisable(GL_CULL_FACE);  // models are not consistently wound
   glDisable(GL_BLEND);
-  for (int k = 0; k < shaders::kShadingCount; ++k) {
-    if (drawLists_[k].empty()) continue;
-    Program& p = programs_[k];
+  // Textures are bound before the first draw: rebinding between draws would flush llvmpipe.
+  textures_.bind();
+  buffer_->beginFrame(frameIndices_, kSlotUnit);
+  for (int k = 0; k < kPrograms; ++k) {
+    if (indexLists_[k].empty()) continue;
+    const Program& p = programs_[k];
     glUseProgram(p.id);
-    if (k == int(shaders::Shading::Textured)) textures_.bind();
     glUniformMatrix4fv(p.viewProj, 1, GL_FALSE, cam.viewProj);
     glUniform3fv(p.camPos, 1, cam.position);
     glUniform3fv(p.camForward, 1, cam.forward);
-    if (config_.lighting && p.lightVersion != lightVersion_) {
-      if (!lightSet_.empty())
-        glUniform3fv(p.lightPos, GLsizei(lightSet_.size()), lightPositions_.data());
-      glUniform1i(p.lightCount, int(lightSet_.size()));
-      p.lightVersion = lightVersion_;
+    if (p.camRight >= 0) {
+      glUniform3fv(p.camRight, 1, cam.right);
+      glUniform3fv(p.camDown, 1, down);
+      glUniform2fv(p.pixel, 1, pixel);
     }
-    int lastInstance = -1, lastMaterial = -1;
-    for (const DrawItem& d : drawLists_[k]) {
-      const Instance& in = instances_[std::size_t(d.instance)];
-      const RenderMesh::Part& part = in.mesh->parts(d.level)[std::size_t(d.part)];
-      if (d.instance != lastInstance) {
-        in.mesh->bind();
-        glUniformMatrix4fv(p.model, 1, GL_FALSE, in.transform.data());
-        if (config_.lighting) glUniformMatrix3fv(p.normalMat, 1, GL_FALSE, in.normalMat);
-        glUniform1ui(p.objectId, GLuint(in.id));
-        lastInstance = d.instance;
-      }
-      if (part.material != lastMaterial) {
-        glUniform1ui(p.material, materials_[std::size_t(part.material)].packed);
-        lastMaterial = part.material;
-      }
-      glDrawElements(GL_TRIANGLES, GLsizei(part.indexCount), GL_UNSIGNED_INT,
-                     reinterpret_cast<const void*>(std::size_t(part.firstIndex) * 4));
-      ++stats_.drawCalls;
-    }
+    glDrawElements(GL_TRIANGLES, GLsizei(indexLists_[k].size()), GL_UNSIGNED_INT,
+                   reinterpret_cast<const void*>(first[k] * sizeof(std::uint32_t)));
+    ++stats_.drawCalls;
   }
   glBindVertexArray(0);
   target_.read(out);
@@ -406,6 +425,7 @@ bool Renderer::setObjectTransform(int id, const assets::Mat4& m) {
     TOPONAV_LOG_WARN("renderer: setObjectTransform for unknown object id {}", id);
     return false;
   }
+  context_->makeCurrent();  // its slot and baked light are re-uploaded
   updateInstanceTransform(instances_[std::size_t(i)], m);
   return true;
 }
@@ -444,6 +464,9 @@ bool Renderer::removeObject(int id) {
     return false;
   }
   context_->makeCurrent();
+  const Instance& in = instances_[std::size_t(i)];
+  buffer_->freeVertices(in.firstVertex, std::uint32_t(in.mesh->vertices().size()));
+  buffer_->freeSlot(in.slot);
   instances_.erase(instances_.begin() + i);
   return true;
 }

@@ -6,9 +6,10 @@
 // meshoptimizer-simplified levels of detail chosen by their on-screen error.
 //
 // Shading: textured parts show their texture; untextured ones their diffuse colour, with
-// optional object-space procedural detail (noise on the object's own coordinates, so it stays
-// put on the surface from any viewpoint and gives ORB something to find); lit per vertex by the
-// scene's ambient light, a sun and a point light under each room's ceiling (nearest first).
+// optional object-space procedural detail (cell noise on the object's own coordinates, so it
+// stays put on the surface from any viewpoint and gives ORB something to find); lit per vertex
+// by the scene's ambient light, a sun and a point light under each room's ceiling, computed
+// once per object (render_lighting.h), not per frame.
 // Materials with opacity below glassOpacity (window panes) are not drawn.
 //
 // Camera: at (pose.x, cameraHeight, pose.z), yaw pose.yaw(), pitch 0, looking along the
@@ -28,6 +29,7 @@
 #include "core/common/pose2.h"
 #include "core/sim/offscreen_context.h"
 #include "core/sim/render_camera.h"
+#include "core/sim/render_lighting.h"
 #include "core/sim/render_occlusion.h"
 #include "core/sim/render_shaders.h"
 #include "core/sim/render_target.h"
@@ -36,6 +38,7 @@
 namespace toponav::sim {
 
 class RenderMesh;
+class SceneBuffer;
 
 struct RenderConfig {
   int width = 256;                    ///< pixels
@@ -47,10 +50,11 @@ struct RenderConfig {
   double sunIntensity = 0.35;         ///< 0..1, directional light from above
   double roomLightIntensity = 0.8;    ///< 0..1, point light under each room's ceiling
   double roomLightFalloff = 0.1;      ///< 1/m², attenuation 1 / (1 + k d²)
-  int maxRoomLights = 8;              ///< count, 0..16; the rooms nearest the camera
+  int maxRoomLights = 8;              ///< count, 0..16; the rooms nearest each vertex
   bool proceduralDetail = true;       ///< object-space noise on untextured surfaces
+  bool structureDetail = false;       ///< ...also on walls, floors and ceilings
   double detailStrength = 0.1;        ///< fraction of albedo, peak modulation
-  double detailFrequency = 14.0;      ///< 1/m, lower octave (the upper one is 2.7 times finer)
+  double detailFrequency = 14.0;      ///< 1/m, noise cells per metre (upper octave 2.7 times)
   int detailOctaves = 2;              ///< count, 1 or 2; the upper octave adds close-up detail
   bool simplify = true;               ///< meshoptimizer per SubMesh at construction
   double simplifyTargetError = 0.01;  ///< fraction of the mesh extent, finest level
@@ -61,6 +65,7 @@ struct RenderConfig {
   int textureSize = 256;              ///< pixels; every texture is resampled to this square
   double glassOpacity = 0.5;          ///< 0..1; parts with a lower material opacity are skipped
   bool occlusionCulling = true;       ///< skip objects hidden behind walls (exact, conservative)
+  int occlusionCells = 64;            ///< count, the occlusion buffer's width at most (cells)
 };
 
 template <class V>
@@ -76,6 +81,7 @@ void describe(V& v, RenderConfig& c) {
   v("roomLightFalloff", c.roomLightFalloff);
   v("maxRoomLights", c.maxRoomLights);
   v("proceduralDetail", c.proceduralDetail);
+  v("structureDetail", c.structureDetail);
   v("detailStrength", c.detailStrength);
   v("detailFrequency", c.detailFrequency);
   v("detailOctaves", c.detailOctaves);
@@ -88,6 +94,7 @@ void describe(V& v, RenderConfig& c) {
   v("textureSize", c.textureSize);
   v("glassOpacity", c.glassOpacity);
   v("occlusionCulling", c.occlusionCulling);
+  v("occlusionCells", c.occlusionCells);
 }
 
 /// Throws LoadError naming `path`.<field> for an out-of-range value.
@@ -101,6 +108,7 @@ struct RenderStats {
   int objectsHidden = 0;           ///< setVisible(false)
   std::size_t trianglesDrawn = 0;  ///< after simplification
   int drawCalls = 0;
+  double cullSeconds = 0;  ///< seconds, wall time choosing what to draw (culling, detail levels)
 };
 
 class Renderer {
@@ -154,28 +162,24 @@ class Renderer {
     int id = 0;
     assets::Mat4 transform{};
     float normalMat[9] = {};
-    float scale = 1;        // largest axis scale of the transform, for level-of-detail errors
-    bool occluder = false;  // a wall: hides what is behind it
-    std::vector<float> occluderXyz;             // its drawn triangles in world space, 9 floats each
-    std::vector<std::uint8_t> occluderOutline;  // outlineEdges() of occluderXyz
+    float scale = 1;         // largest axis scale of the transform, for level-of-detail errors
+    float stretch = 1;       // >= the largest singular value of its 3 x 3
+    bool occluder = false;   // a wall: hides what is behind it
+    bool structure = false;  // wall, floor or ceiling
+    std::vector<OccluderPolygon> occluders;  // its drawn triangles, world, coplanar pairs merged
     assets::Aabb bounds;
     bool visible = true;
     std::unique_ptr<RenderMesh> mesh;
+    std::uint32_t firstVertex = 0;  // of its vertices in the scene buffer
+    int slot = 0;                   // its transform and id in the scene buffer
   };
   struct Program {  // one per shading kind; uniform locations (-1 = not in this variant)
     unsigned id = 0;
-    int viewProj = -1, camPos = -1, camForward = -1, model = -1, normalMat = -1, objectId = -1;
-    int material = -1, lightCount = -1, lightPos = -1;
-    int lightVersion = -1;  // the room-light set last uploaded
+    int viewProj = -1, camPos = -1, camForward = -1, camRight = -1, camDown = -1, pixel = -1;
   };
   struct Visible {
     int instance;  // into instances_
     int level;     // of detail
-  };
-  struct DrawItem {
-    int instance;
-    int level;
-    int part;  // into the level's parts
   };
 
   int find(int id) const;
@@ -184,28 +188,33 @@ class Renderer {
   GpuMaterial gpuMaterial(const assets::Material& m, int layer) const;
   /// The objects that pass visibility and culling, nearest first, with their level of detail.
   void selectVisible(const RenderCamera& cam, std::vector<Visible>& out, RenderStats* stats) const;
-  void chooseRoomLights(const float camPos[3]);
-  void buildProgram(shaders::Shading shading);
+  void buildProgram(int index);
+  /// kDetail, kDetailFar or kPlain: the cheapest detail program that draws the object exactly.
+  int detailProgramFor(const Instance& in, const RenderCamera& cam) const;
 
   std::unique_ptr<OffscreenContext> context_;  // first: destroyed last
   RenderConfig config_;
   Intrinsics intrinsics_;
   float sky_[3] = {0, 0, 0};
   float ambient_[3] = {0, 0, 0};
+  static constexpr int kSlotUnit = 1;  // texture unit of the slots' buffer texture
   RenderTarget target_;
+  std::unique_ptr<SceneBuffer> buffer_;
   TextureArray textures_;
-  Program programs_[shaders::kShadingCount];
+  // Programs in drawing order: plain, detail with both octaves (near objects), detail with the
+  // first octave only (farther ones), textured.
+  enum { kPlain, kDetail, kDetailFar, kTextured, kPrograms };
+  Program programs_[kPrograms];
   std::vector<GpuMaterial> materials_;
   std::vector<Instance> instances_;
-  std::vector<std::array<float, 3>> roomLights_;  // one per room, under the ceiling
-  std::vector<int> lightSet_, lightCandidates_;   // chosen room indices (sorted), scratch
-  std::vector<float> lightPositions_;             // of lightSet_, 3 per light
-  int lightVersion_ = 0;                          // bumped when lightSet_ changes
+  LightRig light_;
+  std::vector<float> lightScratch_;  // one object's baked light
   RenderStats stats_;
   mutable std::vector<std::pair<float, int>> sortScratch_;
   mutable OcclusionBuffer occlusion_;
   std::vector<Visible> visible_;
-  std::vector<DrawItem> drawLists_[shaders::kShadingCount];
+  std::vector<std::uint32_t> indexLists_[kPrograms];  // scratch, per frame
+  std::vector<std::uint32_t> frameIndices_;
 };
 
 }  // namespace toponav::sim
