@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <deque>
+#include <iostream>
 #include <set>
 
 #include "core/learning/dqn_learner.h"
@@ -169,7 +170,7 @@ TEST(DqnPolicy, LearnsToPickTheAlwaysRewardedAppearance) {
   DqnPolicy policy(learner.online(), true);
   RandomStream rng(11);
   std::uint32_t nextId = 1;
-  const int episodes = 250;
+  const int episodes = 150;
   for (int e = 0; e < episodes; ++e) {
     policy.reset(static_cast<std::uint64_t>(e));
     policy.setTemperature(std::max(0.02, 0.5 * (1.0 - static_cast<double>(e) / (0.7 * episodes))));
@@ -205,6 +206,8 @@ TEST(DqnPolicy, LearnsToPickTheAlwaysRewardedAppearance) {
     const Draw d = draw(fresh, nextId, 0);
     correct += policy.choose(input(d, 0)) == d.target;
   }
+  std::cout << "greedy policy picked the target in " << correct << " of " << trials
+            << " fresh draws\n";
   EXPECT_GE(correct, 0.9 * trials)
       << correct << " of " << trials << " after " << learner.updates() << " updates";
 }

@@ -91,8 +91,9 @@ TEST(Trainer, TransitionsFollowTheEpisodesMacros) {
       // The candidates of a next decision: known objects, not the one just chosen.
       EXPECT_GT(last.next->objects.size(), 0u);
       EXPECT_LE(last.next->objects.size(), static_cast<std::size_t>(r.objectsKnown));
-      if (r.objectsKnown > 1)
+      if (r.objectsKnown > 1) {
         for (const auto& o : last.next->objects) EXPECT_NE(o.id, runner.macros().back().chosen);
+      }
       EXPECT_EQ(last.next->progress, control::progressOneHot(r.targetsReached, 2));
     }
     EXPECT_DOUBLE_EQ(reward, r.reward);
