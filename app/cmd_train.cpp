@@ -8,6 +8,7 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <vector>
 
 #include "app/commands.h"
 #include "core/common/check.h"
@@ -150,48 +151,63 @@ Command addBenchTrain(CLI::App& bench) {
   auto o = std::make_shared<TrainOpts>();
   o->episodes = 5;
   o->budget = 3000;
+  auto repeats = std::make_shared<int>(3);
   addOptions(sub, *o);
-  sub->add_option("--episodes", o->episodes, "episodes per mode")
+  sub->add_option("--episodes", o->episodes, "episodes per mode and repeat")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
-  return {sub, [o] {
-            sim::Simulator s(simConfig(*o));
-            experiment::EpisodeRunner runner(s, runnerConfig(*o));
-            auto rate = [](long long steps, double secs) { return steps / std::max(1e-9, secs); };
-            // Plain: Random-Macro on the training seeds.
-            control::RandomPolicy random;
-            long long plainSteps = 0;
-            double plainSecs = 0;
-            for (int i = 0; i < o->episodes; ++i) {
-              const auto r = runner.run(experiment::trainEpisodeSeed(o->seed, i), random);
-              plainSteps += r.actions;
-              plainSecs += r.wallSeconds;
-            }
-            // Training: updates from the first batch on (no long warm-up), no evaluation.
-            experiment::TrainerConfig tc = trainerConfig(*o);
-            tc.dqn.warmupTransitions = tc.dqn.batchSize;
-            tc.evalEvery = 0;
-            experiment::Trainer trainer(runner, tc, provenance(*o));
-            for (int i = 0; i < o->episodes; ++i) trainer.trainEpisode(i);
-            const double plain = rate(plainSteps, plainSecs);
-            const double train = rate(trainer.trainSteps(), trainer.trainSeconds());
-            std::cout << "bench train: " << o->scene << ", " << o->size << "², task " << o->task
-                      << ", " << o->condition << ", " << o->episodes << " episodes per mode, "
-                      << "batch " << tc.dqn.batchSize << ", " << tc.updatesPerMacro
-                      << " update(s) per macro\n"
-                      << std::left << std::setw(26) << "mode" << std::setw(10) << "steps"
-                      << std::setw(10) << "seconds"
-                      << "steps/s\n"
-                      << std::fixed << std::setprecision(1) << std::setw(26)
-                      << "plain (Random-Macro)" << std::setw(10) << plainSteps << std::setw(10)
-                      << plainSecs << plain << "\n"
-                      << std::setw(26) << "training (DQN, Boltzmann)" << std::setw(10)
-                      << trainer.trainSteps() << std::setw(10) << trainer.trainSeconds() << train
-                      << "\n"
-                      << std::setprecision(3) << "ratio training/plain: " << train / plain
-                      << "  (target >= 0.667); " << trainer.learner().updates() << " updates\n";
-            return 0;
-          }};
+  sub->add_option("--repeats", *repeats, "repeats; the median ratio is reported")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
+  return {
+      sub, [o, repeats] {
+        sim::Simulator s(simConfig(*o));
+        experiment::EpisodeRunner runner(s, runnerConfig(*o));
+        auto rate = [](long long steps, double secs) { return steps / std::max(1e-9, secs); };
+        // Training: updates from the first batch on (no long warm-up), no evaluation. The
+        // trainer keeps learning across repeats, as it would in a long run.
+        experiment::TrainerConfig tc = trainerConfig(*o);
+        tc.dqn.warmupTransitions = tc.dqn.batchSize;
+        tc.evalEvery = 0;
+        experiment::Trainer trainer(runner, tc, provenance(*o));
+        control::RandomPolicy random;
+        std::cout << "bench train: " << o->scene << ", " << o->size << "², task " << o->task << ", "
+                  << o->condition << ", " << o->episodes << " episodes per mode and repeat, batch "
+                  << tc.dqn.batchSize << ", " << tc.updatesPerMacro << " update(s) per macro\n"
+                  << std::left << std::setw(8) << "repeat" << std::setw(16) << "plain steps/s"
+                  << std::setw(16) << "train steps/s"
+                  << "ratio\n";
+        // Plain (Random-Macro) and training blocks alternate, on the same training seeds,
+        // so that both see the same machine load.
+        std::vector<double> ratios, plains, trains;
+        for (int r = 0; r < *repeats; ++r) {
+          long long plainSteps = 0;
+          double plainSecs = 0;
+          for (int i = 0; i < o->episodes; ++i) {
+            const auto rec =
+                runner.run(experiment::trainEpisodeSeed(o->seed, r * o->episodes + i), random);
+            plainSteps += rec.actions;
+            plainSecs += rec.wallSeconds;
+          }
+          const long long steps0 = trainer.trainSteps();
+          const double secs0 = trainer.trainSeconds();
+          for (int i = 0; i < o->episodes; ++i) trainer.trainEpisode(r * o->episodes + i);
+          const double plain = rate(plainSteps, plainSecs);
+          const double train = rate(trainer.trainSteps() - steps0, trainer.trainSeconds() - secs0);
+          plains.push_back(plain);
+          trains.push_back(train);
+          ratios.push_back(train / plain);
+          std::cout << std::fixed << std::setprecision(1) << std::setw(8) << r + 1 << std::setw(16)
+                    << plain << std::setw(16) << train << std::setprecision(3) << train / plain
+                    << "\n";
+        }
+        std::cout << std::fixed << std::setprecision(1) << std::setw(8) << "median" << std::setw(16)
+                  << experiment::median(plains) << std::setw(16) << experiment::median(trains)
+                  << std::setprecision(3) << experiment::median(ratios)
+                  << "\nratio training/plain (median): " << experiment::median(ratios)
+                  << "  (target >= 0.667); " << trainer.learner().updates() << " updates\n";
+        return 0;
+      }};
 }
 
 }  // namespace toponav::app

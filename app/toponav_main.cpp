@@ -11,6 +11,10 @@
 
 namespace toponav::app {
 
+// In cmd_experiment.cpp.
+Command addExperiment(CLI::App& app);
+Command addBenchExperiment(CLI::App& bench);
+
 Command addInfo(CLI::App& app) {
   auto* sub = app.add_subcommand("info", "Version and where the Sweet Home 3D data is");
   return {sub, [] {
@@ -23,6 +27,9 @@ Command addInfo(CLI::App& app) {
             return ok ? 0 : 1;
           }};
 }
+
+/// `bench workbench` (app/cmd_bench_workbench.cpp), registered under the bench subcommand.
+Command addBenchWorkbench(CLI::App& bench);
 
 }  // namespace toponav::app
 
@@ -45,7 +52,10 @@ int main(int argc, char** argv) {
                                          addEpisode(app),
                                          addBenchEpisode(*app.get_subcommand("bench")),
                                          addTrain(app),
-                                         addBenchTrain(*app.get_subcommand("bench"))};
+                                         addBenchTrain(*app.get_subcommand("bench")),
+                                         addExperiment(app),
+                                         addBenchExperiment(*app.get_subcommand("bench")),
+                                         addBenchWorkbench(*app.get_subcommand("bench"))};
 
   // CLI11 reports a mistyped subcommand only as "a subcommand is required"; name it instead.
   for (int i = 1; i < argc; ++i) {

@@ -1,12 +1,18 @@
 // toponav-workbench: the Qt desktop workbench. Thin: parse, wire, run.
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QRegularExpression>
 #include <QTimer>
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <string>
+#include <vector>
 
 #include "core/common/version.h"
 #include "widgets/main_window.h"
+#include "widgets/tuning_panel.h"
 
 int main(int argc, char** argv) {
   // --offscreen must take effect before QApplication picks a platform plugin.
@@ -34,37 +40,73 @@ int main(int argc, char** argv) {
                                "full");
   QCommandLineOption task("task", "1, 2-immediate, 2-terminal, 3-immediate or 3-terminal.", "name",
                           "1");
-  QCommandLineOption policy("policy", "oracle or random.", "name", "oracle");
+  QCommandLineOption policy("policy", "oracle, random or a checkpoint directory.", "name",
+                            "oracle");
   QCommandLineOption budget("budget", "Elementary actions per episode.", "n", "10000");
+  QCommandLineOption tune("tune",
+                          "With --screenshot: set a tuning field at a step, e.g. "
+                          "ekf.gateChi2=20@150 (repeatable; fields as in the tuning panel).",
+                          "path=value@step");
   parser.addOptions(
-      {offscreen, screenshot, scene, seed, size, steps, condition, task, policy, budget});
+      {offscreen, screenshot, scene, seed, size, steps, condition, task, policy, budget, tune});
   parser.process(app);
 
+  // Headless runs are defined by their command line alone: no stored preferences.
+  const bool headless = parser.isSet(screenshot);
+  toponav::widgets::MainWindow window(
+      nullptr, headless ? toponav::widgets::MainWindow::Preferences::Ignore
+                        : toponav::widgets::MainWindow::Preferences::Remember);
+  toponav::widgets::TuningPanel* panel = window.tuningPanel();
+  // An option given on the command line wins over the remembered value.
   bool ok = true;
-  const quint64 seedValue = parser.value(seed).toULongLong(&ok);
+  const quint64 seedValue =
+      parser.isSet(seed) ? parser.value(seed).toULongLong(&ok) : panel->seed();
   if (!ok) parser.showHelp(2);
-  const int sizeValue = parser.value(size).toInt(&ok);
+  const int sizeValue = parser.isSet(size) ? parser.value(size).toInt(&ok) : panel->imageSize();
   if (!ok || sizeValue < 16 || sizeValue > 2048) parser.showHelp(2);
   const int stepCount = parser.value(steps).toInt(&ok);
   if (!ok || stepCount < 0) parser.showHelp(2);
-  toponav::widgets::EpisodeSettings settings;
-  settings.condition = parser.value(condition).toStdString();
-  settings.task = parser.value(task).toStdString();
-  settings.policy = parser.value(policy).toStdString();
-  settings.stepBudget = parser.value(budget).toInt(&ok);
+  toponav::widgets::EpisodeSettings settings = window.settings();
+  if (parser.isSet(condition)) settings.condition = parser.value(condition).toStdString();
+  if (parser.isSet(task)) settings.task = parser.value(task).toStdString();
+  if (parser.isSet(policy)) settings.policy = parser.value(policy).toStdString();
+  if (parser.isSet(budget)) settings.stepBudget = parser.value(budget).toInt(&ok);
   if (!ok || settings.stepBudget < 1) parser.showHelp(2);
+  const QString sceneName = parser.isSet(scene) ? parser.value(scene) : panel->scene();
+  struct Tune {
+    std::string path;  // JSON pointer into Tuning
+    double value;
+    int step;
+  };
+  std::vector<Tune> tunes;
+  for (const QString& t : parser.values(tune)) {
+    const QRegularExpressionMatch m =
+        QRegularExpression(R"(^([A-Za-z.]+)=([-+0-9.eE]+)@(\d+)$)").match(t);
+    Tune x{"/" + m.captured(1).replace('.', '/').toStdString(), m.captured(2).toDouble(&ok),
+           m.captured(3).toInt()};
+    if (!m.hasMatch() || !ok ||
+        !toponav::toJson(toponav::widgets::Tuning{})
+             .contains(toponav::Json::json_pointer(x.path))) {
+      std::fprintf(stderr, "toponav-workbench: --tune: cannot use '%s'\n", t.toLocal8Bit().data());
+      return 2;
+    }
+    tunes.push_back(x);
+  }
+  std::sort(tunes.begin(), tunes.end(),
+            [](const Tune& a, const Tune& b) { return a.step < b.step; });
 
-  toponav::widgets::MainWindow window;
   window.setSettings(settings);
   window.show();
-  window.openScene(parser.value(scene), sizeValue, seedValue);
+  window.openScene(sceneName, sizeValue, seedValue);
 
   if (!parser.isSet(screenshot)) return app.exec();
 
   // Headless: wait for the first view (or an error), run the steps, then write the window image.
   const QString path = parser.value(screenshot);
   int rc = 0;
-  bool started = false, done = false;
+  bool done = false;
+  int waitingFor = -1;  // the step the running command ends at
+  std::size_t nextTune = 0;
   auto finish = [&](int code) {
     if (done) return;
     done = true;
@@ -74,10 +116,32 @@ int main(int argc, char** argv) {
   };
   QObject::connect(&window, &toponav::widgets::MainWindow::snapshotShown, &app, [&] {
     const auto s = window.lastSnapshot();
-    if (!started && stepCount > 0) {
-      started = true;
-      emit window.stepManyRequested(stepCount);
-    } else if (s->step >= stepCount || s->finished) {
+    if (done || (waitingFor >= 0 && s->step < waitingFor && !s->finished)) return;
+    while (nextTune < tunes.size() && tunes[nextTune].step <= s->step) {
+      const Tune& x = tunes[nextTune++];
+      toponav::Json j = toponav::toJson(panel->tuning());
+      // Whole numbers as integers: integer fields (steps) accept no fraction.
+      if (x.value == std::floor(x.value))
+        j[toponav::Json::json_pointer(x.path)] = static_cast<long long>(x.value);
+      else
+        j[toponav::Json::json_pointer(x.path)] = x.value;
+      toponav::widgets::Tuning t;
+      toponav::JsonReadContext ctx{"--tune", {}};
+      try {
+        toponav::fromJson(j, t, ctx);
+      } catch (const std::exception& ex) {
+        std::fprintf(stderr, "toponav-workbench: %s\n", ex.what());
+        finish(2);
+        return;
+      }
+      window.setTuning(t);
+    }
+    const int target =
+        nextTune < tunes.size() ? std::min(tunes[nextTune].step, stepCount) : stepCount;
+    if (s->step < target && !s->finished) {
+      waitingFor = target;
+      emit window.stepManyRequested(target - s->step);
+    } else {
       // Let the docks lay out and repaint before grabbing.
       QTimer::singleShot(200, &app, [&] { finish(0); });
     }

@@ -5,8 +5,11 @@ add_library(toponav_widgets STATIC
   main_window.cpp main_window.h
   map_view.cpp map_view.h
   onboard_view.cpp onboard_view.h
+  report_figures.cpp report_figures.h
   sim_worker.cpp sim_worker.h
-  snapshot.cpp snapshot.h)
+  snapshot.cpp snapshot.h
+  tuning.cpp tuning.h
+  tuning_panel.cpp tuning_panel.h)
 add_library(toponav::widgets ALIAS toponav_widgets)
 target_include_directories(toponav_widgets PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(toponav_widgets PUBLIC toponav::experiment Qt6::Widgets

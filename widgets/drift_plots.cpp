@@ -39,6 +39,8 @@ DriftPlots::DriftPlots(QWidget* parent) : QWidget(parent) {
   for (int r = 0; r < 3; ++r) {
     auto* p = new QCustomPlot(this);
     p->setMinimumHeight(90);
+    // Replotted with every snapshot while running: fast polylines keep the GUI thread free.
+    p->setPlottingHint(QCP::phFastPolylines, true);
     p->yAxis->setLabel(yLabels[r]);
     p->axisRect()->setAutoMargins(QCP::msTop | QCP::msBottom | QCP::msRight);
     p->axisRect()->setMargins(QMargins(62, 4, 8, 4));
@@ -83,8 +85,42 @@ int DriftPlots::pointCount(Row r) const { return plots_[r]->graph(0)->dataCount(
 void DriftPlots::clear() {
   for (QCustomPlot* p : plots_)
     for (int g = 0; g < p->graphCount(); ++g) p->graph(g)->data()->clear();
+  for (QCPAbstractItem* it : markItems_) it->parentPlot()->removeItem(it);
+  markItems_.clear();
+  markSteps_.clear();
+  lastLabel_ = nullptr;
   lastStep_ = 0;
   following_ = true;
+}
+
+void DriftPlots::addMark(const TuningMark& m) {
+  const QColor orange(235, 130, 0);
+  for (int r = 0; r < 3; ++r) {
+    auto* line = new QCPItemStraightLine(plots_[r]);
+    line->setPen(QPen(orange, 1.5, Qt::DashLine));
+    line->point1->setCoords(m.step, 0);
+    line->point2->setCoords(m.step, 1);
+    markItems_.push_back(line);
+  }
+  QString what = m.what.section(QLatin1Char(' '), 0, 0).section(QLatin1Char('.'), -1);
+  if (m.what.contains(QLatin1Char(';'))) what += QStringLiteral(" …");
+  markSteps_.push_back(m.step);
+  // Several changes at one step share one label.
+  if (markSteps_.size() > 1 && markSteps_[markSteps_.size() - 2] == m.step && lastLabel_) {
+    lastLabel_->setText(lastLabel_->text() + QStringLiteral("\n") + what);
+    return;
+  }
+  auto* text = new QCPItemText(plots_[PositionRow]);
+  text->position->setTypeY(QCPItemPosition::ptAxisRectRatio);
+  text->position->setCoords(m.step, 0.02);
+  text->setPositionAlignment(Qt::AlignLeft | Qt::AlignTop);
+  text->setTextAlignment(Qt::AlignLeft);
+  text->setPadding(QMargins(3, 0, 0, 0));
+  text->setColor(orange);
+  text->setFont(QFont(font().family(), 7));
+  text->setText(what);
+  lastLabel_ = text;
+  markItems_.push_back(text);
 }
 
 void DriftPlots::show(SnapshotPtr s) {
@@ -106,6 +142,7 @@ void DriftPlots::show(SnapshotPtr s) {
     if (m.measured) mat->graph(m.accepted ? 1 : 2)->addData(x, m.matches);
     lastStep_ = m.step;
   }
+  for (std::size_t i = markSteps_.size(); i < s->marks.size(); ++i) addMark(s->marks[i]);
   for (QCustomPlot* p : plots_) {
     p->xAxis->setRange(0, std::max(10, lastStep_));
     bool found = false;

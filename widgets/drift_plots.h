@@ -3,14 +3,18 @@
 // EKF's position σ, heading error with the yaw σ, and Kabsch matches per step with accepted
 // (green) and gated-out (red) measurements. A vertical time cursor is shared by all rows: it
 // follows the newest step, or the mouse while a button is held; cursorMoved() reports it.
+// Live tuning changes show as orange vertical markers at the first step that ran with them.
 
 #include <QWidget>
 #include <array>
+#include <vector>
 
 #include "widgets/snapshot.h"
 
 class QCustomPlot;
+class QCPAbstractItem;
 class QCPItemStraightLine;
+class QCPItemText;
 
 namespace toponav::widgets {
 
@@ -23,6 +27,8 @@ class DriftPlots : public QWidget {
   /// Data points of the first graph of every row (all rows have one per step).
   int pointCount(Row r) const;
   int cursorStep() const { return cursor_; }
+  /// Steps of the tuning markers drawn (each on every row), ascending.
+  const std::vector<int>& markSteps() const { return markSteps_; }
   /// Writes the three rows as one PNG; false if it cannot.
   bool savePng(const QString& path, int width, int height) const;
 
@@ -36,9 +42,13 @@ class DriftPlots : public QWidget {
  private:
   void clear();
   void mouseAt(QCustomPlot* p, double pixelX);
+  void addMark(const TuningMark& m);
 
   std::array<QCustomPlot*, 3> plots_{};
   std::array<QCPItemStraightLine*, 3> cursors_{};
+  std::vector<QCPAbstractItem*> markItems_;
+  std::vector<int> markSteps_;
+  QCPItemText* lastLabel_ = nullptr;
   int episode_ = -1;
   int cursor_ = -1;
   int lastStep_ = 0;

@@ -10,6 +10,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPixmap>
+#include <QSettings>
 #include <QStatusBar>
 #include <QToolBar>
 
@@ -19,6 +20,7 @@
 #include "widgets/drift_plots.h"
 #include "widgets/map_view.h"
 #include "widgets/onboard_view.h"
+#include "widgets/tuning_panel.h"
 
 namespace toponav::widgets {
 
@@ -30,18 +32,12 @@ QDockWidget* dock(QMainWindow* w, const QString& title, const char* name, QWidge
   return d;
 }
 
-QComboBox* combo(QWidget* parent, const QStringList& items, const QString& tip) {
-  auto* c = new QComboBox(parent);
-  c->addItems(items);
-  c->setToolTip(tip);
-  c->setFocusPolicy(Qt::ClickFocus);  // keep Space for stepping
-  return c;
-}
 }  // namespace
 
-MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+MainWindow::MainWindow(QWidget* parent, Preferences prefs) : QMainWindow(parent), prefs_(prefs) {
   qRegisterMetaType<SnapshotPtr>("toponav::widgets::SnapshotPtr");
   qRegisterMetaType<EpisodeSettings>("toponav::widgets::EpisodeSettings");
+  qRegisterMetaType<Tuning>("toponav::widgets::Tuning");
   setWindowTitle(QStringLiteral("toponav workbench %1").arg(QString::fromUtf8(kVersion)));
   resize(1440, 900);
   setDockNestingEnabled(true);
@@ -63,18 +59,23 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   QDockWidget* viewDock = dock(this, tr("Onboard view"), "onboardDock", onboard_);
   QDockWidget* summaryDock = dock(this, tr("Episode"), "episodeDock", summary_);
   QDockWidget* mapDock = dock(this, tr("Top-down map"), "mapDock", map_);
+  tuning_ = new TuningPanel(this);
   QDockWidget* plotDock = dock(this, tr("Drift"), "driftDock", plots_);
+  QDockWidget* tuningDock = dock(this, tr("Tuning"), "tuningDock", tuning_);
   addDockWidget(Qt::LeftDockWidgetArea, viewDock);
   splitDockWidget(viewDock, summaryDock, Qt::Vertical);
   addDockWidget(Qt::RightDockWidgetArea, mapDock);
   splitDockWidget(mapDock, plotDock, Qt::Horizontal);
-  resizeDocks({viewDock, mapDock, plotDock}, {330, 620, 480}, Qt::Horizontal);
+  splitDockWidget(plotDock, tuningDock, Qt::Horizontal);
+  resizeDocks({viewDock, mapDock, plotDock, tuningDock}, {320, 440, 370, 370}, Qt::Horizontal);
   resizeDocks({viewDock, summaryDock}, {380, 420}, Qt::Vertical);
 
   worker_ = new SimWorker;
   worker_->moveToThread(&thread_);
   connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
   connect(this, &MainWindow::settingsRequested, worker_, &SimWorker::setSettings);
+  connect(this, &MainWindow::tuningRequested, worker_, &SimWorker::setTuning);
+  connect(tuning_, &TuningPanel::tuningChanged, this, &MainWindow::tuningRequested);
   connect(this, &MainWindow::loadRequested, worker_, &SimWorker::load);
   connect(this, &MainWindow::resetRequested, worker_, &SimWorker::reset);
   connect(this, &MainWindow::stepManyRequested, worker_, &SimWorker::stepMany);
@@ -98,7 +99,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
                       [this] { onboard_->setChannel(OnboardView::Channel::Ids); });
   viewMenu->addAction(tr("&Fit map"), QKeySequence(Qt::Key_F), map_, &MapView::fit);
   viewMenu->addSeparator();
-  for (QDockWidget* d : {viewDock, summaryDock, mapDock, plotDock})
+  for (QDockWidget* d : {viewDock, summaryDock, mapDock, plotDock, tuningDock})
     viewMenu->addAction(d->toggleViewAction());
   auto* helpMenu = menuBar()->addMenu(tr("&Help"));
   helpMenu->addAction(tr("&About"), this, [this] {
@@ -119,6 +120,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   status_->setToolTip(data);
   statusBar()->addPermanentWidget(status_);
   statusBar()->showMessage(tr("Ready"));
+  if (prefs_ == Preferences::Remember) loadPreferences();
 }
 
 void MainWindow::buildToolBar() {
@@ -147,21 +149,6 @@ void MainWindow::buildToolBar() {
   speed_->setFocusPolicy(Qt::ClickFocus);
   speed_->setToolTip(tr("Run speed (0 = as fast as possible); applies on the next Run"));
   bar->addWidget(speed_);
-  bar->addSeparator();
-  bar->addWidget(new QLabel(tr(" condition "), bar));
-  condition_ = combo(bar, {"full", "no-ekf", "motion-only", "gt-pose"},
-                     tr("Pose condition; applies from the next episode (N)"));
-  bar->addWidget(condition_);
-  bar->addWidget(new QLabel(tr(" task "), bar));
-  task_ = combo(bar, {"1", "2-immediate", "2-terminal", "3-immediate", "3-terminal"},
-                tr("Task type; applies from the next episode (N)"));
-  bar->addWidget(task_);
-  bar->addWidget(new QLabel(tr(" policy "), bar));
-  policy_ = combo(bar, {"oracle", "random"}, tr("Macro policy; applies from the next episode (N)"));
-  bar->addWidget(policy_);
-  for (QComboBox* c : {condition_, task_, policy_})
-    connect(c, qOverload<int>(&QComboBox::activated), this,
-            [this] { emit settingsRequested(settings()); });
 }
 
 MainWindow::~MainWindow() { stopWorker(); }
@@ -174,42 +161,36 @@ void MainWindow::stopWorker() {
 }
 
 void MainWindow::closeEvent(QCloseEvent* e) {
+  savePreferences();
   stopWorker();
   e->accept();
 }
 
-EpisodeSettings MainWindow::settings() const {
-  EpisodeSettings s;
-  s.condition = condition_->currentText().toStdString();
-  s.task = task_->currentText().toStdString();
-  s.policy = policy_->currentText().toStdString();
-  s.stepBudget = stepBudget_;
-  return s;
-}
+EpisodeSettings MainWindow::settings() const { return tuning_->settings(); }
 
 void MainWindow::setSettings(const EpisodeSettings& s) {
-  auto pick = [](QComboBox* c, const std::string& v) {
-    const int i = c->findText(QString::fromStdString(v));
-    if (i >= 0) {
-      c->setCurrentIndex(i);
-    } else {
-      // Unknown names reach the worker, which reports them as an error.
-      c->addItem(QString::fromStdString(v));
-      c->setCurrentIndex(c->count() - 1);
-    }
-  };
-  pick(condition_, s.condition);
-  pick(task_, s.task);
-  pick(policy_, s.policy);
-  stepBudget_ = s.stepBudget;
+  tuning_->setSettings(s);
   emit settingsRequested(s);
 }
 
+void MainWindow::setTuning(const Tuning& t) {
+  tuning_->setTuning(t);
+  emit tuningRequested(t);
+}
+
+void MainWindow::setRunSpeed(double stepsPerSecond) { speed_->setValue(stepsPerSecond); }
+
 void MainWindow::openScene(const QString& scene, int imageSize, quint64 seed) {
   statusBar()->showMessage(tr("Loading %1 ...").arg(scene));
-  nextSeed_ = seed + 1;
+  tuning_->setScene(scene);
+  tuning_->setImageSize(imageSize);
+  tuning_->setSeed(seed + 1);
+  loadedScene_ = scene;
+  loadedSize_ = imageSize;
+  emit tuningRequested(tuning_->tuning());
   emit settingsRequested(settings());
   emit loadRequested(scene, imageSize, seed);
+  savePreferences();
 }
 
 void MainWindow::toggleRun() {
@@ -220,8 +201,57 @@ void MainWindow::toggleRun() {
 }
 
 void MainWindow::newEpisode() {
+  const quint64 seed = tuning_->seed();
+  if (tuning_->scene() != loadedScene_ || tuning_->imageSize() != loadedSize_) {
+    openScene(tuning_->scene(), tuning_->imageSize(), seed);
+    return;
+  }
+  tuning_->setSeed(seed + 1);
   emit settingsRequested(settings());
-  emit resetRequested(last_ ? last_->seed + 1 : nextSeed_++);
+  emit resetRequested(seed);
+  savePreferences();
+}
+
+void MainWindow::loadPreferences() {
+  QSettings q;
+  restoreGeometry(q.value("window/geometry").toByteArray());
+  restoreState(q.value("window/state").toByteArray(), 1);
+  if (q.contains("episode/scene")) tuning_->setScene(q.value("episode/scene").toString());
+  if (q.contains("episode/imageSize")) tuning_->setImageSize(q.value("episode/imageSize").toInt());
+  if (q.contains("episode/seed")) tuning_->setSeed(q.value("episode/seed").toULongLong());
+  if (q.contains("run/speed")) speed_->setValue(q.value("run/speed").toDouble());
+  // Stored JSON goes through the config readers: a bad entry is logged and skipped.
+  try {
+    JsonReadContext ctx;
+    if (q.contains("episode/settings")) {
+      EpisodeSettings s = tuning_->settings();
+      fromJson(parseJson(q.value("episode/settings").toString().toStdString(),
+                         q.fileName().toStdString()),
+               s, ctx, "episode/settings");
+      tuning_->setSettings(s);
+    }
+    if (q.contains("tuning")) {
+      Tuning t;
+      fromJson(parseJson(q.value("tuning").toString().toStdString(), q.fileName().toStdString()), t,
+               ctx, "tuning");
+      tuning_->setTuning(t);
+    }
+  } catch (const std::exception& ex) {
+    TOPONAV_LOG_WARN("ignoring stored workbench settings: {}", ex.what());
+  }
+}
+
+void MainWindow::savePreferences() {
+  if (prefs_ != Preferences::Remember) return;
+  QSettings q;
+  q.setValue("window/geometry", saveGeometry());
+  q.setValue("window/state", saveState(1));
+  q.setValue("episode/scene", tuning_->scene());
+  q.setValue("episode/imageSize", tuning_->imageSize());
+  q.setValue("episode/seed", tuning_->seed());
+  q.setValue("run/speed", speed_->value());
+  q.setValue("episode/settings", QString::fromStdString(toJson(tuning_->settings()).dump()));
+  q.setValue("tuning", QString::fromStdString(toJson(tuning_->tuning()).dump()));
 }
 
 void MainWindow::setRunning(bool on) {

@@ -5,7 +5,6 @@
 #include "widgets/sim_worker.h"
 
 class QAction;
-class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
 
@@ -14,14 +13,19 @@ namespace toponav::widgets {
 class DriftPlots;
 class MapView;
 class OnboardView;
+class TuningPanel;
 
-/// The workbench's main window. It holds docks only (onboard view, map, drift plots, episode
-/// summary); the episode runner lives in a worker thread and the window shows the newest
+/// The workbench's main window. It holds docks only (onboard view, map, drift plots, tuning,
+/// episode summary); the episode runner lives in a worker thread and the window shows the newest
 /// snapshot it published. Space = one step, M = one macro, R = run / pause, N = new episode.
 class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
-  explicit MainWindow(QWidget* parent = nullptr);
+  /// Remember: window layout, scene, image size, settings, tuning and seed are read from
+  /// QSettings here and written back on close and on every new episode. Ignore: neither (headless
+  /// runs and benchmarks are defined by their command line alone).
+  enum class Preferences { Remember, Ignore };
+  explicit MainWindow(QWidget* parent = nullptr, Preferences prefs = Preferences::Remember);
   ~MainWindow() override;
 
   /// Condition, task, policy and budget for the next load or new episode.
@@ -29,6 +33,12 @@ class MainWindow : public QMainWindow {
   EpisodeSettings settings() const;
   /// Loads a scene in the worker (asynchronously); snapshotShown() or errorShown() follow.
   void openScene(const QString& scene, int imageSize, quint64 seed);
+  /// Live parameters, applied from the next step (as if edited in the panel).
+  void setTuning(const Tuning& t);
+  /// Run speed in steps/s (0 = as fast as possible), used by the next Run.
+  void setRunSpeed(double stepsPerSecond);
+  /// Writes the preferences now (Remember only).
+  void savePreferences();
   /// Renders the window into a PNG file; false (and logs) if it cannot be written.
   bool saveScreenshot(const QString& path);
   /// The newest snapshot shown, or null.
@@ -37,6 +47,8 @@ class MainWindow : public QMainWindow {
 
   MapView* mapView() const { return map_; }
   DriftPlots* driftPlots() const { return plots_; }
+  OnboardView* onboardView() const { return onboard_; }
+  TuningPanel* tuningPanel() const { return tuning_; }
   /// The worker object (it lives in the worker thread: connect to it, do not call it).
   SimWorker* worker() const { return worker_; }
 
@@ -44,13 +56,14 @@ class MainWindow : public QMainWindow {
   void stepOnce() { emit stepManyRequested(1); }
   void stepMacro() { emit macroRequested(); }
   void toggleRun();
-  /// A new episode with the next seed.
+  /// A new episode with the panel's scene, size, setting and seed (then seed + 1).
   void newEpisode();
 
  signals:
   void snapshotShown();
   void errorShown(const QString& message);
   void settingsRequested(const toponav::widgets::EpisodeSettings& s);
+  void tuningRequested(const toponav::widgets::Tuning& t);
   void loadRequested(const QString& scene, int imageSize, quint64 seed);
   void resetRequested(quint64 seed);
   void stepManyRequested(int n);
@@ -68,6 +81,7 @@ class MainWindow : public QMainWindow {
   void showError(const QString& message);
   void setRunning(bool on);
   void stopWorker();
+  void loadPreferences();
 
   QThread thread_;
   SimWorker* worker_ = nullptr;
@@ -78,12 +92,11 @@ class MainWindow : public QMainWindow {
   QLabel* status_ = nullptr;
   QAction* runAction_ = nullptr;
   QDoubleSpinBox* speed_ = nullptr;
-  QComboBox* condition_ = nullptr;
-  QComboBox* task_ = nullptr;
-  QComboBox* policy_ = nullptr;
-  int stepBudget_ = 10000;
+  TuningPanel* tuning_ = nullptr;
+  Preferences prefs_;
+  QString loadedScene_;
+  int loadedSize_ = 0;
   SnapshotPtr last_;
-  quint64 nextSeed_ = 0;
   bool running_ = false;
 };
 

@@ -1,12 +1,14 @@
 #pragma once
-// The agent's camera: RGB, depth or the instance mask of the newest snapshot.
+// The agent's camera: RGB, depth or the instance mask of the newest snapshot, with overlays:
+// this frame's ORB keypoints (re-found anchors used by Kabsch vs. new ones) and the running
+// macro's homing target (its mask's box, or its map position projected through the estimate).
 
 #include <QWidget>
 
 #include "widgets/snapshot.h"
 
+class QCheckBox;
 class QComboBox;
-class QLabel;
 
 namespace toponav::widgets {
 
@@ -17,6 +19,8 @@ class OnboardView : public QWidget {
   explicit OnboardView(QWidget* parent = nullptr);
   void setChannel(Channel c);
   Channel channel() const { return channel_; }
+  void setOverlays(bool on);
+  bool overlays() const { return overlays_; }
 
  public slots:
   void show(toponav::widgets::SnapshotPtr snapshot);
@@ -26,9 +30,12 @@ class OnboardView : public QWidget {
 
  private:
   const QImage* image() const;
+  void paintOverlays(QPainter& p, const QRect& target) const;
   SnapshotPtr snap_;
   Channel channel_ = Channel::Rgb;
+  bool overlays_ = true;
   QComboBox* chooser_ = nullptr;
+  QCheckBox* overlayBox_ = nullptr;
 };
 
 }  // namespace toponav::widgets

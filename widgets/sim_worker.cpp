@@ -1,14 +1,17 @@
 #include "widgets/sim_worker.h"
 
+#include <QStringList>
 #include <QTimer>
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <filesystem>
 
 #include "core/common/action.h"
 #include "core/common/check.h"
 #include "core/experiment/episode_runner.h"
 #include "core/experiment/oracle_policy.h"
+#include "core/learning/dqn_policy.h"
 #include "core/sim/image_io.h"
 #include "core/sim/simulator.h"
 
@@ -75,6 +78,52 @@ double majorVariance(double a, double b, double d) {
   return std::max(0.0, m + r);
 }
 
+std::unique_ptr<control::Policy> makePolicy(const std::string& name,
+                                            experiment::EpisodeRunner& runner) {
+  if (name == "random") return std::make_unique<control::RandomPolicy>();
+  if (name == "oracle") {
+    experiment::EpisodeRunner* r = &runner;
+    return std::make_unique<experiment::OraclePolicy>([r] { return r->currentTargetId(); });
+  }
+  if (name.empty() || !std::filesystem::exists(name))
+    throw LoadError(name, "policy", "expected oracle, random or an existing checkpoint");
+  return learning::loadGreedyPolicy(name, experiment::numTargets(runner.config().task));
+}
+
+/// The tuned noise on top of the simulator's own step sizes.
+sim::ActuationConfig tunedActuation(sim::ActuationConfig base, const sim::ActuationConfig& t) {
+  base.turnNoiseSdDeg = t.turnNoiseSdDeg;
+  base.forwardNoiseSd = t.forwardNoiseSd;
+  base.slipNoiseSd = t.slipNoiseSd;
+  return base;
+}
+
+HomingView homingView(const experiment::EpisodeRunner& r, const Intrinsics& k) {
+  HomingView h;
+  const control::Controller& ctl = r.controller();
+  if (ctl.idle()) return h;
+  h.id = ctl.macroTarget();
+  for (const auto& o : r.objects())
+    if (o.id == h.id) {
+      h.visible = true;
+      h.x0 = o.box.x0;
+      h.y0 = o.box.y0;
+      h.x1 = o.box.x1;
+      h.y1 = o.box.y1;
+      return h;
+    }
+  const map::ObjectNode* obj = r.map().object(h.id);
+  if (!obj) return h;
+  // Camera frame of the estimated pose: x right, y down, z forward (Pose2 local z is backward).
+  const Vec2 local = r.localizer().pose().inverseTransform({obj->position.x, obj->position.z});
+  const double zf = -local.z, yDown = r.localizer().config().cameraHeight - obj->position.y;
+  if (zf < 0.1) return h;
+  h.u = k.cx + k.fx * local.x / zf;
+  h.v = k.cy + k.fy * yDown / zf;
+  h.projected = h.u >= 0 && h.u < k.width && h.v >= 0 && h.v < k.height;
+  return h;
+}
+
 }  // namespace
 
 SimWorker::SimWorker() {
@@ -108,37 +157,63 @@ void SimWorker::load(const QString& scene, int imageSize, quint64 seed) {
   reset(seed);
 }
 
+void SimWorker::setTuning(const Tuning& t) {
+  const std::vector<std::string> changes = tuningChanges(tuning_, t);
+  tuning_ = t;
+  if (!runner_ || changes.empty()) return;
+  applyTuning();
+  QStringList what;
+  for (const auto& c : changes) what << QString::fromStdString(c);
+  marks_.push_back({runner_->steps() + 1, what.join(QStringLiteral("; "))});
+  publish();
+}
+
+void SimWorker::applyTuning() {
+  runner_->setActuation(tunedActuation(sim_->config().actuation, tuning_.actuation));
+  runner_->setLocalizerTuning(tuning_.ekf, tuning_.kabsch, tuning_.gate);
+}
+
 void SimWorker::reset(quint64 seed) {
   stopRun();
   if (!sim_) {
     emit failed(QStringLiteral("No scene loaded"));
     return;
   }
+  // Built aside first: a bad setting or checkpoint leaves the current episode as it was.
+  std::unique_ptr<experiment::EpisodeRunner> runner;
+  std::unique_ptr<control::Policy> policy;
   try {
     experiment::RunnerConfig rc;
     rc.condition =
         enumFromName<localization::PoseCondition>(settings_.condition, "settings", "condition");
     rc.task = enumFromName<experiment::TaskType>(settings_.task, "settings", "task");
     rc.stepBudget = settings_.stepBudget;
-    if (settings_.policy != "oracle" && settings_.policy != "random")
-      throw LoadError("settings", "policy",
-                      "expected oracle or random, got '" + settings_.policy + "'");
+    rc.localizer.ekf = tuning_.ekf;
+    rc.localizer.kabsch = tuning_.kabsch;
+    rc.localizer.gate = tuning_.gate;
+    runner = std::make_unique<experiment::EpisodeRunner>(*sim_, rc);
+    policy = makePolicy(settings_.policy, *runner);
+  } catch (const std::exception& ex) {
+    emit failed(QStringLiteral("Cannot start episode %1: %2").arg(seed).arg(ex.what()));
+    return;
+  }
+  try {
+    // The runner keeps the simulator's actuation (noise off for GT-Pose only) from here on.
+    sim_->setActuation(tunedActuation(sim_->config().actuation, tuning_.actuation));
     policy_.reset();
-    runner_ = std::make_unique<experiment::EpisodeRunner>(*sim_, rc);
-    if (settings_.policy == "random") {
-      policy_ = std::make_unique<control::RandomPolicy>();
-    } else {
-      experiment::EpisodeRunner* r = runner_.get();
-      policy_ = std::make_unique<experiment::OraclePolicy>([r] { return r->currentTargetId(); });
-    }
+    runner_ = std::move(runner);
+    policy_ = std::move(policy);
+    applyTuning();
     runner_->begin(seed, *policy_);
   } catch (const std::exception& ex) {
     runner_.reset();
+    policy_.reset();
     emit failed(QStringLiteral("Cannot start episode %1: %2").arg(seed).arg(ex.what()));
     return;
   }
   seed_ = seed;
   ++episode_;
+  marks_.clear();
   unsent_.clear();
   sumPos2_ = sumYaw2_ = 0;
   sampled_ = 0;
@@ -329,6 +404,17 @@ void SimWorker::publish() {
   const double n = std::max(1, sampled_);
   snap->posRmse = std::sqrt(sumPos2_ / n);
   snap->yawRmseDeg = std::sqrt(sumYaw2_ / n);
+  const auto& kps = r.localizer().keypoints();
+  const auto& matched = r.localizer().matchedKeypoints();
+  snap->keypoints.reserve(kps.size());
+  for (std::size_t i = 0; i < kps.size(); ++i)
+    snap->keypoints.push_back({kps[i].u, kps[i].v, i < matched.size() && matched[i] != 0});
+  snap->homing = homingView(r, o.intrinsics);
+  snap->marks = marks_;
+  snap->applied.actuation = sim_->config().actuation;
+  snap->applied.ekf = r.localizer().config().ekf;
+  snap->applied.kabsch = r.localizer().config().kabsch;
+  snap->applied.gate = r.localizer().gate().config();
   snap->samples = std::move(unsent_);
   unsent_.clear();
   if (mailbox_.put(std::move(snap))) emit snapshotAvailable();

@@ -43,6 +43,9 @@ class SimWorker : public QObject {
  public slots:
   /// Condition, task, policy and budget for the next load or reset.
   void setSettings(const toponav::widgets::EpisodeSettings& s);
+  /// Live parameters: applied to the running episode from its next step (and recorded as a
+  /// marker there), and to every later episode.
+  void setTuning(const toponav::widgets::Tuning& t);
   /// Loads a scene (example name or path) at an image size, then resets with `seed`.
   void load(const QString& scene, int imageSize, quint64 seed);
   /// A new episode of the loaded scene (stops a run).
@@ -74,7 +77,11 @@ class SimWorker : public QObject {
   std::unique_ptr<experiment::EpisodeRunner> runner_;
   std::unique_ptr<control::Policy> policy_;
   std::shared_ptr<const FloorPlan> plan_;
+  void applyTuning();
+
   EpisodeSettings settings_;
+  Tuning tuning_;
+  std::vector<TuningMark> marks_;
   SnapshotMailbox mailbox_;
   QString scene_;
   std::uint64_t seed_ = 0;

@@ -15,6 +15,7 @@
 
 #include "core/common/json_util.h"
 #include "core/common/pose2.h"
+#include "widgets/tuning.h"
 
 namespace toponav::widgets {
 
@@ -22,7 +23,7 @@ namespace toponav::widgets {
 struct EpisodeSettings {
   std::string condition = "full";  ///< full, no-ekf, motion-only or gt-pose
   std::string task = "1";          ///< 1, 2-immediate, 2-terminal, 3-immediate or 3-terminal
-  std::string policy = "oracle";   ///< oracle or random
+  std::string policy = "oracle";   ///< oracle, random or a checkpoint (DIR or DIR/policy.json)
   int stepBudget = 10000;          ///< elementary actions per episode
 };
 template <class V>
@@ -45,6 +46,27 @@ struct StepSample {
   bool measured = false;      ///< Kabsch produced a measurement
   bool accepted = false;      ///< ... and the gate let it in
   char action = '-';          ///< commanded action ('-' at the start)
+};
+
+/// A live tuning change, drawn as a vertical marker in the plots.
+struct TuningMark {
+  int step = 0;  ///< the first step that ran with the new values
+  QString what;  ///< the changed fields, "ekf.gateChi2 11.34 → 20; …"
+};
+
+/// One ORB keypoint of the current frame.
+struct KeypointView {
+  float u = 0, v = 0;    ///< pixels
+  bool matched = false;  ///< re-found an anchor used by Kabsch (else new)
+};
+
+/// Where the running macro's target is in the current frame.
+struct HomingView {
+  std::uint32_t id = 0;                ///< 0: no macro running
+  bool visible = false;                ///< its mask is in view: box valid
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< pixels, box of the mask (x1, y1 one past)
+  bool projected = false;  ///< not visible, but its map position projects into the image
+  double u = 0, v = 0;     ///< pixels, that projection (through the estimated pose)
 };
 
 struct MapNodeView {
@@ -102,7 +124,11 @@ struct FrameSnapshot {
   double posRmse = 0, yawRmseDeg = 0;  ///< so far: metres, degrees
   QString lastFound;                   ///< the latest FOUND, described
   bool success = false;
-  std::vector<StepSample> samples;  ///< steps since the previous snapshot taken, ascending
+  std::vector<StepSample> samples;      ///< steps since the previous snapshot taken, ascending
+  std::vector<KeypointView> keypoints;  ///< this frame's ORB keypoints (vision conditions)
+  HomingView homing;
+  std::vector<TuningMark> marks;  ///< every live change of this episode, ascending
+  Tuning applied;                 ///< read back from the core objects after the last command
 };
 using SnapshotPtr = std::shared_ptr<const FrameSnapshot>;
 

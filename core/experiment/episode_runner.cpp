@@ -49,6 +49,25 @@ std::uint32_t EpisodeRunner::currentTargetId() const {
 
 Pose2 EpisodeRunner::trueInStartFrame() const { return spec_.start().between(sim_.truePose()); }
 
+void EpisodeRunner::setActuation(const sim::ActuationConfig& a) {
+  sim::ActuationConfig n = a;
+  n.forwardStep = actuation_.forwardStep;
+  n.turnDeg = actuation_.turnDeg;
+  actuation_ = n;
+  const bool gt = config_.condition == localization::PoseCondition::GtPose;
+  sim_.setActuation(gt ? n.noiseless() : n);
+}
+
+void EpisodeRunner::setLocalizerTuning(const localization::EkfConfig& ekf,
+                                       const localization::KabschConfig& kabsch,
+                                       const localization::MapWriteGateConfig& gate) {
+  localization::LocalizerConfig lc = localizer_->config();
+  lc.ekf = config_.localizer.ekf = ekf;
+  lc.kabsch = config_.localizer.kabsch = kabsch;
+  lc.gate = config_.localizer.gate = gate;
+  localizer_->setConfig(lc);
+}
+
 void EpisodeRunner::begin(std::uint64_t seed, control::Policy& policy) {
   started_ = Clock::now();
   policy_ = &policy;

@@ -68,6 +68,16 @@ class EpisodeRunner {
   ~EpisodeRunner();
   const RunnerConfig& config() const { return config_; }
 
+  /// Live tuning (workbench), from the next step on: the simulator's actuation noise (GT-Pose
+  /// keeps it off), kept for later episodes of this runner. The step sizes stay the ones the
+  /// agent's stack was built with.
+  void setActuation(const sim::ActuationConfig& a);
+  /// Live tuning, from the next step on: EKF process noise and innovation gate, Kabsch
+  /// measurement noise and the map-write gate. Condition, step sizes and camera height stay.
+  void setLocalizerTuning(const localization::EkfConfig& ekf,
+                          const localization::KabschConfig& kabsch,
+                          const localization::MapWriteGateConfig& gate);
+
   /// Places the episode for `seed` and starts it with `policy` (kept by reference until the
   /// episode ends).
   void begin(std::uint64_t seed, control::Policy& policy);

@@ -54,6 +54,8 @@ void Localizer::reset() {
   gate_.reset();
   held_ = Pose2();
   frame_ = 0;
+  kps_.clear();
+  matched_.clear();
   last_ = LocalizationStep{};
   last_.trustworthy = gate_.open();
 }

@@ -86,6 +86,10 @@ class Localizer {
   Pose2 pose() const { return last_.estimate; }
   const LandmarkBank& bank() const { return bank_; }
   const MapWriteGate& gate() const { return gate_; }
+  /// This frame's ORB keypoints (empty without vision) and, per keypoint, 1 if it re-found an
+  /// anchor used by Kabsch: for the workbench's overlay.
+  const std::vector<Keypoint>& keypoints() const { return kps_; }
+  const std::vector<char>& matchedKeypoints() const { return matched_; }
 
  private:
   void measure(const Observation& obs);

@@ -6,3 +6,7 @@ toponav_test(test_widget_snapshot
   SOURCES test_snapshot.cpp
   DEPS toponav::widgets
   LABELS gui)
+toponav_test(test_report_figures
+  SOURCES test_report_figures.cpp
+  DEPS toponav::widgets
+  LABELS gui)

@@ -1,9 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QDoubleSpinBox>
+#include <QFile>
 #include <QImage>
 #include <QMenuBar>
+#include <QSettings>
 #include <QSignalSpy>
+#include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QWheelEvent>
 #include <atomic>
@@ -14,6 +18,8 @@
 #include "widgets/drift_plots.h"
 #include "widgets/main_window.h"
 #include "widgets/map_view.h"
+#include "widgets/onboard_view.h"
+#include "widgets/tuning_panel.h"
 
 namespace {
 using toponav::widgets::DriftPlots;
@@ -186,6 +192,178 @@ TEST(MainWindow, WorkerStopsCleanlyWhenTheWindowCloses) {
   EXPECT_TRUE(destroyed);
 }
 
+TEST(MainWindow, PanelTuningReachesTheCoreBeforeTheNextStepAndMarksThePlots) {
+  if (!haveData()) GTEST_SKIP() << "Sweet Home 3D data missing";
+  app();
+  MainWindow w;
+  w.show();
+  ASSERT_TRUE(openDefault(w, 2));
+  const SnapshotPtr s0 = w.lastSnapshot();
+  EXPECT_DOUBLE_EQ(s0->applied.actuation.turnNoiseSdDeg, 1.0);  // the core's default
+  EXPECT_TRUE(s0->marks.empty());
+  for (int i = 0; i < 3; ++i) w.stepOnce();
+  ASSERT_TRUE(waitFor(
+      w, [](const auto& s) { return s.step == 3; }, 60000));
+
+  toponav::widgets::TuningPanel* panel = w.tuningPanel();
+  QDoubleSpinBox* turn = panel->field("actuation.turnNoiseSdDeg");
+  QDoubleSpinBox* chi2 = panel->field("ekf.gateChi2");
+  QDoubleSpinBox* ekfTurn = panel->field("ekf.turnSd");
+  ASSERT_TRUE(turn && chi2 && ekfTurn);
+  turn->setValue(4.0);
+  chi2->setValue(20.0);
+  ekfTurn->setValue(2.0);  // shown in degrees, stored in radians
+  w.stepOnce();
+  ASSERT_TRUE(waitFor(
+      w, [](const auto& s) { return s.step == 4; }, 60000));
+  // Read back from the simulator and the localizer by the worker, not from the widgets.
+  const SnapshotPtr s = w.lastSnapshot();
+  EXPECT_DOUBLE_EQ(s->applied.actuation.turnNoiseSdDeg, 4.0);
+  EXPECT_DOUBLE_EQ(s->applied.actuation.forwardStep, 0.25);  // step sizes untouched
+  EXPECT_DOUBLE_EQ(s->applied.ekf.gateChi2, 20.0);
+  EXPECT_NEAR(s->applied.ekf.turnSd, toponav::deg2rad(2.0), 1e-9);
+  // Three edits, three markers, all at step 4: the first step that ran with the new values.
+  ASSERT_EQ(s->marks.size(), 3u);
+  for (const auto& m : s->marks) EXPECT_EQ(m.step, 4);
+  EXPECT_TRUE(s->marks[0].what.contains("turnNoiseSdDeg"));
+  EXPECT_EQ(w.driftPlots()->markSteps(), std::vector<int>({4, 4, 4}));
+
+  // The tuning carries over to the next episode; the markers do not.
+  w.newEpisode();
+  ASSERT_TRUE(waitFor(
+      w, [&](const auto& n) { return n.episode != s->episode; }, 60000));
+  EXPECT_DOUBLE_EQ(w.lastSnapshot()->applied.ekf.gateChi2, 20.0);
+  EXPECT_TRUE(w.driftPlots()->markSteps().empty());
+}
+
+TEST(MainWindow, OverlaysShowThisFramesKeypoints) {
+  if (!haveData()) GTEST_SKIP() << "Sweet Home 3D data missing";
+  app();
+  MainWindow w;
+  w.show();
+  ASSERT_TRUE(openDefault(w, 6));
+  w.stepManyRequested(12);
+  ASSERT_TRUE(waitFor(
+      w, [](const auto& s) { return s.step == 12; }, 60000));
+  const SnapshotPtr s = w.lastSnapshot();
+  int matched = 0;
+  for (const auto& k : s->keypoints) {
+    matched += k.matched;
+    EXPECT_GE(k.u, 0);
+    EXPECT_LT(k.u, 64);
+    EXPECT_GE(k.v, 0);
+    EXPECT_LT(k.v, 64);
+  }
+  EXPECT_EQ(matched, s->samples.back().matches);
+  if (s->homing.visible) {
+    EXPECT_LT(s->homing.x0, s->homing.x1);
+    EXPECT_LE(s->homing.x1, 64);
+  }
+}
+
+TEST(MainWindow, BadCheckpointShowsAnErrorAndKeepsTheEpisode) {
+  if (!haveData()) GTEST_SKIP() << "Sweet Home 3D data missing";
+  app();
+  MainWindow w;
+  ASSERT_TRUE(openDefault(w, 1));
+  const SnapshotPtr before = w.lastSnapshot();
+  QSignalSpy errors(&w, &MainWindow::errorShown);
+  w.tuningPanel()->setCheckpoint("/no/such/checkpoint");
+  w.newEpisode();
+  ASSERT_TRUE(errors.wait(20000));
+  EXPECT_TRUE(errors.takeFirst().at(0).toString().contains("no/such/checkpoint"));
+  // A checkpoint directory holding a broken policy.json: an error too.
+  QTemporaryDir dir;
+  {
+    QFile f(dir.filePath("policy.json"));
+    ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+    f.write("{ not json");
+  }
+  w.tuningPanel()->setCheckpoint(dir.path());
+  EXPECT_EQ(w.settings().policy, dir.path().toStdString());
+  w.newEpisode();
+  ASSERT_TRUE(errors.wait(20000));
+  EXPECT_TRUE(errors.takeFirst().at(0).toString().contains("policy.json"));
+  // The episode that ran before is still there and still steps.
+  EXPECT_EQ(w.lastSnapshot()->episode, before->episode);
+  w.stepOnce();
+  ASSERT_TRUE(waitFor(
+      w, [](const auto& s) { return s.step == 1; }, 60000));
+  EXPECT_EQ(w.lastSnapshot()->episode, before->episode);
+}
+
+TEST(MainWindow, PreferencesPersistThroughQSettings) {
+  app();
+  // main() put QStandardPaths into test mode: the user's own settings stay untouched.
+  EXPECT_TRUE(QSettings().fileName().contains(".qttest")) << QSettings().fileName().toStdString();
+  QSettings().clear();
+  {
+    MainWindow w;
+    w.show();
+    w.resize(1500, 960);
+    toponav::widgets::TuningPanel* p = w.tuningPanel();
+    p->setScene("Studio");
+    p->setImageSize(96);
+    p->setSeed(42);
+    p->field("ekf.gateChi2")->setValue(15.5);
+    toponav::widgets::EpisodeSettings s;
+    s.condition = "no-ekf";
+    s.task = "2-terminal";
+    s.stepBudget = 777;
+    w.setSettings(s);
+    w.close();
+  }
+  {
+    MainWindow w;
+    toponav::widgets::TuningPanel* p = w.tuningPanel();
+    EXPECT_EQ(p->scene(), "Studio");
+    EXPECT_EQ(p->imageSize(), 96);
+    EXPECT_EQ(p->seed(), 42u);
+    EXPECT_DOUBLE_EQ(p->tuning().ekf.gateChi2, 15.5);
+    EXPECT_EQ(p->settings().condition, "no-ekf");
+    EXPECT_EQ(p->settings().task, "2-terminal");
+    EXPECT_EQ(p->settings().stepBudget, 777);
+    EXPECT_EQ(w.size(), QSize(1500, 960));
+  }
+  {
+    MainWindow w(nullptr, MainWindow::Preferences::Ignore);
+    EXPECT_EQ(w.tuningPanel()->seed(), 0u);
+    EXPECT_DOUBLE_EQ(w.tuningPanel()->tuning().ekf.gateChi2, 11.34);
+  }
+  QSettings().clear();
+}
+
+TEST(OnboardView, DrawsMatchedAndNewKeypointsInTwoColours) {
+  app();
+  auto snap = std::make_shared<toponav::widgets::FrameSnapshot>();
+  snap->rgb = QImage(64, 64, QImage::Format_RGB888);
+  snap->rgb.fill(QColor(20, 20, 20));
+  snap->depth = snap->ids = snap->rgb;
+  snap->keypoints = {{10, 10, true}, {50, 40, false}};
+  toponav::widgets::OnboardView v;
+  v.resize(300, 360);
+  v.show(snap);
+  // Pixels near a colour, inside the image area (the legend below it is drawn too).
+  auto count = [](const QImage& img, QColor c) {
+    int n = 0;
+    for (int y = 0; y < img.height(); ++y)
+      for (int x = 0; x < img.width(); ++x) {
+        const QColor p = img.pixelColor(x, y);
+        n += std::abs(p.red() - c.red()) + std::abs(p.green() - c.green()) +
+                 std::abs(p.blue() - c.blue()) <
+             30;
+      }
+    return n;
+  };
+  const QImage on = v.grab().toImage();
+  EXPECT_GT(count(on, QColor(40, 230, 90)), 5);
+  EXPECT_GT(count(on, QColor(255, 60, 200)), 5);
+  v.setOverlays(false);
+  const QImage off = v.grab().toImage();
+  EXPECT_EQ(count(off, QColor(40, 230, 90)), 0);
+  EXPECT_EQ(count(off, QColor(255, 60, 200)), 0);
+}
+
 TEST(MapView, WheelZoomsAndDoubleClickFits) {
   app();
   toponav::widgets::MapView v;
@@ -202,6 +380,14 @@ int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   // Test discovery runs without the ctest environment: never need a display.
   if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  QStandardPaths::setTestModeEnabled(true);  // QSettings go to a test folder
   QApplication a(argc, argv);
-  return RUN_ALL_TESTS();
+  QApplication::setOrganizationName("toponav");
+  // One settings file per process: test processes may run in parallel.
+  QApplication::setApplicationName(
+      QStringLiteral("toponav-workbench-test-%1").arg(QCoreApplication::applicationPid()));
+  const int rc = RUN_ALL_TESTS();
+  const QString file = QSettings().fileName();
+  QFile::remove(file);
+  return rc;
 }

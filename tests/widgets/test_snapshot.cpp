@@ -24,6 +24,27 @@ std::vector<int> steps(const SnapshotPtr& s) {
 }
 }  // namespace
 
+TEST(Tuning, JsonRoundTripAndChanges) {
+  Tuning a;
+  a.actuation.turnNoiseSdDeg = 3.5;
+  a.ekf.gateChi2 = 20.0;
+  a.kabsch.sigmaFloor = 0.2;
+  a.gate.maxStepsSinceAccepted = 9;
+  const toponav::Json j = toponav::toJson(a);
+  Tuning b;
+  toponav::JsonReadContext ctx;
+  toponav::fromJson(j, b, ctx);
+  EXPECT_DOUBLE_EQ(b.actuation.turnNoiseSdDeg, 3.5);
+  EXPECT_DOUBLE_EQ(b.ekf.gateChi2, 20.0);
+  EXPECT_DOUBLE_EQ(b.kabsch.sigmaFloor, 0.2);
+  EXPECT_EQ(b.gate.maxStepsSinceAccepted, 9);
+  EXPECT_TRUE(ctx.warnings.empty());
+  EXPECT_TRUE(tuningChanges(a, b).empty());
+  const auto c = tuningChanges(Tuning{}, a);
+  ASSERT_EQ(c.size(), 4u);
+  EXPECT_EQ(c[0].rfind("actuation.turnNoiseSdDeg 1.0 → 3.5", 0), 0u) << c[0];
+}
+
 TEST(EpisodeSettings, JsonRoundTrip) {
   EpisodeSettings a;
   a.condition = "no-ekf";

@@ -1,0 +1,149 @@
+#include "core/experiment/cell_runner.h"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "core/assets/home_loader.h"
+#include "core/common/log.h"
+#include "core/experiment/trainer.h"
+#include "core/learning/dqn_policy.h"
+
+namespace toponav::experiment {
+
+namespace fs = std::filesystem;
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+}  // namespace
+
+std::string cellDir(const std::string& outDir, const std::string& cellName) {
+  return (fs::path(outDir) / "cells" / cellName).string();
+}
+
+bool cellFinished(const std::string& outDir, const std::string& cellName) {
+  return fs::exists(fs::path(cellDir(outDir, cellName)) / "done.json");
+}
+
+bool readCellProgress(const std::string& outDir, const std::string& cellName, CellProgress& out) {
+  const fs::path p = fs::path(cellDir(outDir, cellName)) / "progress.json";
+  if (!fs::exists(p)) return false;
+  try {
+    JsonReadContext ctx{p.string(), {}};
+    CellProgress c;
+    fromJson(readJsonFile(p.string()), c, ctx);
+    out = c;
+    return true;
+  } catch (const LoadError&) {
+    return false;  // a display detail: the next poll reads the next version
+  }
+}
+
+CellTimes readCellTimes(const std::string& outDir, const std::string& cellName) {
+  const std::string p = (fs::path(cellDir(outDir, cellName)) / "done.json").string();
+  JsonReadContext ctx{p, {}};
+  const Json j = readJsonFile(p);
+  CellTimes t;
+  if (!j.contains("times")) throw LoadError(p, "times", "missing");
+  fromJson(j["times"], t, ctx, "times");
+  return t;
+}
+
+CellTimes runCell(const ExperimentConfig& config, const Cell& cell, const std::string& outDir,
+                  const std::function<void(const CellProgress&)>& onProgress,
+                  const assets::Scene* scene) {
+  const auto start = Clock::now();
+  const fs::path dir = cellDir(outDir, cell.name);
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+  fs::create_directories(dir, ec);
+  if (ec) throw LoadError(dir.string(), "", "cannot create directory: " + ec.message());
+  writeJsonFile((dir / "cell.json").string(), toJson(cell));
+
+  CellProgress progress;
+  auto report = [&](const std::string& phase, int done, int total, double phaseStart) {
+    progress.phase = phase;
+    progress.done = done;
+    progress.total = total;
+    progress.elapsedSeconds = since(start);
+    const double phaseSecs = progress.elapsedSeconds - phaseStart;
+    progress.etaSeconds = done > 0 ? phaseSecs / done * (total - done) : -1;
+    writeJsonFile((dir / "progress.json").string(), toJson(progress));
+    if (onProgress) onProgress(progress);
+  };
+  report("load", 0, 1, 0);
+
+  CellTimes times;
+  const sim::SimConfig sc = cellSimConfig(config, cell);
+  std::unique_ptr<sim::Simulator> simulator =
+      scene ? std::make_unique<sim::Simulator>(*scene, sc) : std::make_unique<sim::Simulator>(sc);
+  EpisodeRunner runner(*simulator, cellRunnerConfig(config, cell));
+  times.loadSeconds = since(start);
+
+  std::unique_ptr<control::Policy> policy;
+  if (needsTraining(cell.condition)) {
+    learning::CheckpointInfo info;
+    info.scenes = {cell.scene};
+    info.task = enumName(cell.task);
+    info.condition = enumName(cell.condition);
+    info.seed = cell.seed;
+    Trainer trainer(runner, cellTrainerConfig(config, cell), info);
+    const double t0 = since(start);
+    report("train", 0, cell.trainEpisodes, t0);
+    trainer.run(dir.string(), [&](const TrainProgress& p, const TrainRow&) {
+      report("train", p.episode, p.episodes, t0);
+    });
+    times.trainSeconds = since(start) - t0;
+    times.trainSteps = trainer.trainSteps();
+    // Evaluate what the checkpoint holds (the final weights), as `toponav episode` would.
+    policy = learning::loadGreedyPolicy(dir.string(), numTargets(cell.task));
+  } else {
+    policy = std::make_unique<control::RandomPolicy>();
+  }
+
+  const double e0 = since(start);
+  report("evaluate", 0, cell.evalEpisodes, e0);
+  {
+    const fs::path linesPath = dir / "episodes.jsonl";
+    std::ofstream lines(linesPath);
+    if (!lines) throw LoadError(linesPath.string(), "", "cannot write");
+    for (int i = 0; i < cell.evalEpisodes; ++i) {
+      const EpisodeRecord& r = runner.run(config.evalSeed + static_cast<std::uint64_t>(i), *policy);
+      times.evalSteps += r.actions;
+      lines << toJson(r).dump() << '\n' << std::flush;
+      report("evaluate", i + 1, cell.evalEpisodes, e0);
+    }
+    if (!lines) throw LoadError(linesPath.string(), "", "write failed");
+  }
+  times.evalSeconds = since(start) - e0;
+  times.wallSeconds = since(start);
+
+  progress.phase = "done";
+  progress.elapsedSeconds = times.wallSeconds;
+  progress.etaSeconds = 0;
+  writeJsonFile((dir / "progress.json").string(), toJson(progress));
+  Json done;
+  done["cell"] = toJson(cell);
+  done["times"] = toJson(times);
+  writeJsonFile((dir / "done.json").string(), done);  // atomic rename: the last act
+  return times;
+}
+
+std::vector<CellResult> loadFinishedCells(const ExperimentConfig& config,
+                                          const std::string& outDir) {
+  std::vector<CellResult> out;
+  for (const Cell& cell : cells(config)) {
+    if (!cellFinished(outDir, cell.name)) continue;
+    CellResult r;
+    r.cell = cell;
+    r.episodes = readEpisodes((fs::path(cellDir(outDir, cell.name)) / "episodes.jsonl").string());
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace toponav::experiment

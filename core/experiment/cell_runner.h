@@ -1,0 +1,69 @@
+#pragma once
+// One experiment cell, start to finish, in DIR/cells/NAME/: trains the condition's policy
+// (experiment::Trainer: policy.*, learning_curve.csv, train_config.json) unless the condition is
+// Random-Macro, then evaluates it greedily on the report seeds (episodes.jsonl, one line per
+// episode). progress.json is rewritten (atomically) as it goes; done.json, written atomically as
+// the very last act, marks the cell finished. A cell always starts from an empty directory, so a
+// killed cell is simply run again.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/assets/scene.h"
+#include "core/experiment/experiment_config.h"
+#include "core/experiment/results_table.h"
+
+namespace toponav::experiment {
+
+struct CellProgress {
+  std::string phase = "start";  ///< start, load, train, evaluate, done
+  int done = 0;                 ///< episodes finished in this phase
+  int total = 0;                ///< episodes of this phase
+  double elapsedSeconds = 0;    ///< seconds since the cell started
+  double etaSeconds = -1;       ///< seconds, projected for the rest of the cell (-1: unknown)
+};
+template <class V>
+void describe(V& v, CellProgress& c) {
+  v("phase", c.phase);
+  v("done", c.done);
+  v("total", c.total);
+  v("elapsedSeconds", c.elapsedSeconds);
+  v("etaSeconds", c.etaSeconds);
+}
+
+/// What done.json records besides the cell.
+struct CellTimes {
+  double loadSeconds = 0, trainSeconds = 0, evalSeconds = 0, wallSeconds = 0;  ///< seconds
+  long long trainSteps = 0;  ///< environment steps of training
+  long long evalSteps = 0;   ///< environment steps of evaluation
+};
+template <class V>
+void describe(V& v, CellTimes& c) {
+  v("loadSeconds", c.loadSeconds);
+  v("trainSeconds", c.trainSeconds);
+  v("evalSeconds", c.evalSeconds);
+  v("wallSeconds", c.wallSeconds);
+  v("trainSteps", c.trainSteps);
+  v("evalSteps", c.evalSteps);
+}
+
+std::string cellDir(const std::string& outDir, const std::string& cellName);
+/// done.json exists.
+bool cellFinished(const std::string& outDir, const std::string& cellName);
+/// The cell's progress.json, or false if there is none (yet) or it cannot be read.
+bool readCellProgress(const std::string& outDir, const std::string& cellName, CellProgress& out);
+/// The times of a finished cell (LoadError if done.json is bad).
+CellTimes readCellTimes(const std::string& outDir, const std::string& cellName);
+
+/// Runs the cell from scratch (deleting what a previous attempt left). `scene`, if given, is
+/// used instead of loading cell.scene (tests, benches). Returns the times written to done.json.
+CellTimes runCell(const ExperimentConfig& config, const Cell& cell, const std::string& outDir,
+                  const std::function<void(const CellProgress&)>& onProgress = {},
+                  const assets::Scene* scene = nullptr);
+
+/// Finished cells of the config in cells() order, with their episodes.
+std::vector<CellResult> loadFinishedCells(const ExperimentConfig& config,
+                                          const std::string& outDir);
+
+}  // namespace toponav::experiment

@@ -1,0 +1,204 @@
+#include "core/experiment/experiment_config.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <set>
+
+namespace toponav::experiment {
+
+bool needsTraining(Condition c) { return c != Condition::RandomMacro; }
+
+localization::PoseCondition poseCondition(Condition c) {
+  switch (c) {
+    case Condition::GtPose:
+      return localization::PoseCondition::GtPose;
+    case Condition::NoEkf:
+      return localization::PoseCondition::NoEkf;
+    case Condition::MotionOnly:
+      return localization::PoseCondition::MotionOnly;
+    case Condition::Full:
+    case Condition::RandomMacro:
+      break;
+  }
+  return localization::PoseCondition::Full;
+}
+
+namespace {
+
+const std::vector<TaskType> kTasks = {TaskType::One, TaskType::TwoImmediate, TaskType::TwoTerminal,
+                                      TaskType::ThreeImmediate, TaskType::ThreeTerminal};
+const std::vector<Condition> kConditions = {Condition::GtPose, Condition::Full, Condition::NoEkf,
+                                            Condition::MotionOnly, Condition::RandomMacro};
+
+// Table 1's n (evaluation episodes pooled over five seeds), rows = task, columns = condition.
+constexpr int kTable1N[5][5] = {{426, 314, 300, 184, 170},
+                                {158, 119, 117, 107, 96},
+                                {130, 93, 100, 90, 87},
+                                {109, 89, 82, 74, 69},
+                                {87, 76, 71, 68, 64}};
+
+TaskPlan plan(TaskType t, int train, int eval) {
+  TaskPlan p;
+  p.task = t;
+  p.trainEpisodes = train;
+  p.evalEpisodes = eval;
+  return p;
+}
+
+}  // namespace
+
+ExperimentConfig presetConfig(const std::string& name, const std::string& where) {
+  ExperimentConfig c;
+  c.preset = name;
+  // The cell evaluates at the end; periodic greedy evaluations during training would cost ~20 %.
+  c.trainer.evalEvery = 0;
+  if (name == "quick") {
+    // Minutes: the full system and its baseline, one target, tiny sizes.
+    c.conditions = {Condition::Full, Condition::RandomMacro};
+    c.tasks = {plan(TaskType::One, 4, 5)};
+    c.imageSize = 64;
+    c.stepBudget = 1500;
+    c.trainer.dqn.warmupTransitions = c.trainer.dqn.batchSize;  // let 3 episodes update at all
+    return c;
+  }
+  if (name == "lite") {
+    // All 25 cells, one seed; sized with EpisodeCosts to ≈ 2.1 h projected at --jobs 2.
+    c.tasks = {plan(TaskType::One, 40, 20), plan(TaskType::TwoImmediate, 25, 15),
+               plan(TaskType::TwoTerminal, 25, 15), plan(TaskType::ThreeImmediate, 15, 10),
+               plan(TaskType::ThreeTerminal, 15, 10)};
+    return c;
+  }
+  if (name == "paper") {
+    // Five seeds; per seed ceil(n / 5) evaluation episodes, so the pooled n ≥ Table 1's n.
+    c.seeds = {1, 2, 3, 4, 5};
+    c.tasks = {plan(TaskType::One, 100, 63), plan(TaskType::TwoImmediate, 40, 24),
+               plan(TaskType::TwoTerminal, 40, 19), plan(TaskType::ThreeImmediate, 25, 18),
+               plan(TaskType::ThreeTerminal, 25, 16)};
+    for (int t = 0; t < 5; ++t)
+      for (int k = 0; k < 5; ++k) {
+        EvalOverride o;
+        o.task = kTasks[t];
+        o.condition = kConditions[k];
+        o.evalEpisodes = (kTable1N[t][k] + 4) / 5;
+        c.evalOverrides.push_back(o);
+      }
+    return c;
+  }
+  throw LoadError("", where, "unknown preset '" + name + "', expected quick, lite or paper");
+}
+
+void validate(const ExperimentConfig& c, const std::string& file) {
+  auto fail = [&](const std::string& field, const std::string& problem) {
+    throw LoadError(file, field, problem);
+  };
+  if (c.scenes.empty()) fail("scenes", "must name at least one scene");
+  for (std::size_t i = 0; i < c.scenes.size(); ++i)
+    if (c.scenes[i].empty()) fail("scenes[" + std::to_string(i) + "]", "empty scene name");
+  if (c.conditions.empty()) fail("conditions", "must list at least one condition");
+  if (std::set<Condition>(c.conditions.begin(), c.conditions.end()).size() != c.conditions.size())
+    fail("conditions", "a condition is listed twice");
+  if (c.tasks.empty()) fail("tasks", "must list at least one task type");
+  const bool anyTraining = std::any_of(c.conditions.begin(), c.conditions.end(), needsTraining);
+  std::set<TaskType> seen;
+  for (std::size_t i = 0; i < c.tasks.size(); ++i) {
+    const std::string at = "tasks[" + std::to_string(i) + "]";
+    if (!seen.insert(c.tasks[i].task).second) fail(at + ".task", "task type listed twice");
+    if (anyTraining && c.tasks[i].trainEpisodes < 1)
+      fail(at + ".trainEpisodes", "must be >= 1 when a condition trains a policy");
+    if (c.tasks[i].evalEpisodes < 1) fail(at + ".evalEpisodes", "must be >= 1");
+  }
+  if (c.seeds.empty()) fail("seeds", "must list at least one training seed");
+  if (std::set<std::uint64_t>(c.seeds.begin(), c.seeds.end()).size() != c.seeds.size())
+    fail("seeds", "a seed is listed twice");
+  for (std::size_t i = 0; i < c.evalOverrides.size(); ++i)
+    if (c.evalOverrides[i].evalEpisodes < 1)
+      fail("evalOverrides[" + std::to_string(i) + "].evalEpisodes", "must be >= 1");
+  if (c.imageSize < 32 || c.imageSize > 1024) fail("imageSize", "must be within 32..1024 pixels");
+  if (c.stepBudget < 1) fail("stepBudget", "must be >= 1");
+  if (c.evalSeed >= 1000000)
+    fail("evalSeed", "must be below 1000000 (training episodes use seeds from 10^6 on)");
+}
+
+ExperimentConfig loadExperimentConfig(const std::string& path, JsonReadContext& ctx) {
+  ExperimentConfig c;
+  ctx.file = path;
+  fromJson(readJsonFile(path), c, ctx);
+  validate(c, path);
+  return c;
+}
+
+std::vector<Cell> cells(const ExperimentConfig& c) {
+  std::vector<Cell> out;
+  for (const std::string& scene : c.scenes)
+    for (const TaskPlan& t : c.tasks)
+      for (Condition k : kConditions) {
+        if (std::find(c.conditions.begin(), c.conditions.end(), k) == c.conditions.end()) continue;
+        int eval = t.evalEpisodes;
+        for (const EvalOverride& o : c.evalOverrides)
+          if (o.condition == k && o.task == t.task) eval = o.evalEpisodes;
+        for (std::uint64_t seed : c.seeds) {
+          Cell cell;
+          cell.scene = scene;
+          cell.condition = k;
+          cell.task = t.task;
+          cell.seed = seed;
+          cell.trainEpisodes = needsTraining(k) ? t.trainEpisodes : 0;
+          cell.evalEpisodes = eval;
+          cell.name = std::string(c.scenes.size() > 1 ? scene + "__" : "") + enumName(k) + "__" +
+                      enumName(t.task) + "__s" + std::to_string(seed);
+          out.push_back(cell);
+        }
+      }
+  return out;
+}
+
+bool findCell(const ExperimentConfig& c, const std::string& name, Cell& out) {
+  for (const Cell& cell : cells(c))
+    if (cell.name == name) {
+      out = cell;
+      return true;
+    }
+  return false;
+}
+
+sim::SimConfig cellSimConfig(const ExperimentConfig& c, const Cell& cell) {
+  sim::SimConfig s;
+  s.scene = cell.scene;
+  s.render.width = s.render.height = c.imageSize;
+  return s;
+}
+
+RunnerConfig cellRunnerConfig(const ExperimentConfig& c, const Cell& cell) {
+  RunnerConfig r = c.runner;
+  r.task = cell.task;
+  r.condition = poseCondition(cell.condition);
+  r.stepBudget = c.stepBudget;
+  return r;
+}
+
+TrainerConfig cellTrainerConfig(const ExperimentConfig& c, const Cell& cell) {
+  TrainerConfig t = c.trainer;
+  t.episodes = cell.trainEpisodes;
+  t.dqn.seed = cell.seed;
+  t.dqn.threads = 1;  // cells run in parallel processes, one core each
+  return t;
+}
+
+double projectCellSeconds(const Cell& cell, const EpisodeCosts& k) {
+  const int nt = numTargets(cell.task);
+  double f = nt == 1 ? 1.0 : nt == 2 ? k.perTarget2 : k.perTarget3;
+  if (cell.condition == Condition::GtPose) f *= k.gtPoseFactor;
+  return f * (cell.trainEpisodes * k.trainOne + cell.evalEpisodes * k.evalOne);
+}
+
+double projectWallSeconds(const ExperimentConfig& c, const EpisodeCosts& k, int jobs) {
+  std::vector<double> cost;
+  for (const Cell& cell : cells(c)) cost.push_back(projectCellSeconds(cell, k));
+  std::sort(cost.begin(), cost.end(), std::greater<>());
+  std::vector<double> load(static_cast<std::size_t>(std::max(1, jobs)), 0.0);
+  for (double s : cost) *std::min_element(load.begin(), load.end()) += s;
+  return *std::max_element(load.begin(), load.end());
+}
+
+}  // namespace toponav::experiment

@@ -1,0 +1,207 @@
+#include "core/experiment/experiment_driver.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <thread>
+
+#include "core/common/log.h"
+
+extern char** environ;
+
+namespace toponav::experiment {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+/// Starts `argv` with stdout + stderr into `log` and LP_NUM_THREADS=1; -1 on failure.
+pid_t spawnCell(const std::vector<std::string>& argv, const std::string& log) {
+  std::vector<std::string> env;
+  for (char** e = environ; *e; ++e)
+    if (std::strncmp(*e, "LP_NUM_THREADS=", 15) != 0) env.emplace_back(*e);
+  env.emplace_back("LP_NUM_THREADS=1");  // one rasterizer thread per process (DESIGN.md)
+  std::vector<char*> cargv, cenv;
+  for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
+  cargv.push_back(nullptr);
+  for (const auto& e : env) cenv.push_back(const_cast<char*>(e.c_str()));
+  cenv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0].c_str(), &fa, nullptr, cargv.data(), cenv.data());
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) {
+    TOPONAV_LOG_ERROR("experiment: cannot start {}: {}", argv[0], std::strerror(rc));
+    return -1;
+  }
+  return pid;
+}
+
+/// Remaining seconds: the projected cost of unfinished work, scaled by how the finished cells'
+/// measured times compare with their projection.
+double estimateEta(const std::vector<Cell>& all, const std::string& outDir,
+                   const std::vector<RunningCell>& running, int jobs) {
+  const EpisodeCosts k;
+  double measured = 0, projectedDone = 0, remaining = 0;
+  for (const Cell& c : all) {
+    const double p = projectCellSeconds(c, k);
+    if (cellFinished(outDir, c.name)) {
+      try {
+        measured += readCellTimes(outDir, c.name).wallSeconds;
+        projectedDone += p;
+      } catch (const LoadError&) {
+      }
+      continue;
+    }
+    double fraction = 0;
+    for (const RunningCell& r : running)
+      if (r.name == c.name && r.progress.total > 0) {
+        const double work = c.trainEpisodes + c.evalEpisodes;
+        const double phaseDone = r.progress.phase == "evaluate" ? c.trainEpisodes : 0;
+        fraction = work > 0 ? (phaseDone + r.progress.done) / work : 0;
+      }
+    remaining += p * (1.0 - fraction);
+  }
+  if (projectedDone <= 0) return -1;
+  return measured / projectedDone * remaining / std::max(1, jobs);
+}
+
+}  // namespace
+
+std::string experimentFile(const std::string& outDir) {
+  return (fs::path(outDir) / "experiment.json").string();
+}
+
+std::string cellLogPath(const std::string& outDir, const std::string& cellName) {
+  return (fs::path(outDir) / "logs" / (cellName + ".log")).string();
+}
+
+ExperimentConfig readExperimentDir(const std::string& outDir) {
+  JsonReadContext ctx;
+  return loadExperimentConfig(experimentFile(outDir), ctx);
+}
+
+void prepareExperimentDir(const ExperimentConfig& config, const std::string& outDir) {
+  validate(config, "");
+  std::error_code ec;
+  fs::create_directories(fs::path(outDir) / "logs", ec);
+  if (ec) throw LoadError(outDir, "", "cannot create directory: " + ec.message());
+  const std::string file = experimentFile(outDir);
+  if (fs::exists(file)) {
+    if (toJson(readExperimentDir(outDir)) != toJson(config))
+      throw LoadError(file, "",
+                      "the directory holds another experiment's config; choose another --out or "
+                      "resume it without --preset/--config");
+    return;
+  }
+  writeJsonFile(file, toJson(config));
+}
+
+DriverReport runExperiment(const ExperimentConfig& config, const std::string& outDir,
+                           const DriverOptions& options) {
+  const auto start = Clock::now();
+  const std::vector<Cell> all = cells(config);
+  DriverReport report;
+  report.total = static_cast<int>(all.size());
+  std::vector<const Cell*> todo;
+  for (const Cell& c : all) {
+    if (cellFinished(outDir, c.name))
+      ++report.skipped;
+    else
+      todo.push_back(&c);
+  }
+  if (options.maxCells >= 0 && static_cast<int>(todo.size()) > options.maxCells)
+    todo.resize(static_cast<std::size_t>(options.maxCells));
+
+  DriverStatus status;
+  status.total = report.total;
+  status.finished = report.skipped;
+  auto publish = [&] {
+    status.elapsedSeconds = since(start);
+    status.etaSeconds = estimateEta(all, outDir, status.running, options.jobs);
+    if (options.onStatus) options.onStatus(status);
+  };
+  auto failCell = [&](const Cell& c, const std::string& why) {
+    const std::string log =
+        options.executable.empty() ? "" : "; log: " + cellLogPath(outDir, c.name);
+    report.failed.push_back(c.name + " (" + why + log + ")");
+    ++status.failed;
+  };
+
+  if (options.executable.empty()) {
+    for (const Cell* c : todo) {
+      status.running = {{c->name, {}}};
+      publish();
+      try {
+        runCell(config, *c, outDir, {}, options.scene);
+        ++report.ran;
+        ++status.finished;
+      } catch (const std::exception& e) {
+        failCell(*c, e.what());
+      }
+    }
+    status.running.clear();
+    publish();
+    report.wallSeconds = since(start);
+    return report;
+  }
+
+  std::map<pid_t, const Cell*> children;
+  std::size_t next = 0;
+  while (next < todo.size() || !children.empty()) {
+    while (next < todo.size() && static_cast<int>(children.size()) < std::max(1, options.jobs)) {
+      const Cell* c = todo[next++];
+      const pid_t pid =
+          spawnCell({options.executable, "experiment", "--cell", c->name, "--out", outDir},
+                    cellLogPath(outDir, c->name));
+      if (pid < 0)
+        failCell(*c, "could not start");
+      else
+        children[pid] = c;
+    }
+    int wstatus = 0;
+    const pid_t pid = waitpid(-1, &wstatus, WNOHANG);
+    if (pid > 0 && children.count(pid)) {
+      const Cell* c = children[pid];
+      children.erase(pid);
+      const bool ok = WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0;
+      if (ok && cellFinished(outDir, c->name)) {
+        ++report.ran;
+        ++status.finished;
+      } else {
+        failCell(*c, WIFSIGNALED(wstatus) ? "killed by signal " + std::to_string(WTERMSIG(wstatus))
+                                          : "exit code " + std::to_string(WEXITSTATUS(wstatus)));
+      }
+      continue;  // reap or refill before sleeping
+    }
+    status.running.clear();
+    for (const auto& [p, c] : children) {
+      RunningCell r;
+      r.name = c->name;
+      readCellProgress(outDir, c->name, r.progress);
+      status.running.push_back(r);
+    }
+    publish();
+    std::this_thread::sleep_for(std::chrono::duration<double>(options.pollSeconds));
+  }
+  status.running.clear();
+  publish();
+  report.wallSeconds = since(start);
+  return report;
+}
+
+}  // namespace toponav::experiment

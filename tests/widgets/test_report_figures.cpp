@@ -1,0 +1,109 @@
+// The report figures render offscreen to non-empty PNG and PDF files from constructed results,
+// and refuse (without crashing) when there is nothing to draw.
+#include <gtest/gtest.h>
+
+#include <QImage>
+#include <filesystem>
+
+#include "widgets/report_figures.h"
+
+using namespace toponav;
+using namespace toponav::experiment;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<CellResult> constructed() {
+  std::vector<CellResult> out;
+  int i = 0;
+  for (Condition c : {Condition::GtPose, Condition::Full, Condition::RandomMacro})
+    for (TaskType t : {TaskType::One, TaskType::ThreeTerminal}) {
+      CellResult r;
+      r.cell.condition = c;
+      r.cell.task = t;
+      for (int e = 0; e < 6; ++e) {
+        EpisodeRecord rec;
+        rec.success = (e + i) % 3 != 0;
+        rec.genuine = rec.success && e % 2 == 0;
+        rec.actions = 200 * (e + 1) * (i + 1);
+        r.episodes.push_back(rec);
+      }
+      ++i;
+      out.push_back(r);
+    }
+  return out;
+}
+
+fs::path outDir() {
+  const fs::path d = fs::temp_directory_path() / "toponav_test_figures";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void expectFiles(const fs::path& base) {
+  for (const char* ext : {".png", ".pdf"}) {
+    const fs::path p = base.string() + ext;
+    ASSERT_TRUE(fs::exists(p)) << p;
+    EXPECT_GT(fs::file_size(p), 1000u) << p;
+  }
+  QImage img(QString::fromStdString(base.string() + ".png"));
+  ASSERT_FALSE(img.isNull());
+  // Something was drawn: not a single colour.
+  const QRgb first = img.pixel(0, 0);
+  bool varied = false;
+  for (int y = 0; y < img.height() && !varied; y += 7)
+    for (int x = 0; x < img.width() && !varied; x += 7) varied = img.pixel(x, y) != first;
+  EXPECT_TRUE(varied);
+}
+
+}  // namespace
+
+TEST(ReportFigures, SuccessAndActionsFiguresRender) {
+  widgets::ensureGuiApplication();
+  const fs::path d = outDir();
+  const auto cells = constructed();
+  QString error;
+  EXPECT_TRUE(widgets::saveSuccessFigure(tabulate(cells),
+                                         QString::fromStdString((d / "success").string()), &error))
+      << error.toStdString();
+  expectFiles(d / "success");
+  EXPECT_TRUE(
+      widgets::saveActionsFigure(cells, QString::fromStdString((d / "actions").string()), &error))
+      << error.toStdString();
+  expectFiles(d / "actions");
+  EXPECT_FALSE(
+      widgets::saveSuccessFigure({}, QString::fromStdString((d / "none").string()), &error));
+  EXPECT_FALSE(error.isEmpty());
+  EXPECT_FALSE(fs::exists(d / "none.png"));
+}
+
+TEST(ReportFigures, EpisodeFigureRenders) {
+  widgets::ensureGuiApplication();
+  const fs::path d = outDir();
+  EpisodeTrace t;
+  t.rgbWidth = t.rgbHeight = 32;
+  for (int i = 0; i < 32 * 32; ++i) t.rgb.insert(t.rgb.end(), {std::uint8_t(i % 256), 90, 200});
+  t.planWidth = 40;
+  t.planHeight = 30;
+  t.plan.assign(40 * 30, 255);
+  for (int x = 0; x < 40; ++x) t.plan[x] = 0;
+  t.planOriginX = -1;
+  t.planOriginZ = -1;
+  t.planCellSize = 0.1;
+  for (int s = 0; s < 50; ++s) {
+    t.trueWorld.emplace_back(0.04 * s, 0.02 * s, 0.0);
+    t.estWorld.emplace_back(0.045 * s, 0.02 * s + 0.01 * s, 0.01 * s);
+    t.posError.push_back(0.01 * s);
+    t.yawErrorDeg.push_back(0.5 * s - 5);
+  }
+  t.targets.push_back({2.0, 1.0});
+  QString error;
+  EXPECT_TRUE(
+      widgets::saveEpisodeFigure(t, QString::fromStdString((d / "episode").string()), &error))
+      << error.toStdString();
+  expectFiles(d / "episode");
+  EpisodeTrace empty;
+  EXPECT_FALSE(
+      widgets::saveEpisodeFigure(empty, QString::fromStdString((d / "e").string()), &error));
+}
