@@ -32,20 +32,6 @@ using namespace toponav::experiment;
 
 namespace {
 
-std::string hms(double s) {
-  if (!std::isfinite(s) || s < 0) return "?";
-  const long long t = static_cast<long long>(s + 0.5);
-  std::ostringstream os;
-  os << std::setfill('0');
-  if (t >= 3600)
-    os << t / 3600 << "h" << std::setw(2) << (t / 60) % 60 << "m";
-  else if (t >= 60)
-    os << t / 60 << "m" << std::setw(2) << t % 60 << "s";
-  else
-    os << t << "s";
-  return os.str();
-}
-
 std::string statusLine(const DriverStatus& s) {
   std::ostringstream os;
   os << "[" << s.finished << "/" << s.total << " done";
@@ -54,7 +40,7 @@ std::string statusLine(const DriverStatus& s) {
   for (const RunningCell& r : s.running)
     os << r.name << " " << r.progress.phase << " " << r.progress.done << "/" << r.progress.total
        << " | ";
-  os << "elapsed " << hms(s.elapsedSeconds) << ", ETA " << hms(s.etaSeconds);
+  os << "elapsed " << duration(s.elapsedSeconds) << ", ETA " << duration(s.etaSeconds);
   return os.str();
 }
 
@@ -179,12 +165,13 @@ int runAll(const ExperimentOpts& o) {
     }
   };
   std::cout << "experiment " << cfg.preset << ": " << cells(cfg).size() << " cells, --jobs "
-            << o.jobs << ", projected " << hms(projectWallSeconds(cfg, EpisodeCosts{}, o.jobs))
+            << o.jobs << ", projected " << duration(projectWallSeconds(cfg, EpisodeCosts{}, o.jobs))
             << " (default per-episode costs; see toponav bench experiment)\n";
   const DriverReport r = runExperiment(cfg, o.out, opts);
   if (tty) std::cerr << "\n";
   std::cout << "cells: " << r.total << " total, " << r.skipped << " already finished, " << r.ran
-            << " run now, " << r.failed.size() << " failed; wall " << hms(r.wallSeconds) << "\n";
+            << " run now, " << r.failed.size() << " failed; wall " << duration(r.wallSeconds)
+            << "\n";
   for (const auto& f : r.failed) std::cout << "failed: " << f << "\n";
   const int tab = tabulateDir(o.out, !o.noFigures);
   return r.failed.empty() && tab == 0 ? 0 : 1;
@@ -200,8 +187,8 @@ int runOneCell(const ExperimentOpts& o) {
     if (p.phase != phase) std::cerr << cell.name << ": " << p.phase << "\n";
     phase = p.phase;
   });
-  std::cerr << cell.name << ": done in " << hms(t.wallSeconds) << " (train " << hms(t.trainSeconds)
-            << ", evaluate " << hms(t.evalSeconds) << ")\n";
+  std::cerr << cell.name << ": done in " << duration(t.wallSeconds) << " (train "
+            << duration(t.trainSeconds) << ", evaluate " << duration(t.evalSeconds) << ")\n";
   return 0;
 }
 
@@ -324,7 +311,7 @@ Command addBenchExperiment(CLI::App& bench) {
               for (const auto& [t, s] : byTask)
                 if (s > byTask[top]) top = t;
               std::cout << preset << ": " << cells(pc).size() << " cells, projected "
-                        << hms(projectWallSeconds(pc, k, o->jobs)) << " at --jobs " << o->jobs
+                        << duration(projectWallSeconds(pc, k, o->jobs)) << " at --jobs " << o->jobs
                         << "; training " << std::setprecision(0) << 100 * train / (train + eval)
                         << " % of the work, evaluation " << 100 * eval / (train + eval)
                         << " %; the largest task type: " << enumName(top) << " ("

@@ -87,6 +87,8 @@ learning::CheckpointInfo provenance(const TrainOpts& o) {
   return info;
 }
 
+}  // namespace
+
 std::string duration(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
   const long long t = static_cast<long long>(s + 0.5);
@@ -99,8 +101,6 @@ std::string duration(double s) {
     os << t << "s";
   return os.str();
 }
-
-}  // namespace
 
 Command addTrain(CLI::App& app) {
   auto* sub = app.add_subcommand(

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace toponav::app {
@@ -28,6 +29,14 @@ Command addBenchEpisode(CLI::App& bench);
 Command addTrain(CLI::App& app);
 /// `bench train`, registered under the bench subcommand.
 Command addBenchTrain(CLI::App& bench);
+Command addExperiment(CLI::App& app);
+/// `bench experiment`, registered under the bench subcommand.
+Command addBenchExperiment(CLI::App& bench);
+/// `bench workbench`, registered under the bench subcommand.
+Command addBenchWorkbench(CLI::App& bench);
+
+/// A wall time for progress lines: "42s", "3m07s", "1h05m"; "?" if negative or not finite.
+std::string duration(double seconds);
 
 /// Median of benchmark repeats (non-empty).
 inline double median(std::vector<double> v) {

@@ -11,10 +11,6 @@
 
 namespace toponav::app {
 
-// In cmd_experiment.cpp.
-Command addExperiment(CLI::App& app);
-Command addBenchExperiment(CLI::App& bench);
-
 Command addInfo(CLI::App& app) {
   auto* sub = app.add_subcommand("info", "Version and where the Sweet Home 3D data is");
   return {sub, [] {
@@ -27,9 +23,6 @@ Command addInfo(CLI::App& app) {
             return ok ? 0 : 1;
           }};
 }
-
-/// `bench workbench` (app/cmd_bench_workbench.cpp), registered under the bench subcommand.
-Command addBenchWorkbench(CLI::App& bench);
 
 }  // namespace toponav::app
 
