@@ -2,10 +2,12 @@
 // a target box in room B. True poses (noiseless actuation) stand in for the estimate, so what
 // is tested is the controller and the map it routes on.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "core/control/controller.h"
 #include "core/map/map_builder.h"
@@ -65,7 +67,8 @@ double dist(const Vec2& a, const Vec2& b) { return std::hypot(a.x - b.x, a.z - b
 class Controller : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / "toponav_controller_test";
+    // One folder per process: ctest runs the suite's cases in parallel processes.
+    dir_ = fs::temp_directory_path() / ("toponav_controller_test_" + std::to_string(::getpid()));
     fs::create_directories(dir_);
     std::ofstream(dir_ / "Home.xml") << kHomeXml;
     std::ofstream(dir_ / "box.obj") << kBoxObj;

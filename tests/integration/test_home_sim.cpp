@@ -1,10 +1,12 @@
 // The simulator end to end on a home the test writes itself: two rooms, a door, a box.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "core/assets/home_loader.h"
 #include "core/sim/episode.h"
@@ -58,7 +60,8 @@ const char* kHomeXml = R"(<?xml version='1.0'?>
 class HomeSim : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / "toponav_home_sim";
+    // One folder per process: ctest runs the suite's cases in parallel processes.
+    dir_ = fs::temp_directory_path() / ("toponav_home_sim_" + std::to_string(::getpid()));
     fs::create_directories(dir_);
     std::ofstream(dir_ / "Home.xml") << kHomeXml;
     std::ofstream(dir_ / "box.obj") << kBoxObj;
