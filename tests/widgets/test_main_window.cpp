@@ -182,7 +182,8 @@ TEST(MainWindow, WorkerStopsCleanlyWhenTheWindowCloses) {
         Qt::DirectConnection);
     QSignalSpy running(w.worker(), &toponav::widgets::SimWorker::runningChanged);
     w.toggleRun();
-    ASSERT_TRUE(running.wait(10000));
+    // The worker thread may emit before wait() starts listening; wait() only sees later ones.
+    ASSERT_TRUE(running.count() > 0 || running.wait(10000));
     EXPECT_TRUE(w.running());
     ASSERT_TRUE(waitFor(
         w, [](const auto& s) { return s.step > 0; }, 60000));
