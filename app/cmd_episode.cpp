@@ -11,8 +11,7 @@
 #include "app/commands.h"
 #include "core/common/check.h"
 #include "core/experiment/episode_runner.h"
-#include "core/experiment/oracle_policy.h"
-#include "core/learning/dqn_policy.h"
+#include "core/session/session_run.h"
 
 namespace toponav::app {
 
@@ -22,7 +21,7 @@ namespace {
 
 struct EpisodeOpts {
   std::string scene = "2BedroomApartment", task = "1", condition = "full", policy = "random";
-  std::string out;
+  std::string out, session, record;
   bool trace = false;
   std::uint64_t seed = 0;
   int episodes = 1, size = 128, budget = 10000;
@@ -41,16 +40,6 @@ void addCommonOptions(CLI::App* sub, EpisodeOpts& o) {
   sub->add_option("--budget", o.budget, "elementary actions per episode")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
-}
-
-std::unique_ptr<control::Policy> makePolicy(const std::string& name,
-                                            const experiment::EpisodeRunner& runner) {
-  if (name == "random") return std::make_unique<control::RandomPolicy>();
-  if (name == "oracle")
-    return std::make_unique<experiment::OraclePolicy>(
-        [&runner] { return runner.currentTargetId(); });
-  // Anything else is a checkpoint (DIR, DIR/policy.json or DIR/policy.pt), run greedily.
-  return learning::loadGreedyPolicy(name, experiment::numTargets(runner.config().task));
 }
 
 sim::SimConfig simConfig(const EpisodeOpts& o) {
@@ -121,17 +110,31 @@ Command addEpisode(CLI::App& app) {
   sub->add_option("--episodes", o->episodes, "number of episodes")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
-  sub->add_option("--out", o->out, "output directory")->required();
+  sub->add_option("--out", o->out, "output directory (episodes.jsonl, summary.txt)");
+  sub->add_option("--session", o->session,
+                  "run this session file's episodes instead (its configs, seed and policy)");
+  sub->add_option("--record", o->record,
+                  "with --session: record every step into this new SQLite file");
   sub->add_flag("--trace", o->trace,
                 "also write trace-<seed>.csv per episode: phase, action and poses per step");
-  return {sub, [o] {
+  return {sub, [o, sub] {
+            if (!o->session.empty()) {
+              for (const char* flag : {"--scene", "--task", "--condition", "--policy", "--seed",
+                                       "--size", "--budget", "--episodes", "--trace"})
+                if (sub->count(flag) > 0)
+                  throw LoadError(o->session, flag,
+                                  "comes from the session file; do not combine it with --session");
+              return runSessionEpisodes(o->session, o->out, o->record);
+            }
+            if (o->out.empty()) throw LoadError("", "--out", "required (or give --session)");
+            if (!o->record.empty()) throw LoadError("", "--record", "needs --session");
             // Before the (slow) scene load: a policy must be a known name or an existing path.
             if (o->policy != "random" && o->policy != "oracle" && !fs::exists(o->policy))
               throw LoadError(o->policy, "--policy",
                               "expected random, oracle or the path of a trained checkpoint");
             sim::Simulator s(simConfig(*o));
             experiment::EpisodeRunner runner(s, runnerConfig(*o, o->condition));
-            auto policy = makePolicy(o->policy, runner);
+            auto policy = session::makePolicy(o->policy, runner);
             std::error_code ec;
             fs::create_directories(o->out, ec);
             if (ec) throw LoadError(o->out, "", "cannot create directory: " + ec.message());
@@ -187,7 +190,7 @@ Command addBenchEpisode(CLI::App& bench) {
                       << std::fixed;
             for (const char* cond : {"gt-pose", "full", "no-ekf", "motion-only"}) {
               experiment::EpisodeRunner runner(s, runnerConfig(*o, cond));
-              auto policy = makePolicy("oracle", runner);
+              auto policy = session::makePolicy("oracle", runner);
               std::vector<double> simMs, perMs, locMs, mapMs, ctlMs, ratio, perMin;
               for (int i = 0; i < o->episodes; ++i) {
                 const auto r = runner.run(o->seed + static_cast<std::uint64_t>(i), *policy);

@@ -27,6 +27,10 @@ Command addEpisode(CLI::App& app);
 /// `bench episode`, registered under the bench subcommand.
 Command addBenchEpisode(CLI::App& bench);
 Command addTrain(CLI::App& app);
+Command addReplay(CLI::App& app);
+/// `episode --session FILE`: the session's episodes, JSON lines in `out` (if set), a recording
+/// at `record` (if set).
+int runSessionEpisodes(const std::string& file, const std::string& out, const std::string& record);
 /// `bench train`, registered under the bench subcommand.
 Command addBenchTrain(CLI::App& bench);
 Command addExperiment(CLI::App& app);

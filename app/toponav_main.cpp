@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
                                          addBench(app),
                                          addBenchLocalize(*app.get_subcommand("bench")),
                                          addEpisode(app),
+                                         addReplay(app),
                                          addBenchEpisode(*app.get_subcommand("bench")),
                                          addTrain(app),
                                          addBenchTrain(*app.get_subcommand("bench")),

@@ -1,0 +1,36 @@
+#pragma once
+// The parameters that may change while an episode runs (workbench tuning panel, session tuning
+// events): actuation noise (simulator), EKF process noise and innovation gate, Kabsch
+// measurement noise and the map-write gate (localizer). They are the core's own config structs,
+// so the defaults live in one place.
+
+#include "core/common/json_util.h"
+#include "core/localization/ekf.h"
+#include "core/localization/kabsch.h"
+#include "core/localization/map_write_gate.h"
+#include "core/sim/agent.h"
+
+namespace toponav::experiment {
+
+class EpisodeRunner;
+
+struct LiveTuning {
+  sim::ActuationConfig actuation;         ///< only the noise fields are tuned (sd: deg, m)
+  localization::EkfConfig ekf;            ///< process noise (m, rad) and gateChi2 (d²)
+  localization::KabschConfig kabsch;      ///< measurement noise: sigmaFloor (m), minYawSd (rad)
+  localization::MapWriteGateConfig gate;  ///< map-write thresholds (steps, m², rad²)
+};
+template <class V>
+void describe(V& v, LiveTuning& c) {
+  v("actuation", c.actuation);
+  v("ekf", c.ekf);
+  v("kabsch", c.kabsch);
+  v("gate", c.gate);
+}
+
+/// `base` (the simulator's own actuation) with the tuned noise fields; step sizes stay.
+sim::ActuationConfig tunedActuation(sim::ActuationConfig base, const LiveTuning& t);
+/// Applies `t` to the running episode from its next step on (GT-Pose keeps actuation noiseless).
+void applyLiveTuning(EpisodeRunner& runner, const sim::ActuationConfig& base, const LiveTuning& t);
+
+}  // namespace toponav::experiment

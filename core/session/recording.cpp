@@ -1,0 +1,315 @@
+#include "core/session/recording.h"
+
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <iomanip>
+#include <ostream>
+
+#include "core/common/check.h"
+
+namespace toponav::session {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kRecordingSchema = 1;
+
+const char* kCreate = R"(
+CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE steps(episode INTEGER, step INTEGER, action TEXT,
+  true_x REAL, true_z REAL, true_yaw REAL, est_x REAL, est_z REAL, est_yaw REAL,
+  c00 REAL, c01 REAL, c02 REAL, c10 REAL, c11 REAL, c12 REAL, c20 REAL, c21 REAL, c22 REAL,
+  measured INTEGER, accepted INTEGER, matches INTEGER, found TEXT, macro_target INTEGER,
+  progress INTEGER, map_nodes INTEGER, map_objects INTEGER, new_objects TEXT,
+  collided INTEGER, hash TEXT, PRIMARY KEY(episode, step));
+CREATE TABLE tuning(episode INTEGER, step INTEGER, tuning TEXT NOT NULL);
+CREATE TABLE episodes(episode INTEGER PRIMARY KEY, record TEXT NOT NULL);
+)";
+
+/// A prepared statement, finalized on scope exit.
+class Statement {
+ public:
+  Statement(sqlite3* db, const char* sql, const std::string& file) : db_(db), file_(file) {
+    if (sqlite3_prepare_v2(db, sql, -1, &st_, nullptr) != SQLITE_OK)
+      throw LoadError(file_, "", std::string("SQLite: ") + sqlite3_errmsg(db));
+  }
+  ~Statement() { sqlite3_finalize(st_); }
+  sqlite3_stmt* get() { return st_; }
+  void bind(int i, double v) { sqlite3_bind_double(st_, i, v); }
+  void bind(int i, long long v) { sqlite3_bind_int64(st_, i, v); }
+  void bind(int i, const std::string& v) {
+    sqlite3_bind_text(st_, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+  }
+  void run() {
+    if (sqlite3_step(st_) != SQLITE_DONE)
+      throw LoadError(file_, "", std::string("SQLite write failed: ") + sqlite3_errmsg(db_));
+  }
+  bool next() {
+    const int rc = sqlite3_step(st_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc != SQLITE_DONE)
+      throw LoadError(file_, "", std::string("SQLite read failed: ") + sqlite3_errmsg(db_));
+    return false;
+  }
+  double real(int c) { return sqlite3_column_double(st_, c); }
+  long long integer(int c) { return sqlite3_column_int64(st_, c); }
+  std::string text(int c) {
+    const auto* t = sqlite3_column_text(st_, c);
+    return t ? reinterpret_cast<const char*>(t) : "";
+  }
+
+ private:
+  sqlite3* db_;
+  std::string file_;
+  sqlite3_stmt* st_ = nullptr;
+};
+
+std::string hex(std::uint64_t h) {
+  std::ostringstream s;
+  s << std::hex << std::setw(16) << std::setfill('0') << h;
+  return s.str();
+}
+
+std::uint64_t unhex(const std::string& s, const std::string& file) {
+  try {
+    std::size_t used = 0;
+    const std::uint64_t v = std::stoull(s, &used, 16);
+    if (used == s.size()) return v;
+  } catch (const std::exception&) {
+  }
+  throw LoadError(file, "steps.hash", "expected 16 hex digits, got '" + s + "'");
+}
+
+}  // namespace
+
+RecordingWriter::RecordingWriter(const std::string& path, const Session& session,
+                                 const std::string& sessionFile)
+    : path_(path) {
+  if (fs::exists(path))
+    throw LoadError(path, "", "recording exists already; choose another file or remove it");
+  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
+      SQLITE_OK) {
+    const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw LoadError(path, "", "cannot create recording: " + msg);
+  }
+  // WAL: every committed step survives a kill of this process; NORMAL skips the fsync per
+  // commit (a power cut may lose the last steps, a crash does not).
+  exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
+  exec("BEGIN;");
+  exec(kCreate);
+  Statement st(db_, "INSERT INTO meta(key, value) VALUES(?, ?);", path_);
+  const std::pair<std::string, std::string> rows[] = {
+      {"format", "toponav recording"},
+      {"schema", std::to_string(kRecordingSchema)},
+      {"session", sessionToJson(session).dump()},
+      {"session_file", fs::absolute(sessionFile).lexically_normal().string()}};
+  for (const auto& [k, v] : rows) {
+    sqlite3_reset(st.get());
+    st.bind(1, k);
+    st.bind(2, v);
+    st.run();
+  }
+  exec("COMMIT;");
+}
+
+RecordingWriter::~RecordingWriter() { sqlite3_close(db_); }
+
+void RecordingWriter::exec(const char* sql) {
+  char* err = nullptr;
+  if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+    const std::string msg = err ? err : "unknown error";
+    sqlite3_free(err);
+    throw LoadError(path_, "", "SQLite: " + msg);
+  }
+}
+
+void RecordingWriter::append(const StepRecord& r) {
+  Statement st(
+      db_, "INSERT INTO steps VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?);",
+      path_);
+  int i = 1;
+  st.bind(i++, static_cast<long long>(r.episode));
+  st.bind(i++, static_cast<long long>(r.step));
+  st.bind(i++, std::string(1, r.action));
+  for (const Pose2* p : {&r.truth, &r.estimate}) {
+    st.bind(i++, p->x());
+    st.bind(i++, p->z());
+    st.bind(i++, p->yaw());
+  }
+  for (double c : r.covariance) st.bind(i++, c);
+  st.bind(i++, static_cast<long long>(r.measured));
+  st.bind(i++, static_cast<long long>(r.accepted));
+  st.bind(i++, static_cast<long long>(r.matches));
+  st.bind(i++, r.found);
+  st.bind(i++, static_cast<long long>(r.macroTarget));
+  st.bind(i++, static_cast<long long>(r.progress));
+  st.bind(i++, static_cast<long long>(r.mapNodes));
+  st.bind(i++, static_cast<long long>(r.mapObjects));
+  st.bind(i++, r.newObjects);
+  st.bind(i++, static_cast<long long>(r.collided));
+  st.bind(i++, hex(r.hash));
+  st.run();  // autocommit: one transaction per step
+}
+
+void RecordingWriter::appendTuning(const TuningEvent& e) {
+  Statement st(db_, "INSERT INTO tuning VALUES(?, ?, ?);", path_);
+  st.bind(1, static_cast<long long>(e.episode));
+  st.bind(2, static_cast<long long>(e.step));
+  st.bind(3, toJson(e.tuning).dump());
+  st.run();
+}
+
+void RecordingWriter::endEpisode(int episode, const Json& record) {
+  Statement st(db_, "INSERT OR REPLACE INTO episodes VALUES(?, ?);", path_);
+  st.bind(1, static_cast<long long>(episode));
+  st.bind(2, record.dump());
+  st.run();
+}
+
+Recording readRecording(const std::string& path) {
+  if (!fs::exists(path)) throw LoadError(path, "", "recording not found");
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
+    const std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
+    sqlite3_close(db);
+    throw LoadError(path, "", "cannot open recording: " + msg);
+  }
+  struct Closer {
+    sqlite3* db;
+    ~Closer() { sqlite3_close(db); }
+  } closer{db};
+  Recording rec;
+  rec.path = path;
+  Json meta = Json::object();
+  try {
+    Statement st(db, "SELECT key, value FROM meta;", path);
+    while (st.next()) meta[st.text(0)] = st.text(1);
+  } catch (const LoadError&) {
+    throw LoadError(path, "", "not a toponav recording (no meta table)");
+  }
+  if (meta.value("format", "") != "toponav recording")
+    throw LoadError(path, "meta.format", "not a toponav recording");
+  const int schema = std::atoi(meta.value("schema", "0").c_str());
+  if (schema < 1 || schema > kRecordingSchema)
+    throw LoadError(path, "meta.schema",
+                    "recording schema " + meta.value("schema", "?") +
+                        " is not one this toponav reads (" + std::to_string(kRecordingSchema) +
+                        ")");
+  rec.sessionFile = meta.value("session_file", "");
+  LoadedSession s = parseSession(meta.value("session", ""), rec.sessionFile);
+  rec.session = std::move(s.session);
+  rec.warnings = std::move(s.warnings);
+  rec.session.tuning.clear();  // the table holds the events as the run made them
+  {
+    Statement st(db, "SELECT episode, step, tuning FROM tuning ORDER BY rowid;", path);
+    while (st.next()) {
+      TuningEvent e;
+      e.episode = static_cast<int>(st.integer(0));
+      e.step = static_cast<int>(st.integer(1));
+      JsonReadContext ctx;
+      ctx.file = path;
+      fromJson(parseJson(st.text(2), path), e.tuning, ctx, "tuning");
+      rec.session.tuning.push_back(e);
+    }
+  }
+  {
+    Statement st(db, "SELECT * FROM steps ORDER BY episode, step;", path);
+    while (st.next()) {
+      StepRecord r;
+      int c = 0;
+      r.episode = static_cast<int>(st.integer(c++));
+      r.step = static_cast<int>(st.integer(c++));
+      const std::string a = st.text(c++);
+      r.action = a.empty() ? '-' : a[0];
+      for (Pose2* p : {&r.truth, &r.estimate}) {
+        const double x = st.real(c++), z = st.real(c++), yaw = st.real(c++);
+        *p = Pose2(x, z, yaw);
+      }
+      for (double& v : r.covariance) v = st.real(c++);
+      r.measured = st.integer(c++) != 0;
+      r.accepted = st.integer(c++) != 0;
+      r.matches = static_cast<int>(st.integer(c++));
+      r.found = st.text(c++);
+      r.macroTarget = static_cast<std::uint32_t>(st.integer(c++));
+      r.progress = static_cast<int>(st.integer(c++));
+      r.mapNodes = static_cast<int>(st.integer(c++));
+      r.mapObjects = static_cast<int>(st.integer(c++));
+      r.newObjects = st.text(c++);
+      r.collided = st.integer(c++) != 0;
+      r.hash = unhex(st.text(c++), path);
+      rec.steps.push_back(std::move(r));
+    }
+  }
+  {
+    Statement st(db, "SELECT record FROM episodes ORDER BY episode;", path);
+    while (st.next()) rec.episodeRecords.push_back(parseJson(st.text(0), path));
+  }
+  return rec;
+}
+
+void exportCsv(const Recording& rec, std::ostream& out) {
+  out << "episode,step,action,true_x,true_z,true_yaw_deg,est_x,est_z,est_yaw_deg,var_x,var_z,"
+         "var_yaw,measured,accepted,matches,found,macro_target,progress,map_nodes,map_objects,"
+         "new_objects,collided\n"
+      << std::setprecision(9);
+  for (const StepRecord& r : rec.steps) {
+    out << r.episode << ',' << r.step << ',' << r.action << ',' << r.truth.x() << ',' << r.truth.z()
+        << ',' << rad2deg(r.truth.yaw()) << ',' << r.estimate.x() << ',' << r.estimate.z() << ','
+        << rad2deg(r.estimate.yaw()) << ',' << r.covariance[0] << ',' << r.covariance[4] << ','
+        << r.covariance[8] << ',' << r.measured << ',' << r.accepted << ',' << r.matches << ','
+        << r.found << ',' << r.macroTarget << ',' << r.progress << ',' << r.mapNodes << ','
+        << r.mapObjects << ",\"" << r.newObjects << "\"," << r.collided << '\n';
+  }
+}
+
+ReplayReport replayCheck(const Recording& rec,
+                         const std::function<void(int episode, int step)>& progress) {
+  ReplayReport rep;
+  LoadedSession ls;
+  ls.session = rec.session;
+  ls.file = rec.sessionFile;
+  SessionRun run(ls);
+  std::size_t i = 0;
+  while (i < rec.steps.size()) {
+    const int episode = rec.steps[i].episode;
+    run.beginEpisode(episode);
+    ++rep.episodes;
+    std::uint64_t previous = 0;
+    for (; i < rec.steps.size() && rec.steps[i].episode == episode; ++i) {
+      const StepRecord& want = rec.steps[i];
+      while (run.last().step < want.step && run.step()) {
+      }
+      const StepRecord& got = run.last();
+      // The recorded row must also hash to its own hash: an edited row is a divergence too.
+      const bool intact = chainHash(want.step == 0 ? 0 : previous, want) == want.hash;
+      previous = want.hash;
+      if (got.step != want.step || got.hash != want.hash || !intact) {
+        std::ostringstream s;
+        s << std::setprecision(6) << "episode " << episode << ", step " << want.step
+          << ": recorded true (" << want.truth.x() << ", " << want.truth.z() << ", "
+          << rad2deg(want.truth.yaw()) << "°) est (" << want.estimate.x() << ", "
+          << want.estimate.z() << ")";
+        if (got.step != want.step)
+          s << "; the replay ended at step " << got.step;
+        else if (!intact)
+          s << "; the recorded row does not match its own hash (edited after recording)";
+        else
+          s << "; replayed true (" << got.truth.x() << ", " << got.truth.z() << ", "
+            << rad2deg(got.truth.yaw()) << "°) est (" << got.estimate.x() << ", "
+            << got.estimate.z() << ")";
+        rep.identical = false;
+        rep.divergence = s.str();
+        return rep;
+      }
+      ++rep.steps;
+      if (progress) progress(episode, want.step);
+    }
+  }
+  return rep;
+}
+
+}  // namespace toponav::session

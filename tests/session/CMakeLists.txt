@@ -1,0 +1,6 @@
+find_package(SQLite3 REQUIRED)
+file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${_tests})
+  get_filename_component(n ${src} NAME_WE)
+  toponav_test(session_${n} SOURCES ${src} DEPS toponav::session SQLite::SQLite3 LABELS integration)
+endforeach()

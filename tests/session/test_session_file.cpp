@@ -1,0 +1,159 @@
+// Session files: every config field survives save → load, and each kind of malformed session
+// gives an error that names the file and the field.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/session/session.h"
+
+using namespace toponav;
+using namespace toponav::session;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path tempDir(const char* name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("toponav_" + std::string(name) + "_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+/// Every leaf changed: numbers shifted, booleans flipped; strings and enums stay valid.
+void perturb(Json& j) {
+  if (j.is_object()) {
+    for (auto& [k, v] : j.items()) perturb(v);
+  } else if (j.is_array()) {
+    for (auto& v : j) perturb(v);
+  } else if (j.is_boolean()) {
+    j = !j.get<bool>();
+  } else if (j.is_number_unsigned()) {
+    j = j.get<std::uint64_t>() + 3;
+  } else if (j.is_number_integer()) {
+    j = j.get<long long>() + 3;
+  } else if (j.is_number_float()) {
+    j = j.get<double>() * 1.25 + 0.125;
+  }
+}
+
+std::string expectLoadError(const std::string& text, const std::string& file) {
+  try {
+    parseSession(text, file);
+  } catch (const LoadError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no LoadError for: " << text.substr(0, 80);
+  return {};
+}
+
+}  // namespace
+
+TEST(SessionFile, EveryConfigFieldRoundTrips) {
+  Json j = sessionToJson(Session{});
+  perturb(j);
+  j["schema"] = kSchemaVersion;
+  j["name"] = "round trip";
+  j["policy"] = "random";
+  j["runner"]["condition"] = "motion-only";
+  j["runner"]["task"] = "3-terminal";
+  TuningEvent e;
+  e.episode = 2;
+  e.step = 40;
+  e.tuning.ekf.gateChi2 = 20;
+  j["tuning"] = Json::array({toJson(e)});
+  j["episodes"] = 4;
+  const LoadedSession a = parseSession(j.dump(), "a.json");
+  EXPECT_TRUE(a.warnings.empty());
+  EXPECT_EQ(sessionToJson(a.session), j);  // nothing dropped, nothing defaulted
+  EXPECT_EQ(a.session.runner.condition, localization::PoseCondition::MotionOnly);
+  EXPECT_EQ(a.session.tuning.at(0).step, 40);
+  EXPECT_DOUBLE_EQ(a.session.tuning.at(0).tuning.ekf.gateChi2, 20);
+
+  const fs::path d = tempDir("session_rt");
+  saveSession(a.session, (d / "s.json").string());
+  const LoadedSession b = loadSession((d / "s.json").string());
+  EXPECT_EQ(sessionToJson(b.session), j);
+  fs::remove_all(d);
+}
+
+TEST(SessionFile, MissingFieldsTakeDefaultsAndUnknownFieldsWarn) {
+  const LoadedSession s =
+      parseSession(R"({"schema": 1, "seed": 7, "runner": {"stepBudget": 50, "colour": 3}})", "m");
+  EXPECT_EQ(s.session.seed, 7u);
+  EXPECT_EQ(s.session.runner.stepBudget, 50);
+  EXPECT_EQ(s.session.sim.scene, sim::SimConfig{}.scene);
+  EXPECT_EQ(toJson(s.session.runner.localizer), toJson(localization::LocalizerConfig{}));
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("runner.colour"), std::string::npos) << s.warnings[0];
+}
+
+TEST(SessionFile, MalformedSessionsGivePreciseErrors) {
+  std::string m = expectLoadError("{\"schema\": 1,\n \"seed\": }", "bad.json");
+  EXPECT_NE(m.find("bad.json"), std::string::npos) << m;
+  EXPECT_NE(m.find("line 2"), std::string::npos) << m;
+
+  m = expectLoadError(R"({"schema": 1, "runner": {"localizer": {"ekf": {"gateChi2": "x"}}}})",
+                      "type.json");
+  EXPECT_NE(m.find("runner.localizer.ekf.gateChi2"), std::string::npos) << m;
+  EXPECT_NE(m.find("number"), std::string::npos) << m;
+
+  m = expectLoadError(R"({"schema": 2})", "future.json");
+  EXPECT_NE(m.find("schema"), std::string::npos) << m;
+  EXPECT_NE(m.find("newer"), std::string::npos) << m;
+
+  m = expectLoadError(R"({"seed": 3})", "noschema.json");
+  EXPECT_NE(m.find("schema"), std::string::npos) << m;
+
+  m = expectLoadError(R"({"schema": 1, "runner": {"condition": "telepathy"}})", "enum.json");
+  EXPECT_NE(m.find("runner.condition"), std::string::npos) << m;
+  EXPECT_NE(m.find("gt-pose"), std::string::npos) << m;  // lists the accepted names
+
+  const fs::path d = tempDir("session_ckpt");
+  m = expectLoadError(R"({"schema": 1, "policy": "policies/none"})", (d / "s.json").string());
+  EXPECT_NE(m.find("policy"), std::string::npos) << m;
+  EXPECT_NE(m.find((d / "policies/none").string()), std::string::npos) << m;
+
+  m = expectLoadError(R"({"schema": 1, "episodes": 2, "tuning": [{"episode": 2, "step": 5}]})",
+                      "ev.json");
+  EXPECT_NE(m.find("tuning[0].episode"), std::string::npos) << m;
+  fs::remove_all(d);
+}
+
+TEST(SessionFile, RelativePathsResolveAgainstTheSessionFileAndRebase) {
+  const fs::path d = tempDir("session_paths");
+  fs::create_directories(d / "policies/p");
+  fs::create_directories(d / "sub");
+  std::ofstream(d / "policies/p/policy.json") << "{}";
+  Session s;
+  s.policy = "policies/p";
+  s.recording = "run.sqlite";
+  s.sim.scene = "homes/my.sh3d";
+  const std::string from = (d / "s.json").string(), to = (d / "sub/t.json").string();
+  EXPECT_EQ(resolveSessionPath(from, s.policy), (d / "policies/p").string());
+  EXPECT_EQ(resolveSessionPath(from, "/abs/x"), "/abs/x");
+  const Session r = rebaseSession(s, from, to);
+  EXPECT_EQ(r.policy, "../policies/p");
+  EXPECT_EQ(r.recording, "../run.sqlite");
+  EXPECT_EQ(r.sim.scene, "../homes/my.sh3d");
+  EXPECT_EQ(resolveSessionPath(to, r.policy), (d / "policies/p").string());
+  Session example;
+  example.sim.scene = "Studio";  // an example home's name is not a path
+  EXPECT_EQ(rebaseSession(example, from, to).sim.scene, "Studio");
+  fs::remove_all(d);
+}
+
+TEST(SessionFile, InitialTuningComesFromTheConfigs) {
+  Session s;
+  experiment::LiveTuning t;
+  t.actuation.turnNoiseSdDeg = 4;
+  t.ekf.gateChi2 = 30;
+  t.gate.maxPositionVariance = 0.5;
+  setInitialTuning(s, t);
+  EXPECT_DOUBLE_EQ(s.sim.actuation.turnNoiseSdDeg, 4);
+  EXPECT_DOUBLE_EQ(s.sim.actuation.forwardStep, sim::ActuationConfig{}.forwardStep);
+  EXPECT_DOUBLE_EQ(s.runner.localizer.ekf.gateChi2, 30);
+  EXPECT_EQ(toJson(initialTuning(s).gate), toJson(t.gate));
+}
