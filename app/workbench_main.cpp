@@ -19,7 +19,29 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)
     if (std::strcmp(argv[i], "--offscreen") == 0) qputenv("QT_QPA_PLATFORM", "offscreen");
 
-  QApplication app(argc, argv);
+  // Qt takes -session / --session (X11 session management) out of argv before our parser sees
+  // it: take it first.
+  std::string sessionPath;
+  bool haveSession = false;
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--session") == 0 || std::strcmp(argv[i], "-session") == 0) {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "toponav-workbench: --session needs a file\n");
+        return 2;
+      }
+      sessionPath = argv[++i];
+      haveSession = true;
+    } else if (std::strncmp(argv[i], "--session=", 10) == 0) {
+      sessionPath = argv[i] + 10;
+      haveSession = true;
+    } else {
+      args.push_back(argv[i]);
+    }
+  }
+  int qargc = static_cast<int>(args.size());
+  args.push_back(nullptr);
+  QApplication app(qargc, args.data());
   QApplication::setApplicationName("toponav-workbench");
   QApplication::setOrganizationName("toponav");
   QApplication::setApplicationVersion(toponav::kVersion);
@@ -43,12 +65,16 @@ int main(int argc, char** argv) {
   QCommandLineOption policy("policy", "oracle, random or a checkpoint directory.", "name",
                             "oracle");
   QCommandLineOption budget("budget", "Elementary actions per episode.", "n", "10000");
+  QCommandLineOption sessionFile("session",
+                                 "Open a session file (instead of --scene and the episode "
+                                 "options).",
+                                 "file");
   QCommandLineOption tune("tune",
                           "With --screenshot: set a tuning field at a step, e.g. "
                           "ekf.gateChi2=20@150 (repeatable; fields as in the tuning panel).",
                           "path=value@step");
-  parser.addOptions(
-      {offscreen, screenshot, scene, seed, size, steps, condition, task, policy, budget, tune});
+  parser.addOptions({offscreen, screenshot, scene, seed, size, steps, condition, task, policy,
+                     budget, sessionFile, tune});
   parser.process(app);
 
   // Headless runs are defined by their command line alone: no stored preferences.
@@ -95,9 +121,31 @@ int main(int argc, char** argv) {
   std::sort(tunes.begin(), tunes.end(),
             [](const Tune& a, const Tune& b) { return a.step < b.step; });
 
-  window.setSettings(settings);
-  window.show();
-  window.openScene(sceneName, sizeValue, seedValue);
+  const bool offscreenRun = QGuiApplication::platformName() == QLatin1String("offscreen");
+  if (haveSession) {
+    for (const QCommandLineOption* o : {&scene, &seed, &size, &condition, &task, &policy, &budget})
+      if (parser.isSet(*o))
+        std::fprintf(stderr, "toponav-workbench: --%s is ignored with --session\n",
+                     o->names().first().toLocal8Bit().constData());
+    window.show();
+    window.openSession(QString::fromLocal8Bit(sessionPath.c_str()));
+    if (!parser.isSet(screenshot) && offscreenRun) {
+      // Without a display nobody sees the dialog: a session that does not open ends the run.
+      static bool opened = false;
+      QObject::connect(&window, &toponav::widgets::MainWindow::snapshotShown, &app,
+                       [] { opened = true; });
+      QObject::connect(
+          &window, &toponav::widgets::MainWindow::errorShown, &app, [&](const QString& m) {
+            if (opened) return;
+            std::fprintf(stderr, "toponav-workbench: %s\n", m.toLocal8Bit().constData());
+            app.exit(1);
+          });
+    }
+  } else {
+    window.setSettings(settings);
+    window.show();
+    window.openScene(sceneName, sizeValue, seedValue);
+  }
 
   if (!parser.isSet(screenshot)) return app.exec();
 

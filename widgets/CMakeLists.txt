@@ -2,15 +2,16 @@ set(CMAKE_AUTOMOC ON)
 find_package(QCustomPlotQt6 REQUIRED)
 add_library(toponav_widgets STATIC
   drift_plots.cpp drift_plots.h
-  main_window.cpp main_window.h
+  main_window.cpp main_window.h main_window_session.cpp
   map_view.cpp map_view.h
   onboard_view.cpp onboard_view.h
   report_figures.cpp report_figures.h
   sim_worker.cpp sim_worker.h
   snapshot.cpp snapshot.h
+  timeline_bar.cpp timeline_bar.h
   tuning.cpp tuning.h
   tuning_panel.cpp tuning_panel.h)
 add_library(toponav::widgets ALIAS toponav_widgets)
 target_include_directories(toponav_widgets PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(toponav_widgets PUBLIC toponav::experiment Qt6::Widgets
+target_link_libraries(toponav_widgets PUBLIC toponav::experiment toponav::session Qt6::Widgets
   QCustomPlotQt6::QCustomPlotQt6)

@@ -20,6 +20,7 @@
 #include "widgets/drift_plots.h"
 #include "widgets/map_view.h"
 #include "widgets/onboard_view.h"
+#include "widgets/timeline_bar.h"
 #include "widgets/tuning_panel.h"
 
 namespace toponav::widgets {
@@ -38,7 +39,6 @@ MainWindow::MainWindow(QWidget* parent, Preferences prefs) : QMainWindow(parent)
   qRegisterMetaType<SnapshotPtr>("toponav::widgets::SnapshotPtr");
   qRegisterMetaType<EpisodeSettings>("toponav::widgets::EpisodeSettings");
   qRegisterMetaType<Tuning>("toponav::widgets::Tuning");
-  setWindowTitle(QStringLiteral("toponav workbench %1").arg(QString::fromUtf8(kVersion)));
   resize(1440, 900);
   setDockNestingEnabled(true);
   // Docks only; the central area stays empty.
@@ -69,6 +69,16 @@ MainWindow::MainWindow(QWidget* parent, Preferences prefs) : QMainWindow(parent)
   splitDockWidget(plotDock, tuningDock, Qt::Horizontal);
   resizeDocks({viewDock, mapDock, plotDock, tuningDock}, {320, 440, 370, 370}, Qt::Horizontal);
   resizeDocks({viewDock, summaryDock}, {380, 420}, Qt::Vertical);
+  timeline_ = new TimelineBar(this);
+  // A bottom bar, not a dock: it keeps its own height while the docks share the rest.
+  auto* timelineBar = new QToolBar(tr("Timeline"), this);
+  timelineBar->setObjectName("timelineToolBar");
+  timelineBar->setMovable(false);
+  timelineBar->addWidget(timeline_);
+  addToolBar(Qt::BottomToolBarArea, timelineBar);
+  connect(timeline_, &TimelineBar::stepChosen, this, &MainWindow::showHistoryStep);
+  connect(timeline_, &TimelineBar::branchRequested, this, &MainWindow::branchAt);
+  setAcceptDrops(true);
 
   worker_ = new SimWorker;
   worker_->moveToThread(&thread_);
@@ -82,14 +92,16 @@ MainWindow::MainWindow(QWidget* parent, Preferences prefs) : QMainWindow(parent)
   connect(this, &MainWindow::macroRequested, worker_, &SimWorker::stepMacro);
   connect(this, &MainWindow::runRequested, worker_, &SimWorker::run);
   connect(this, &MainWindow::pauseRequested, worker_, &SimWorker::pause);
+  connect(this, &MainWindow::openSessionRequested, worker_, &SimWorker::openSession);
+  connect(this, &MainWindow::sessionFileRequested, worker_, &SimWorker::setSessionFile);
+  connect(this, &MainWindow::branchRequested, worker_, &SimWorker::branchAt);
   connect(worker_, &SimWorker::snapshotAvailable, this, &MainWindow::takeSnapshot);
   connect(worker_, &SimWorker::failed, this, &MainWindow::showError);
   connect(worker_, &SimWorker::runningChanged, this, &MainWindow::setRunning);
   thread_.start();
 
   buildToolBar();
-  auto* fileMenu = menuBar()->addMenu(tr("&File"));
-  fileMenu->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+  buildFileMenu();
   auto* viewMenu = menuBar()->addMenu(tr("&View"));
   viewMenu->addAction(tr("&RGB"), QKeySequence(Qt::Key_1), this,
                       [this] { onboard_->setChannel(OnboardView::Channel::Rgb); });
@@ -101,6 +113,7 @@ MainWindow::MainWindow(QWidget* parent, Preferences prefs) : QMainWindow(parent)
   viewMenu->addSeparator();
   for (QDockWidget* d : {viewDock, summaryDock, mapDock, plotDock, tuningDock})
     viewMenu->addAction(d->toggleViewAction());
+  viewMenu->addAction(timelineBar->toggleViewAction());
   auto* helpMenu = menuBar()->addMenu(tr("&Help"));
   helpMenu->addAction(tr("&About"), this, [this] {
     QMessageBox::about(this, tr("About toponav"),
@@ -121,6 +134,8 @@ MainWindow::MainWindow(QWidget* parent, Preferences prefs) : QMainWindow(parent)
   statusBar()->addPermanentWidget(status_);
   statusBar()->showMessage(tr("Ready"));
   if (prefs_ == Preferences::Remember) loadPreferences();
+  rebuildRecentMenu();
+  updateTitle();
 }
 
 void MainWindow::buildToolBar() {
@@ -220,6 +235,7 @@ void MainWindow::loadPreferences() {
   if (q.contains("episode/imageSize")) tuning_->setImageSize(q.value("episode/imageSize").toInt());
   if (q.contains("episode/seed")) tuning_->setSeed(q.value("episode/seed").toULongLong());
   if (q.contains("run/speed")) speed_->setValue(q.value("run/speed").toDouble());
+  recent_ = q.value("session/recent").toStringList();
   // Stored JSON goes through the config readers: a bad entry is logged and skipped.
   try {
     JsonReadContext ctx;
@@ -252,11 +268,13 @@ void MainWindow::savePreferences() {
   q.setValue("run/speed", speed_->value());
   q.setValue("episode/settings", QString::fromStdString(toJson(tuning_->settings()).dump()));
   q.setValue("tuning", QString::fromStdString(toJson(tuning_->tuning()).dump()));
+  q.setValue("session/recent", recent_);
 }
 
 void MainWindow::setRunning(bool on) {
   running_ = on;
   runAction_->setText(on ? tr("Pause") : tr("Run"));
+  timeline_->setRunning(on);
 }
 
 void MainWindow::takeSnapshot() {
@@ -264,10 +282,26 @@ void MainWindow::takeSnapshot() {
 }
 
 void MainWindow::showSnapshot(SnapshotPtr s) {
+  const bool newEpisode = !last_ || last_->episode != s->episode;
   last_ = s;
+  if (s->sessionOpened != sessionOpened_) {
+    sessionOpened_ = s->sessionOpened;
+    adoptOpenedSession(*s);
+  }
+  if (s->tuningFromSession != tuningFromSession_) {
+    tuningFromSession_ = s->tuningFromSession;
+    tuning_->setTuning(s->tuning);
+  }
+  updateModified(*s);
   onboard_->show(s);
   map_->show(s);
   plots_->show(s);
+  // New steps make the view live again; a snapshot of the same step keeps a past view.
+  timeline_->setLastStep(s->step, newEpisode || s->step != timeline_->lastStep());
+  if (timeline_->live())
+    map_->setViewStep(-1);
+  else
+    showHistoryStep(timeline_->step());
   const StepSample* m = s->samples.empty() ? nullptr : &s->samples.back();
   const QString measured = !m || !m->measured
                                ? tr("no measurement")

@@ -1,23 +1,30 @@
 #pragma once
 #include <QMainWindow>
+#include <QStringList>
 #include <QThread>
+#include <memory>
+#include <optional>
+#include <string>
 
 #include "widgets/sim_worker.h"
 
 class QAction;
 class QDoubleSpinBox;
 class QLabel;
+class QMenu;
 
 namespace toponav::widgets {
 
 class DriftPlots;
 class MapView;
 class OnboardView;
+class TimelineBar;
 class TuningPanel;
 
 /// The workbench's main window. It holds docks only (onboard view, map, drift plots, tuning,
-/// episode summary); the episode runner lives in a worker thread and the window shows the newest
-/// snapshot it published. Space = one step, M = one macro, R = run / pause, N = new episode.
+/// episode summary, timeline); the session runs in a worker thread and the window shows the
+/// newest snapshot it published. Space = one step, M = one macro, R = run / pause, N = new
+/// episode. The File menu opens and saves sessions (also Open Recent and drag and drop).
 class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
@@ -45,10 +52,25 @@ class MainWindow : public QMainWindow {
   SnapshotPtr lastSnapshot() const { return last_; }
   bool running() const { return running_; }
 
+  /// Opens a session file in the worker (asynchronously): snapshotShown() with its first
+  /// episode, or errorShown() while the current episode keeps running.
+  void openSession(const QString& path);
+  /// Saves the session that reproduces the current episode to its file (Save As if none).
+  bool saveSession();
+  /// Saves it to `path` (empty: asks with a dialog) and makes that the current file. An error
+  /// shows in a dialog and leaves an existing file as it was.
+  bool saveSessionAs(const QString& path = {});
+  /// The current session file (empty: never saved), and the recent ones, newest first.
+  QString sessionFile() const { return sessionFile_; }
+  QStringList recentSessions() const { return recent_; }
+  /// Opens a recent session; a file that no longer exists is dropped from the list.
+  void openRecent(const QString& path);
+
   MapView* mapView() const { return map_; }
   DriftPlots* driftPlots() const { return plots_; }
   OnboardView* onboardView() const { return onboard_; }
   TuningPanel* tuningPanel() const { return tuning_; }
+  TimelineBar* timeline() const { return timeline_; }
   /// The worker object (it lives in the worker thread: connect to it, do not call it).
   SimWorker* worker() const { return worker_; }
 
@@ -58,6 +80,9 @@ class MainWindow : public QMainWindow {
   void toggleRun();
   /// A new episode with the panel's scene, size, setting and seed (then seed + 1).
   void newEpisode();
+  /// Re-simulates the current episode up to `step` and continues from there (the timeline's
+  /// "Branch here"); the panel's tuning applies from `step` + 1.
+  void branchAt(int step) { emit branchRequested(step); }
 
  signals:
   void snapshotShown();
@@ -70,9 +95,14 @@ class MainWindow : public QMainWindow {
   void macroRequested();
   void runRequested(double stepsPerSecond);
   void pauseRequested();
+  void openSessionRequested(const QString& path);
+  void sessionFileRequested(const QString& path);
+  void branchRequested(int step);
 
  protected:
   void closeEvent(QCloseEvent* e) override;
+  void dragEnterEvent(QDragEnterEvent* e) override;
+  void dropEvent(QDropEvent* e) override;
 
  private:
   void buildToolBar();
@@ -82,6 +112,16 @@ class MainWindow : public QMainWindow {
   void setRunning(bool on);
   void stopWorker();
   void loadPreferences();
+  void buildFileMenu();
+  void chooseSession();
+  bool writeSession(const QString& path);
+  void adoptOpenedSession(const FrameSnapshot& s);
+  void updateModified(const FrameSnapshot& s);
+  void updateTitle();
+  void addRecent(const QString& file);
+  void storeRecent();
+  void rebuildRecentMenu();
+  void showHistoryStep(int step);
 
   QThread thread_;
   SimWorker* worker_ = nullptr;
@@ -93,11 +133,20 @@ class MainWindow : public QMainWindow {
   QAction* runAction_ = nullptr;
   QDoubleSpinBox* speed_ = nullptr;
   TuningPanel* tuning_ = nullptr;
+  TimelineBar* timeline_ = nullptr;
+  QMenu* recentMenu_ = nullptr;
   Preferences prefs_;
   QString loadedScene_;
   int loadedSize_ = 0;
   SnapshotPtr last_;
   bool running_ = false;
+  QString sessionFile_;
+  QString sessionName_;
+  QStringList recent_;
+  int sessionOpened_ = 0;                             ///< the snapshot's counter last seen
+  int tuningFromSession_ = 0;                         ///< the snapshot's counter last seen
+  std::optional<std::string> cleanJson_;              ///< the session as last opened or saved
+  std::shared_ptr<const session::Session> compared_;  ///< last compared with cleanJson_
 };
 
 }  // namespace toponav::widgets

@@ -31,11 +31,16 @@ void MapView::show(SnapshotPtr s) {
     truePath_.clear();
     estPath_.clear();
     steps_.clear();
+    truePoses_.clear();
+    estPoses_.clear();
+    viewStep_ = -1;
   }
   for (const StepSample& m : s->samples) {
     truePath_.push_back({m.trueWorld.x(), m.trueWorld.z()});
     estPath_.push_back({m.estWorld.x(), m.estWorld.z()});
     steps_.push_back(m.step);
+    truePoses_.push_back(m.trueWorld);
+    estPoses_.push_back(m.estWorld);
   }
   snap_ = std::move(s);
   update();
@@ -44,6 +49,26 @@ void MapView::show(SnapshotPtr s) {
 void MapView::setCursorStep(int step) {
   cursorStep_ = step;
   update();
+}
+
+void MapView::setViewStep(int step) {
+  viewStep_ = indexOf(step) < 0 ? -1 : step;
+  update();
+}
+
+int MapView::indexOf(int step) const {
+  const auto it = std::lower_bound(steps_.begin(), steps_.end(), step);
+  return it != steps_.end() && *it == step ? int(it - steps_.begin()) : -1;
+}
+
+Pose2 MapView::shownTruePose() const {
+  const int i = indexOf(viewStep_);
+  return i >= 0 ? truePoses_[std::size_t(i)] : snap_ ? snap_->trueWorld : Pose2{};
+}
+
+Pose2 MapView::shownEstimatedPose() const {
+  const int i = indexOf(viewStep_);
+  return i >= 0 ? estPoses_[std::size_t(i)] : snap_ ? snap_->estWorld : Pose2{};
 }
 
 void MapView::fit() {
@@ -140,10 +165,12 @@ void MapView::paintEvent(QPaintEvent*) {
   }
   // Paths.
   p.setBrush(Qt::NoBrush);
+  // A view step draws the paths up to it only.
+  const int shown = viewStep_ >= 0 ? indexOf(viewStep_) + 1 : int(truePath_.size());
   p.setPen(QPen(kTrue, 2));
-  p.drawPolyline(t.map(QPolygonF(truePath_)));
+  p.drawPolyline(t.map(QPolygonF(truePath_.mid(0, shown))));
   p.setPen(QPen(kEst, 2, Qt::DashLine));
-  p.drawPolyline(t.map(QPolygonF(estPath_)));
+  p.drawPolyline(t.map(QPolygonF(estPath_.mid(0, shown))));
   // True targets: squares, numbered in task order.
   QFont small = font();
   small.setPointSizeF(small.pointSizeF() * 0.85);
@@ -170,13 +197,13 @@ void MapView::paintEvent(QPaintEvent*) {
       p.drawEllipse(at, r + 5, r + 5);
     }
   }
-  drawEllipse(p, t);
-  drawPose(p, t, snap_->trueWorld, kTrue);
-  drawPose(p, t, snap_->estWorld, kEst);
+  // The covariance is the newest step's: no ellipse for a past step.
+  if (viewStep_ < 0) drawEllipse(p, t);
+  drawPose(p, t, shownTruePose(), kTrue);
+  drawPose(p, t, shownEstimatedPose(), kEst);
   if (cursorStep_ >= 0) {
-    const auto it = std::lower_bound(steps_.begin(), steps_.end(), cursorStep_);
-    if (it != steps_.end() && *it == cursorStep_) {
-      const int i = int(it - steps_.begin());
+    const int i = indexOf(cursorStep_);
+    if (i >= 0) {
       p.setPen(QPen(Qt::white, 1.5));
       p.setBrush(Qt::NoBrush);
       p.drawEllipse(t.map(truePath_[i]), 8, 8);

@@ -3,7 +3,8 @@
 // estimated path (dashed, start ∘ estimate), the current poses with the EKF's 95 % position
 // ellipse, the backbone graph, object nodes, true targets and the planned route. Drawn in world
 // metres with x to the right and z down (Sweet Home 3D's plan view). Wheel zooms at the cursor,
-// drag pans, double click fits the plan.
+// drag pans, double click fits the plan. A view step (the timeline) shows the poses of that
+// step and the paths up to it, from the history the view holds.
 
 #include <QPointF>
 #include <QVector>
@@ -21,11 +22,18 @@ class MapView : public QWidget {
   int estimatedPathSize() const { return static_cast<int>(estPath_.size()); }
   /// Zoom factor over the fitted view (1 = whole plan).
   double zoom() const { return zoom_; }
+  /// The step shown by the timeline (-1: live).
+  int viewStep() const { return viewStep_; }
+  /// The true / estimated world pose drawn as the agent's (the view step's, else the newest).
+  Pose2 shownTruePose() const;
+  Pose2 shownEstimatedPose() const;
 
  public slots:
   void show(toponav::widgets::SnapshotPtr snapshot);
   /// Marks the poses of step `step` (the plots' time cursor); -1 clears.
   void setCursorStep(int step);
+  /// Shows step `step` of the history (-1 or a step not held: live).
+  void setViewStep(int step);
   void fit();
 
  protected:
@@ -39,12 +47,15 @@ class MapView : public QWidget {
   QTransform worldToScreen() const;
   void drawPose(QPainter& p, const QTransform& t, const Pose2& pose, const QColor& c) const;
   void drawEllipse(QPainter& p, const QTransform& t) const;
+  int indexOf(int step) const;  ///< into the paths, or -1
 
   SnapshotPtr snap_;
   int episode_ = -1;
-  QVector<QPointF> truePath_, estPath_;  ///< world metres (x, z)
-  QVector<int> steps_;                   ///< step of each path point
+  QVector<QPointF> truePath_, estPath_;      ///< world metres (x, z)
+  QVector<int> steps_;                       ///< step of each path point
+  std::vector<Pose2> truePoses_, estPoses_;  ///< world frame, per path point
   int cursorStep_ = -1;
+  int viewStep_ = -1;
   double zoom_ = 1.0;
   QPointF pan_;  ///< pixels
   QPointF dragFrom_;

@@ -1,5 +1,6 @@
 #include "widgets/sim_worker.h"
 
+#include <QFileInfo>
 #include <QStringList>
 #include <QTimer>
 #include <algorithm>
@@ -9,9 +10,9 @@
 
 #include "core/common/action.h"
 #include "core/common/check.h"
+#include "core/common/log.h"
 #include "core/experiment/episode_runner.h"
-#include "core/experiment/oracle_policy.h"
-#include "core/learning/dqn_policy.h"
+#include "core/session/session_run.h"
 #include "core/sim/image_io.h"
 #include "core/sim/simulator.h"
 
@@ -78,24 +79,43 @@ double majorVariance(double a, double b, double d) {
   return std::max(0.0, m + r);
 }
 
-std::unique_ptr<control::Policy> makePolicy(const std::string& name,
-                                            experiment::EpisodeRunner& runner) {
-  if (name == "random") return std::make_unique<control::RandomPolicy>();
-  if (name == "oracle") {
-    experiment::EpisodeRunner* r = &runner;
-    return std::make_unique<experiment::OraclePolicy>([r] { return r->currentTargetId(); });
-  }
-  if (name.empty() || !std::filesystem::exists(name))
-    throw LoadError(name, "policy", "expected oracle, random or an existing checkpoint");
-  return learning::loadGreedyPolicy(name, experiment::numTargets(runner.config().task));
+/// How the session at `file` should spell a scene or checkpoint path the GUI chose: as it does
+/// now if it names the same file (a relative path stays relative), else absolute.
+std::string spell(const std::string& current, const std::string& file, const std::string& value,
+                  bool pathLike) {
+  namespace fs = std::filesystem;
+  if (!pathLike || value.empty() || value == current) return value;
+  const fs::path v = fs::absolute(value).lexically_normal();
+  if (!current.empty() &&
+      fs::absolute(session::resolveSessionPath(file, current)).lexically_normal() == v)
+    return current;
+  return v.string();
 }
 
-/// The tuned noise on top of the simulator's own step sizes.
-sim::ActuationConfig tunedActuation(sim::ActuationConfig base, const sim::ActuationConfig& t) {
-  base.turnNoiseSdDeg = t.turnNoiseSdDeg;
-  base.forwardNoiseSd = t.forwardNoiseSd;
-  base.slipNoiseSd = t.slipNoiseSd;
-  return base;
+/// `s` with the GUI's episode settings (LoadError naming a bad condition or task).
+session::Session withSettings(session::Session s, const EpisodeSettings& e,
+                              const std::string& file) {
+  s.runner.condition =
+      enumFromName<localization::PoseCondition>(e.condition, "settings", "condition");
+  s.runner.task = enumFromName<experiment::TaskType>(e.task, "settings", "task");
+  s.runner.stepBudget = e.stepBudget;
+  s.policy = spell(s.policy, file, e.policy, session::isCheckpoint(e.policy));
+  return s;
+}
+
+EpisodeSettings settingsOf(const session::Session& s) {
+  EpisodeSettings e;
+  e.condition = enumName(s.runner.condition);
+  e.task = enumName(s.runner.task);
+  e.policy = s.policy;
+  e.stepBudget = s.runner.stepBudget;
+  return e;
+}
+
+QString joined(const std::vector<std::string>& changes) {
+  QStringList what;
+  for (const auto& c : changes) what << QString::fromStdString(c);
+  return what.join(QStringLiteral("; "));
 }
 
 HomingView homingView(const experiment::EpisodeRunner& r, const Intrinsics& k) {
@@ -136,99 +156,166 @@ SimWorker::~SimWorker() = default;
 
 void SimWorker::setSettings(const EpisodeSettings& s) { settings_ = s; }
 
-void SimWorker::load(const QString& scene, int imageSize, quint64 seed) {
-  stopRun();
+bool SimWorker::start(const session::Session& s, const QString& file, int upTo,
+                      const QString& what) {
+  // Built aside: a bad scene or checkpoint leaves the current episode as it was.
+  std::unique_ptr<session::SessionRun> run;
   try {
-    sim::SimConfig cfg;
-    cfg.scene = scene.toStdString();
-    cfg.render.width = cfg.render.height = imageSize;
-    // The runner and policy refer to the simulator: drop them first.
-    policy_.reset();
-    runner_.reset();
-    sim_.reset();
-    sim_ = std::make_unique<sim::Simulator>(cfg);
-    plan_ = makePlan(sim_->navGrid());
-    scene_ = scene;
+    run = std::make_unique<session::SessionRun>(session::LoadedSession{s, file.toStdString(), {}});
+    run->beginEpisode(0);
   } catch (const std::exception& ex) {
-    sim_.reset();
-    emit failed(QStringLiteral("Cannot load %1: %2").arg(scene, QString::fromUtf8(ex.what())));
-    return;
+    emit failed(QStringLiteral("%1: %2").arg(what, QString::fromUtf8(ex.what())));
+    return false;
   }
-  reset(seed);
-}
-
-void SimWorker::setTuning(const Tuning& t) {
-  const std::vector<std::string> changes = tuningChanges(tuning_, t);
-  tuning_ = t;
-  if (!runner_ || changes.empty()) return;
-  applyTuning();
-  QStringList what;
-  for (const auto& c : changes) what << QString::fromStdString(c);
-  marks_.push_back({runner_->steps() + 1, what.join(QStringLiteral("; "))});
-  publish();
-}
-
-void SimWorker::applyTuning() {
-  runner_->setActuation(tunedActuation(sim_->config().actuation, tuning_.actuation));
-  runner_->setLocalizerTuning(tuning_.ekf, tuning_.kabsch, tuning_.gate);
-}
-
-void SimWorker::reset(quint64 seed) {
-  stopRun();
-  if (!sim_) {
-    emit failed(QStringLiteral("No scene loaded"));
-    return;
-  }
-  // Built aside first: a bad setting or checkpoint leaves the current episode as it was.
-  std::unique_ptr<experiment::EpisodeRunner> runner;
-  std::unique_ptr<control::Policy> policy;
-  try {
-    experiment::RunnerConfig rc;
-    rc.condition =
-        enumFromName<localization::PoseCondition>(settings_.condition, "settings", "condition");
-    rc.task = enumFromName<experiment::TaskType>(settings_.task, "settings", "task");
-    rc.stepBudget = settings_.stepBudget;
-    rc.localizer.ekf = tuning_.ekf;
-    rc.localizer.kabsch = tuning_.kabsch;
-    rc.localizer.gate = tuning_.gate;
-    runner = std::make_unique<experiment::EpisodeRunner>(*sim_, rc);
-    policy = makePolicy(settings_.policy, *runner);
-  } catch (const std::exception& ex) {
-    emit failed(QStringLiteral("Cannot start episode %1: %2").arg(seed).arg(ex.what()));
-    return;
-  }
-  try {
-    // The runner keeps the simulator's actuation (noise off for GT-Pose only) from here on.
-    sim_->setActuation(tunedActuation(sim_->config().actuation, tuning_.actuation));
-    policy_.reset();
-    runner_ = std::move(runner);
-    policy_ = std::move(policy);
-    applyTuning();
-    runner_->begin(seed, *policy_);
-  } catch (const std::exception& ex) {
-    runner_.reset();
-    policy_.reset();
-    emit failed(QStringLiteral("Cannot start episode %1: %2").arg(seed).arg(ex.what()));
-    return;
-  }
-  seed_ = seed;
-  ++episode_;
+  run_ = std::move(run);
+  plan_ = makePlan(run_->simulator().navGrid());
+  session_ = s;
+  file_ = file;
+  shared_.reset();
+  haveSession_ = true;
+  nextEvent_ = 0;
+  effective_ = run_->tuning();
   marks_.clear();
+  ++episode_;
   unsent_.clear();
   sumPos2_ = sumYaw2_ = 0;
   sampled_ = 0;
   sample();
+  try {
+    while (run_->last().step < upTo && advance()) {
+    }
+  } catch (const std::exception& ex) {
+    emit failed(QStringLiteral("Step failed: %1").arg(ex.what()));
+  }
+  return true;
+}
+
+void SimWorker::newEpisode(session::Session s, quint64 seed, const QString& what) {
+  try {
+    s = withSettings(std::move(s), settings_, file_.toStdString());
+  } catch (const std::exception& ex) {
+    emit failed(QStringLiteral("%1: %2").arg(what, QString::fromUtf8(ex.what())));
+    return;
+  }
+  // A new episode: its seed, the panel's tuning as the initial one, no events yet.
+  s.seed = seed;
+  s.episodes = 1;
+  s.tuning.clear();
+  s.recording.clear();
+  session::setInitialTuning(s, tuning_);
+  if (start(s, file_, 0, what)) publish();
+}
+
+void SimWorker::load(const QString& scene, int imageSize, quint64 seed) {
+  stopRun();
+  session::Session s = session_;
+  const std::string name = scene.toStdString();
+  s.sim.scene = spell(s.sim.scene, file_.toStdString(), name, session::isScenePath(name));
+  s.sim.render.width = s.sim.render.height = imageSize;
+  newEpisode(std::move(s), seed, QStringLiteral("Cannot load %1").arg(scene));
+}
+
+void SimWorker::reset(quint64 seed) {
+  stopRun();
+  if (!haveSession_) {
+    emit failed(QStringLiteral("No scene loaded"));
+    return;
+  }
+  newEpisode(session_, seed, QStringLiteral("Cannot start episode %1").arg(seed));
+}
+
+void SimWorker::openSession(const QString& path) {
+  stopRun();
+  const QString file = QFileInfo(path).absoluteFilePath();
+  session::LoadedSession l;
+  try {
+    l = session::loadSession(file.toStdString());
+  } catch (const std::exception& ex) {
+    emit failed(QStringLiteral("Cannot open session: %1").arg(QString::fromUtf8(ex.what())));
+    return;
+  }
+  // The workbench runs the first episode; a save writes it as a session of its own.
+  session::Session s = std::move(l.session);
+  s.episodes = 1;
+  s.tuning.erase(std::remove_if(s.tuning.begin(), s.tuning.end(),
+                                [](const session::TuningEvent& e) { return e.episode != 0; }),
+                 s.tuning.end());
+  if (!start(s, file, 0, QStringLiteral("Cannot open session %1").arg(file))) return;
+  for (const auto& w : l.warnings) TOPONAV_LOG_WARN("{}", w);
+  ++opened_;
+  settings_ = settingsOf(s);
+  if (session::isCheckpoint(s.policy))
+    settings_.policy = session::resolveSessionPath(file.toStdString(), s.policy);
+  tuning_ = effective_;
+  ++tuningFromSession_;
   publish();
 }
 
+void SimWorker::setSessionFile(const QString& path) {
+  if (!haveSession_) return;
+  const QString file = QFileInfo(path).absoluteFilePath();
+  session_ = session::rebaseSession(session_, file_.toStdString(), file.toStdString());
+  file_ = file;
+  shared_.reset();
+  publish();
+}
+
+void SimWorker::branchAt(int step) {
+  stopRun();
+  if (!ready()) return;
+  if (step < 0 || step > run_->last().step) {
+    emit failed(QStringLiteral("Cannot branch at step %1: the episode is at step %2")
+                    .arg(step)
+                    .arg(run_->last().step));
+    return;
+  }
+  session::Session s = session_;
+  s.tuning.erase(std::remove_if(s.tuning.begin(), s.tuning.end(),
+                                [&](const session::TuningEvent& e) { return e.step > step; }),
+                 s.tuning.end());
+  s.recording.clear();
+  const Tuning panel = tuning_;
+  if (!start(s, file_, step, QStringLiteral("Cannot branch at step %1").arg(step))) return;
+  tuning_ = effective_;
+  setTuning(panel);  // the what-if: from step + 1 on
+  publish();
+}
+
+void SimWorker::setTuning(const Tuning& t) {
+  tuning_ = t;
+  if (!run_) return;
+  const std::vector<std::string> changes = tuningChanges(effective_, t);
+  if (changes.empty()) return;
+  run_->setTuning(t);
+  effective_ = t;
+  // The run dropped this episode's later events: it has branched.
+  session_.tuning = run_->session().tuning;
+  session_.recording.clear();
+  nextEvent_ = session_.tuning.size();
+  shared_.reset();
+  marks_.push_back({run_->last().step + 1, joined(changes)});
+  publish();
+}
+
+void SimWorker::playedEvents() {
+  const std::vector<session::TuningEvent>& ev = session_.tuning;
+  for (; nextEvent_ < ev.size() && ev[nextEvent_].step <= run_->last().step; ++nextEvent_) {
+    const std::vector<std::string> changes = tuningChanges(effective_, ev[nextEvent_].tuning);
+    if (!changes.empty()) marks_.push_back({ev[nextEvent_].step, joined(changes)});
+    effective_ = tuning_ = ev[nextEvent_].tuning;
+    ++tuningFromSession_;
+  }
+}
+
 bool SimWorker::ready() {
-  if (runner_) return true;
+  if (run_) return true;
   emit failed(QStringLiteral("No episode: load a scene first"));
   return false;
 }
 
 bool SimWorker::advance() {
-  if (stop_ || !runner_->step()) return false;
+  if (stop_ || !run_->step()) return false;
+  playedEvents();
   sample();
   return true;
 }
@@ -249,7 +336,7 @@ void SimWorker::stepMany(int n) {
 void SimWorker::stepMacro() {
   if (!ready()) return;
   try {
-    while (advance() && runner_->lastControl().action != Action::Found) {
+    while (advance() && run_->runner().lastControl().action != Action::Found) {
     }
   } catch (const std::exception& ex) {
     emit failed(QStringLiteral("Step failed: %1").arg(ex.what()));
@@ -258,7 +345,7 @@ void SimWorker::stepMacro() {
 }
 
 void SimWorker::run(double stepsPerSecond) {
-  if (!ready() || runner_->finished()) return;
+  if (!ready() || run_->finished()) return;
   stepsPerSecond_ = stepsPerSecond;
   owed_ = 0;
   clock_.start();
@@ -282,7 +369,7 @@ void SimWorker::tick() {
   QElapsedTimer budget;
   budget.start();
   bool more = true;
-  const int before = runner_->steps();
+  const int before = run_->last().step;
   try {
     if (stepsPerSecond_ > 0) {
       owed_ = std::min(owed_ + dt * stepsPerSecond_, stepsPerSecond_ * 0.1 + 1);
@@ -297,17 +384,17 @@ void SimWorker::tick() {
     emit failed(QStringLiteral("Step failed: %1").arg(ex.what()));
     more = false;
   }
-  if (!more || runner_->finished()) stopRun();
-  if (runner_->steps() != before || !timer_->isActive()) publish();  // slow runs: idle ticks
+  if (!more || run_->finished()) stopRun();
+  if (run_->last().step != before || !timer_->isActive()) publish();  // slow runs: idle ticks
 }
 
 void SimWorker::sample() {
-  const experiment::EpisodeRunner& r = *runner_;
+  const experiment::EpisodeRunner& r = run_->runner();
   const auto& ls = r.localizer().last();
   const Pose2 start = r.spec().start(), truth = r.trueInStartFrame();
   StepSample s;
   s.step = r.steps();
-  s.trueWorld = sim_->truePose();
+  s.trueWorld = run_->simulator().truePose();
   s.estWorld = start * ls.estimate;
   s.posError = std::hypot(ls.estimate.x() - truth.x(), ls.estimate.z() - truth.z());
   s.yawErrorDeg = rad2deg(wrapAngle(ls.estimate.yaw() - truth.yaw()));
@@ -325,18 +412,19 @@ void SimWorker::sample() {
 }
 
 void SimWorker::publish() {
-  if (!runner_) return;
-  const experiment::EpisodeRunner& r = *runner_;
-  const Observation& o = sim_->observation();
+  if (!run_) return;
+  const experiment::EpisodeRunner& r = run_->runner();
+  const sim::Simulator& simulator = run_->simulator();
+  const Observation& o = simulator.observation();
   const auto& ls = r.localizer().last();
   auto snap = std::make_shared<FrameSnapshot>();
-  snap->scene = scene_;
-  snap->seed = seed_;
+  snap->scene = QString::fromStdString(session_.sim.scene);
+  snap->seed = run_->episodeSeed();
   snap->episode = episode_;
   snap->step = r.steps();
   snap->finished = r.finished();
   snap->collided = o.collided;
-  snap->settings = settings_;
+  snap->settings = settingsOf(session_);
   snap->rgb = toRgb(o);
   snap->depth = toDepth(o);
   snap->ids = toIds(o);
@@ -349,7 +437,7 @@ void SimWorker::publish() {
   snap->plan = plan_;
   const Pose2 start = r.spec().start();
   snap->start = start;
-  snap->trueWorld = sim_->truePose();
+  snap->trueWorld = simulator.truePose();
   snap->trueStart = r.trueInStartFrame();
   snap->estStart = ls.estimate;
   snap->estWorld = start * ls.estimate;
@@ -411,10 +499,16 @@ void SimWorker::publish() {
     snap->keypoints.push_back({kps[i].u, kps[i].v, i < matched.size() && matched[i] != 0});
   snap->homing = homingView(r, o.intrinsics);
   snap->marks = marks_;
-  snap->applied.actuation = sim_->config().actuation;
+  snap->applied.actuation = simulator.config().actuation;
   snap->applied.ekf = r.localizer().config().ekf;
   snap->applied.kabsch = r.localizer().config().kabsch;
   snap->applied.gate = r.localizer().gate().config();
+  if (!shared_) shared_ = std::make_shared<const session::Session>(session_);
+  snap->session = shared_;
+  snap->sessionFile = file_;
+  snap->sessionOpened = opened_;
+  snap->tuning = tuning_;
+  snap->tuningFromSession = tuningFromSession_;
   snap->samples = std::move(unsent_);
   unsent_.clear();
   if (mailbox_.put(std::move(snap))) emit snapshotAvailable();

@@ -1,8 +1,13 @@
 #pragma once
 // The worker bridge (DESIGN.md conventions 6 and 7): a QObject that lives on its own QThread and
-// owns the simulator and the episode runner. Commands arrive as queued slots; after each one it
-// puts an immutable snapshot into the mailbox (newest wins) and signals snapshotAvailable().
-// Nothing crosses the thread boundary as an exception: failures become the failed() signal.
+// runs a session (core/session) through a SessionRun. Commands arrive as queued slots; after each
+// one it puts an immutable snapshot into the mailbox (newest wins) and signals
+// snapshotAvailable(). Nothing crosses the thread boundary as an exception: failures become the
+// failed() signal.
+//
+// The held session always reproduces the current episode: settings, the episode's seed as its
+// seed, one episode, the initial tuning and the episode's tuning events. The slots edit it and
+// start a new SessionRun from it, built aside so that a failure keeps the running episode.
 //
 // There is no manual driving: every action comes from the runner's controller, so that the
 // localizer, the map and the evaluator always see the same actions as the simulator.
@@ -14,18 +19,13 @@
 #include <memory>
 #include <vector>
 
+#include "core/session/session.h"
 #include "widgets/snapshot.h"
 
 class QTimer;
 
-namespace toponav::sim {
-class Simulator;
-}
-namespace toponav::control {
-class Policy;
-}
-namespace toponav::experiment {
-class EpisodeRunner;
+namespace toponav::session {
+class SessionRun;
 }
 
 namespace toponav::widgets {
@@ -43,13 +43,21 @@ class SimWorker : public QObject {
  public slots:
   /// Condition, task, policy and budget for the next load or reset.
   void setSettings(const toponav::widgets::EpisodeSettings& s);
-  /// Live parameters: applied to the running episode from its next step (and recorded as a
-  /// marker there), and to every later episode.
+  /// Live parameters: applied to the running episode from its next step (a session tuning
+  /// event, drawn as a marker there), and the initial tuning of every later episode.
   void setTuning(const toponav::widgets::Tuning& t);
-  /// Loads a scene (example name or path) at an image size, then resets with `seed`.
+  /// Sets the session's scene (example name or path) and image size, then resets with `seed`.
   void load(const QString& scene, int imageSize, quint64 seed);
-  /// A new episode of the loaded scene (stops a run).
+  /// A new episode of the session with `seed` and the current settings and tuning.
   void reset(quint64 seed);
+  /// Opens a session file and runs its first episode (with its tuning events).
+  void openSession(const QString& path);
+  /// The session now lives at `path` (saved there): its relative paths are rebased.
+  void setSessionFile(const QString& path);
+  /// Re-simulates the current episode up to `step` (same seed, the tuning events up to it),
+  /// drops the later events and continues live from there; the panel's tuning applies from
+  /// `step` + 1 if it differs.
+  void branchAt(int step);
   /// One elementary step of the runner.
   void stepOnce();
   /// `n` elementary steps (fewer if the episode ends), one snapshot at the end.
@@ -67,24 +75,31 @@ class SimWorker : public QObject {
 
  private:
   bool ready();
-  bool advance();  ///< one runner step + its sample; false if the episode is over
+  /// Builds a run of `s` (anchored at `file`), steps it to `upTo` and makes it current. On an
+  /// error emits `what: error` and keeps the current episode; false then.
+  bool start(const session::Session& s, const QString& file, int upTo, const QString& what);
+  void newEpisode(session::Session s, quint64 seed, const QString& what);
+  bool advance();  ///< one step + its sample; false if the episode is over
+  void playedEvents();
   void tick();
   void sample();
   void publish();
   void stopRun();
 
-  std::unique_ptr<sim::Simulator> sim_;
-  std::unique_ptr<experiment::EpisodeRunner> runner_;
-  std::unique_ptr<control::Policy> policy_;
+  std::unique_ptr<session::SessionRun> run_;
   std::shared_ptr<const FloorPlan> plan_;
-  void applyTuning();
-
+  session::Session session_;                        ///< reproduces the current episode
+  QString file_;                                    ///< where session_ lives (empty: nowhere yet)
+  std::shared_ptr<const session::Session> shared_;  ///< session_ as last published
+  bool haveSession_ = false;  ///< session_ holds a scene (a load or open succeeded)
+  int opened_ = 0;
   EpisodeSettings settings_;
-  Tuning tuning_;
+  Tuning tuning_;     ///< the panel's; the next episode's initial tuning
+  Tuning effective_;  ///< in effect in the run (the latest event's)
+  int tuningFromSession_ = 0;
+  std::size_t nextEvent_ = 0;  ///< session_.tuning events not yet reached
   std::vector<TuningMark> marks_;
   SnapshotMailbox mailbox_;
-  QString scene_;
-  std::uint64_t seed_ = 0;
   int episode_ = 0;
   std::vector<StepSample> unsent_;
   double sumPos2_ = 0, sumYaw2_ = 0;  ///< over the samples, for the RMSE so far

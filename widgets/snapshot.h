@@ -15,6 +15,7 @@
 
 #include "core/common/json_util.h"
 #include "core/common/pose2.h"
+#include "core/session/session.h"
 #include "widgets/tuning.h"
 
 namespace toponav::widgets {
@@ -129,6 +130,13 @@ struct FrameSnapshot {
   HomingView homing;
   std::vector<TuningMark> marks;  ///< every live change of this episode, ascending
   Tuning applied;                 ///< read back from the core objects after the last command
+  /// The session that reproduces this episode: its settings and seed, the initial tuning and
+  /// its tuning events (as episode 0). Shared by snapshots until it changes.
+  std::shared_ptr<const session::Session> session;
+  QString sessionFile;        ///< anchors the session's relative paths; empty: never saved
+  int sessionOpened = 0;      ///< increments with every session opened from a file
+  Tuning tuning;              ///< in effect now (the panel's, or a session event's)
+  int tuningFromSession = 0;  ///< increments when a session event (not the panel) set `tuning`
 };
 using SnapshotPtr = std::shared_ptr<const FrameSnapshot>;
 

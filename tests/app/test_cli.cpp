@@ -1,6 +1,8 @@
 // Runs the real executables as a user would.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -70,6 +72,41 @@ TEST(Workbench, OffscreenScreenshotIsWritten) {
   fs::remove(png);
 }
 
+TEST(Workbench, BadSessionPrintsTheErrorAndFailsOffscreen) {
+  namespace fs = std::filesystem;
+  const fs::path bad =
+      fs::temp_directory_path() / ("toponav_wb_bad_session_" + std::to_string(getpid()) + ".json");
+  std::ofstream(bad) << "{ \"schema\": 1, \"seed\": \"many\" }";
+  const Result r = run(std::string(TOPONAV_WORKBENCH) + " --offscreen --session " + bad.string());
+  EXPECT_NE(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find(bad.filename().string()), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("seed"), std::string::npos) << r.out;
+  // With --screenshot too, and for a scene the session names that does not exist.
+  std::ofstream(bad) << R"({"schema": 1, "sim": {"scene": "/no/such/home.sh3d"}})";
+  const Result s = run(std::string(TOPONAV_WORKBENCH) + " --offscreen --session " + bad.string() +
+                       " --screenshot " + (bad.string() + ".png"));
+  EXPECT_NE(s.code, 0) << s.out;
+  EXPECT_NE(s.out.find("/no/such/home.sh3d"), std::string::npos) << s.out;
+  fs::remove(bad);
+}
+
+TEST(Workbench, SessionScreenshotIsWritten) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("toponav_wb_session_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "s.json") << R"({"schema": 1, "name": "CLI", "sim": {"render":
+    {"width": 48, "height": 48}}, "runner": {"condition": "gt-pose"}, "seed": 3})";
+  const Result r =
+      run(std::string(TOPONAV_WORKBENCH) + " --offscreen --session " + (dir / "s.json").string() +
+          " --steps 3 --screenshot " + (dir / "s.png").string());
+  if (r.code != 0 && r.out.find("Sweet Home") != std::string::npos)
+    GTEST_SKIP() << "Sweet Home 3D data missing";
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(dir / "s.png"));
+  fs::remove_all(dir);
+}
+
 TEST(Cli, EpisodeRejectsAnUnknownPolicyByName) {
   const Result r = run(kCli + " episode --policy nosuchthing --budget 5 --size 32 --out " +
                        (std::filesystem::temp_directory_path() / "toponav_cli_ep_bad").string());
@@ -99,4 +136,75 @@ TEST(Cli, EpisodeWritesOneRecordPerEpisode) {
   EXPECT_TRUE(std::filesystem::exists(dir / "summary.txt"));
   EXPECT_NE(r.out.find("genuine"), std::string::npos) << r.out;
   std::filesystem::remove_all(dir);
+}
+
+namespace {
+bool haveData() {
+  const Result info = run(kCli + " info");
+  const auto at = info.out.find("Sweet Home 3D:");
+  if (at == std::string::npos) return false;
+  const std::string data = info.out.substr(at + 14);
+  const auto b = data.find_first_not_of(' ');
+  return std::filesystem::exists(std::filesystem::path(data.substr(b, data.find('\n') - b)) /
+                                 "furniture");
+}
+}  // namespace
+
+TEST(Cli, SessionRecordsAndReplayChecksIt) {
+  if (!haveData()) GTEST_SKIP() << "Sweet Home 3D data missing: run scripts/setup.sh";
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "toponav_cli_session";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "s.json") << R"({"schema": 1, "name": "cli", "policy": "random",
+    "sim": {"render": {"width": 48, "height": 48}}, "runner": {"stepBudget": 60},
+    "seed": 5, "episodes": 2})";
+  const std::string rec = (dir / "r.sqlite").string();
+  Result r = run(kCli + " episode --session " + (dir / "s.json").string() + " --record " + rec +
+                 " --out " + (dir / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("session cli: 2 episodes"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir / "out/episodes.jsonl"));
+
+  r = run(kCli + " replay " + rec + " --check --csv " + (dir / "r.csv").string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("replay identical: 2 episodes, 122 steps"), std::string::npos) << r.out;
+  std::ifstream csv(dir / "r.csv");
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 123);
+
+  // A recording never gets overwritten; --session excludes the per-episode options.
+  r = run(kCli + " episode --session " + (dir / "s.json").string() + " --record " + rec);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("exists"), std::string::npos) << r.out;
+  r = run(kCli + " episode --session " + (dir / "s.json").string() + " --scene Studio");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("--scene"), std::string::npos) << r.out;
+
+  // A session file naming the recording replays it; a tampered step makes replay exit 1.
+  std::ofstream(dir / "s2.json") << R"({"schema": 1, "recording": "r.sqlite"})";
+  r = run(kCli + " replay " + (dir / "s2.json").string() + " --check");
+  EXPECT_EQ(r.code, 0) << r.out;
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(rec.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(
+      sqlite3_exec(db, "UPDATE steps SET true_x = true_x + 1 WHERE episode = 0 AND step = 30;",
+                   nullptr, nullptr, nullptr),
+      SQLITE_OK);
+  sqlite3_close(db);
+  r = run(kCli + " replay " + rec + " --check");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("DIVERGED after 30 identical steps: episode 0, step 30"), std::string::npos)
+      << r.out;
+  fs::remove_all(dir);
+}
+
+TEST(Cli, ReplayNamesAFileThatIsNoRecording) {
+  const auto path = std::filesystem::temp_directory_path() / "toponav_cli_norec.sqlite";
+  std::ofstream(path) << "not a database";
+  const Result r = run(kCli + " replay " + path.string() + " --check");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find(path.string()), std::string::npos) << r.out;
+  std::filesystem::remove(path);
 }

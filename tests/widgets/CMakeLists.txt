@@ -10,3 +10,7 @@ toponav_test(test_report_figures
   SOURCES test_report_figures.cpp
   DEPS toponav::widgets
   LABELS gui)
+toponav_test(test_workbench_sessions
+  SOURCES test_workbench_sessions.cpp
+  DEPS toponav::widgets Qt6::Widgets Qt6::Test
+  LABELS gui)

@@ -9,6 +9,7 @@
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QTemporaryDir>
+#include <QTest>
 #include <QWheelEvent>
 #include <atomic>
 #include <filesystem>
@@ -184,6 +185,8 @@ TEST(MainWindow, WorkerStopsCleanlyWhenTheWindowCloses) {
     w.toggleRun();
     // The worker thread may emit before wait() starts listening; wait() only sees later ones.
     ASSERT_TRUE(running.count() > 0 || running.wait(10000));
+    // The spy hears the worker directly; the window through a queued call: let that arrive.
+    for (int i = 0; i < 250 && !w.running(); ++i) QTest::qWait(20);
     EXPECT_TRUE(w.running());
     ASSERT_TRUE(waitFor(
         w, [](const auto& s) { return s.step > 0; }, 60000));
