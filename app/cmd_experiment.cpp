@@ -1,5 +1,6 @@
 // toponav experiment: the paper's conditions × task types × seeds as resumable cells, each an
 // independent child process; then results.csv, table.md / table.tex and the figures.
+// toponav experiment --slurm / --collect: the same cells as sbatch array tasks (docs/cluster.md).
 // toponav bench experiment: per-episode costs measured on small cells → projected wall time.
 #include <unistd.h>
 
@@ -22,6 +23,7 @@
 #include "core/experiment/episode_trace.h"
 #include "core/experiment/experiment_driver.h"
 #include "core/experiment/results_table.h"
+#include "core/experiment/slurm_script.h"
 #include "core/learning/dqn_policy.h"
 #include "widgets/report_figures.h"
 
@@ -126,13 +128,16 @@ int tabulateDir(const std::string& dir, bool figures) {
 }
 
 struct ExperimentOpts {
-  std::string preset, config, out, cell;
-  bool tabulate = false, noFigures = false;
+  std::string preset, config, out, collect;
+  std::vector<std::string> cells;
+  bool tabulate = false, noFigures = false, slurm = false, noSubmit = false;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   int maxCells = -1;
+  SlurmOptions slurmOpts;
 };
 
-int runAll(const ExperimentOpts& o) {
+/// --config, --preset, or what DIR/experiment.json holds.
+ExperimentConfig resolveConfig(const ExperimentOpts& o) {
   ExperimentConfig cfg;
   if (!o.config.empty()) {
     JsonReadContext ctx;
@@ -145,11 +150,18 @@ int runAll(const ExperimentOpts& o) {
   } else {
     throw LoadError(o.out, "--preset", "give --preset or --config (no experiment.json to resume)");
   }
+  return cfg;
+}
+
+std::string selfExe() { return fs::read_symlink("/proc/self/exe").string(); }
+
+int runAll(const ExperimentOpts& o) {
+  const ExperimentConfig cfg = resolveConfig(o);
   prepareExperimentDir(cfg, o.out);
   DriverOptions opts;
   opts.jobs = o.jobs;
   opts.maxCells = o.maxCells;
-  opts.executable = fs::read_symlink("/proc/self/exe").string();
+  opts.executable = selfExe();
   const bool tty = isatty(STDERR_FILENO);
   auto lastPrint = std::chrono::steady_clock::now() - std::chrono::hours(1);
   int lastCount = -1;
@@ -180,8 +192,8 @@ int runAll(const ExperimentOpts& o) {
 int runOneCell(const ExperimentOpts& o) {
   const ExperimentConfig cfg = readExperimentDir(o.out);
   Cell cell;
-  if (!findCell(cfg, o.cell, cell))
-    throw LoadError(experimentFile(o.out), "--cell", "no cell named '" + o.cell + "'");
+  if (!findCell(cfg, o.cells.front(), cell))
+    throw LoadError(experimentFile(o.out), "--cell", "no cell named '" + o.cells.front() + "'");
   std::string phase;
   const CellTimes t = runCell(cfg, cell, o.out, [&](const CellProgress& p) {
     if (p.phase != phase) std::cerr << cell.name << ": " << p.phase << "\n";
@@ -190,6 +202,48 @@ int runOneCell(const ExperimentOpts& o) {
   std::cerr << cell.name << ": done in " << duration(t.wallSeconds) << " (train "
             << duration(t.trainSeconds) << ", evaluate " << duration(t.evalSeconds) << ")\n";
   return 0;
+}
+
+/// Writes DIR/slurm/array-<n>.sbatch for the unfinished (or the named) cells and submits it.
+int runSlurm(const ExperimentOpts& o) {
+  const ExperimentConfig cfg = resolveConfig(o);
+  // Absolute paths: the array tasks may start in another directory (or on another node).
+  const std::string dir = fs::weakly_canonical(fs::absolute(o.out)).string();
+  prepareExperimentDir(cfg, dir);
+  const std::vector<std::string> todo = cellsToSubmit(cfg, dir, o.cells);
+  const std::size_t total = cells(cfg).size();
+  if (todo.empty()) {
+    std::cout << "experiment: all " << (o.cells.empty() ? total : o.cells.size())
+              << " cells finished; collect with: " << selfExe() << " experiment --collect " << dir
+              << "\n";
+    return 0;
+  }
+  SlurmJobs jobs = readSlurmJobs(dir);
+  SlurmSubmission sub = writeSlurmBatch(cfg, dir, selfExe(), todo, o.slurmOpts, jobs);
+  const std::string script = slurmScriptPath(dir, sub.batch);
+  std::cout << "experiment " << cfg.preset << ": " << todo.size() << " of " << total
+            << " cells as a Slurm array in " << script << "\n";
+  if (!o.noSubmit) sub.jobId = submitSbatch(script);
+  jobs.submissions.push_back(sub);
+  writeSlurmJobs(dir, jobs);
+  if (o.noSubmit) {
+    std::cout << "not submitted (--no-submit); submit with: sbatch " << script << "\n";
+  } else {
+    std::cout << "submitted job " << sub.jobId << " (array 0-" << todo.size() - 1
+              << "); watch: squeue -j " << sub.jobId << "; logs: " << dir << "/logs/slurm-"
+              << sub.jobId << "_<index>.log\n";
+  }
+  std::cout << "when it is done: " << selfExe() << " experiment --collect " << dir << "\n";
+  return 0;
+}
+
+/// Reports unfinished cells (with their Slurm logs), then tabulates like a local run.
+int runCollect(const ExperimentOpts& o) {
+  const ExperimentConfig cfg = readExperimentDir(o.collect);
+  const CollectReport r = collectStatus(cfg, o.collect);
+  writeCollectReport(std::cout, r, o.collect, selfExe());
+  const int tab = tabulateDir(o.collect, !o.noFigures);
+  return r.unfinished.empty() && tab == 0 ? 0 : 1;
 }
 
 }  // namespace
@@ -201,19 +255,39 @@ Command addExperiment(CLI::App& app) {
   sub->add_option("--preset", o->preset, "quick, lite or paper")
       ->check(CLI::IsMember({"quick", "lite", "paper"}));
   sub->add_option("--config", o->config, "experiment config JSON (ExperimentConfig fields)");
-  sub->add_option("--out", o->out, "experiment directory (a rerun resumes it)")->required();
+  sub->add_option("--out", o->out, "experiment directory (a rerun resumes it)");
   sub->add_option("--jobs", o->jobs, "cells in parallel (child processes)")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
   sub->add_option("--max-cells", o->maxCells, "start at most this many unfinished cells");
-  sub->add_option("--cell", o->cell, "run only this cell, in this process (used by the parent)");
+  sub->add_option("--cell", o->cells,
+                  "run only this cell, in this process (used by the parent); with --slurm, "
+                  "submit only these cells (repeatable)");
   sub->add_flag("--tabulate", o->tabulate,
                 "only assemble results.csv, tables and figures from the finished cells");
   sub->add_flag("--no-figures", o->noFigures, "skip the figures");
+  sub->add_flag("--slurm", o->slurm,
+                "write an sbatch array script (one task per unfinished cell) and submit it");
+  sub->add_flag("--no-submit", o->noSubmit, "with --slurm: only write the script");
+  sub->add_option("--partition", o->slurmOpts.partition, "with --slurm: sbatch --partition");
+  sub->add_option("--time", o->slurmOpts.time, "with --slurm: sbatch --time per cell")
+      ->capture_default_str();
+  sub->add_option("--cpus-per-task", o->slurmOpts.cpusPerTask,
+                  "with --slurm: sbatch --cpus-per-task")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
+  sub->add_option("--collect", o->collect,
+                  "report the Slurm cells of DIR (failed ones with their logs), then tabulate");
   return {sub, [o] {
             if (!o->preset.empty() && !o->config.empty())
               throw LoadError(o->config, "--config", "give either --preset or --config");
-            if (!o->cell.empty()) return runOneCell(*o);
+            if (!o->collect.empty()) return runCollect(*o);
+            if (o->out.empty()) throw LoadError("", "--out", "required (or --collect DIR)");
+            if (o->slurm) return runSlurm(*o);
+            if (o->noSubmit) throw LoadError("", "--no-submit", "only with --slurm");
+            if (o->cells.size() > 1)
+              throw LoadError("", "--cell", "give one cell (several only with --slurm)");
+            if (!o->cells.empty()) return runOneCell(*o);
             if (o->tabulate) return tabulateDir(o->out, !o->noFigures);
             return runAll(*o);
           }};
