@@ -12,6 +12,7 @@
 #include "core/common/check.h"
 #include "core/common/log.h"
 #include "core/experiment/episode_runner.h"
+#include "core/session/recording.h"
 #include "core/session/session_run.h"
 #include "core/sim/image_io.h"
 #include "core/sim/simulator.h"
@@ -240,7 +241,33 @@ void SimWorker::openSession(const QString& path) {
   s.tuning.erase(std::remove_if(s.tuning.begin(), s.tuning.end(),
                                 [](const session::TuningEvent& e) { return e.episode != 0; }),
                  s.tuning.end());
-  if (!start(s, file, 0, QStringLiteral("Cannot open session %1").arg(file))) return;
+  // A session with a recording opens at the recording's end: the run is re-simulated (it is
+  // deterministic), so the timeline scrubs the recorded run, and the final hash is checked.
+  int recordedSteps = 0;
+  std::uint64_t recordedHash = 0;
+  QString recording;
+  if (!s.recording.empty()) {
+    recording =
+        QString::fromStdString(session::resolveSessionPath(file.toStdString(), s.recording));
+    try {
+      const session::Recording rec = session::readRecording(recording.toStdString());
+      for (const auto& r : rec.steps)
+        if (r.episode == 0) {
+          recordedSteps = r.step;
+          recordedHash = r.hash;
+        }
+    } catch (const std::exception& ex) {
+      emit failed(QStringLiteral("Cannot read the session's recording: %1").arg(ex.what()));
+      recording.clear();
+    }
+  }
+  if (!start(s, file, recordedSteps, QStringLiteral("Cannot open session %1").arg(file))) return;
+  if (!recording.isEmpty() &&
+      (run_->last().step != recordedSteps || run_->last().hash != recordedHash))
+    emit failed(QStringLiteral("The re-simulation of %1 diverges from the recording by step %2; "
+                               "toponav replay %1 --check names the first step")
+                    .arg(recording)
+                    .arg(recordedSteps));
   for (const auto& w : l.warnings) TOPONAV_LOG_WARN("{}", w);
   ++opened_;
   settings_ = settingsOf(s);

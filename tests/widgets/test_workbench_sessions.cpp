@@ -18,7 +18,9 @@
 #include <map>
 
 #include "core/common/paths.h"
+#include "core/session/recording.h"
 #include "core/session/session.h"
+#include "core/session/session_run.h"
 #include "widgets/drift_plots.h"
 #include "widgets/main_window.h"
 #include "widgets/map_view.h"
@@ -347,4 +349,38 @@ int main(int argc, char** argv) {
   const int rc = RUN_ALL_TESTS();
   QFile::remove(QSettings().fileName());
   return rc;
+}
+
+TEST(WorkbenchSession, ASessionWithARecordingOpensAtItsEndAndChecksTheHash) {
+  if (!haveData()) GTEST_SKIP() << "Sweet Home 3D data missing";
+  namespace ts = toponav::session;
+  QTemporaryDir dir;
+  const QString file = dir.filePath("recorded.json");
+  write(file, sessionText("Recorded", "full", 12));
+  // Record 25 steps of the session's episode with the core, then name the recording in it.
+  ts::LoadedSession ls = ts::loadSession(file.toStdString());
+  {
+    ts::SessionRun run(ls);
+    ts::RecordingWriter rec(dir.filePath("run.sqlite").toStdString(), ls.session, ls.file);
+    run.beginEpisode(0);
+    rec.append(run.last());
+    while (run.last().step < 25 && run.step()) rec.append(run.last());
+  }
+  ls.session.recording = "run.sqlite";
+  ts::saveSession(ls.session, file.toStdString());
+
+  MainWindow w(nullptr, MainWindow::Preferences::Ignore);
+  w.show();
+  QSignalSpy errors(&w, &MainWindow::errorShown);
+  ASSERT_TRUE(open(w, file));
+  EXPECT_EQ(w.lastSnapshot()->step, 25);
+  EXPECT_EQ(errors.count(), 0);
+
+  // The same recording under a session whose seed changed: opens, and says it diverges.
+  ls.session.seed = 13;
+  ts::saveSession(ls.session, file.toStdString());
+  ASSERT_TRUE(open(w, file));
+  ASSERT_TRUE(errors.count() > 0 || errors.wait(5000));
+  EXPECT_NE(errors.last().at(0).toString().indexOf("diverges"), -1)
+      << errors.last().at(0).toString().toStdString();
 }
