@@ -5,10 +5,10 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "core/common/check.h"
+#include "core/common/files.h"
 
 namespace toponav::assets {
 
@@ -133,12 +133,7 @@ bool ContentRef::exists() const {
 bool ContentRef::read(std::string& out) const {
   if (!valid()) return false;
   if (zip) return zip->read(path, out);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  out = ss.str();
-  return true;
+  return readFile(path, out);
 }
 
 ContentResolver::ContentResolver(std::shared_ptr<const ZipArchive> homeZip, std::string homeFolder,

@@ -4,7 +4,6 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -15,6 +14,7 @@
 #include "core/assets/piece_mesh.h"
 #include "core/assets/polygon.h"
 #include "core/assets/wall_geometry.h"
+#include "core/common/files.h"
 #include "core/common/log.h"
 #include "core/common/paths.h"
 
@@ -364,15 +364,6 @@ Scene buildScene(const std::string& xml, const std::string& file, const std::str
   scene.sourceFile = file;
   SceneBuilder(home, res, cfg, scene).build();
   return scene;
-}
-
-bool readFile(const std::string& path, std::string& out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  out = ss.str();
-  return true;
 }
 
 }  // namespace

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 
+#include "core/common/files.h"
 #include "core/common/log.h"
 
 namespace toponav {
@@ -74,13 +74,7 @@ Json parseJson(const std::string& text, const std::string& file) {
   }
 }
 
-Json readJsonFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw LoadError(path, "", "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseJson(ss.str(), path);
-}
+Json readJsonFile(const std::string& path) { return parseJson(readTextFile(path), path); }
 
 void writeJsonFile(const std::string& path, const Json& j) {
   const std::string tmp = path + ".tmp";

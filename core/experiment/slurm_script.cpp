@@ -7,12 +7,12 @@
 #include <cctype>
 #include <cerrno>
 #include <cstring>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
 
+#include "core/common/files.h"
 #include "core/experiment/cell_runner.h"
 
 extern char** environ;
@@ -22,15 +22,6 @@ namespace toponav::experiment {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string utcNow() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 /// Single-quoted for bash, unless it is plainly safe.
 std::string shellQuote(const std::string& s) {

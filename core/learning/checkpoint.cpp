@@ -1,11 +1,11 @@
 #include "core/learning/checkpoint.h"
 
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <sstream>
 
 #include "core/common/check.h"
+#include "core/common/files.h"
 #include "core/common/version.h"
 #include "core/learning/torch_q_network.h"
 
@@ -19,15 +19,6 @@ constexpr const char* kFormat = "toponav-dqn-checkpoint";
 constexpr int kFormatVersion = 1;
 constexpr const char* kJsonName = "policy.json";
 constexpr const char* kWeightsName = "policy.pt";
-
-std::string utcNow() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 std::string shapeText(const std::vector<std::int64_t>& s) {
   std::ostringstream os;

@@ -1,8 +1,8 @@
 #include "core/session/session.h"
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+
+#include "core/common/files.h"
 
 namespace toponav::session {
 
@@ -78,11 +78,7 @@ LoadedSession parseSession(const std::string& text, const std::string& file) {
 }
 
 LoadedSession loadSession(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw LoadError(file, "", "cannot open session file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseSession(ss.str(), file);
+  return parseSession(readTextFile(file, "session file"), file);
 }
 
 Json sessionToJson(const Session& s) { return toJson(s); }

@@ -1,4 +1,4 @@
 toponav_test(test_common
-  SOURCES test_pose2.cpp test_rng.cpp test_json_util.cpp
+  SOURCES test_pose2.cpp test_rng.cpp test_json_util.cpp test_files.cpp
   DEPS toponav::common
   LABELS unit)

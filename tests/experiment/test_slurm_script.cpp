@@ -8,6 +8,7 @@
 
 #include "core/experiment/cell_runner.h"
 #include "core/experiment/slurm_script.h"
+#include "tests/temp_dir.h"
 
 using namespace toponav;
 using namespace toponav::experiment;
@@ -20,13 +21,6 @@ ExperimentConfig threeCells() {
   ExperimentConfig c = presetConfig("quick");
   c.conditions = {Condition::GtPose, Condition::Full, Condition::RandomMacro};
   return c;
-}
-
-fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
 }
 
 void markFinished(const fs::path& dir, const std::string& cell) {
@@ -78,7 +72,7 @@ TEST(SlurmScript, ArrayOutputAndOptionalPartition) {
 
 TEST(SlurmScript, CellListLeavesOutFinishedCells) {
   const ExperimentConfig c = threeCells();
-  const fs::path dir = freshDir("toponav-test-slurm-cells");
+  const fs::path dir = test::freshTempDir("slurm_cells");
   ASSERT_EQ(cells(c).size(), 3u);
   EXPECT_EQ(cellsToSubmit(c, dir.string(), {}).size(), 3u);
   markFinished(dir, cells(c)[0].name);
@@ -112,7 +106,7 @@ TEST(SlurmScript, CellListLeavesOutFinishedCells) {
 }
 
 TEST(SlurmScript, JobsJsonRoundTrip) {
-  const fs::path dir = freshDir("toponav-test-slurm-jobs");
+  const fs::path dir = test::freshTempDir("slurm_jobs");
   EXPECT_TRUE(readSlurmJobs(dir.string()).submissions.empty());  // none yet
   SlurmJobs jobs;
   SlurmSubmission a;
@@ -144,7 +138,7 @@ TEST(SlurmScript, JobsJsonRoundTrip) {
 TEST(SlurmScript, CollectNamesTheMissingCellItsLogAndTheResubmitCommand) {
   const ExperimentConfig c = threeCells();
   const auto all = cells(c);
-  const fs::path dir = freshDir("toponav-test-slurm-collect");
+  const fs::path dir = test::freshTempDir("slurm_collect");
   SlurmJobs jobs;
   SlurmSubmission sub;
   sub.jobId = "812";

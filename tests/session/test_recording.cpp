@@ -17,6 +17,7 @@
 #include "core/assets/furniture_catalog.h"
 #include "core/session/recording.h"
 #include "core/session/session_run.h"
+#include "tests/temp_dir.h"
 
 using namespace toponav;
 using namespace toponav::session;
@@ -25,14 +26,6 @@ namespace fs = std::filesystem;
 namespace {
 
 bool haveCatalog() { return !assets::FurnitureCatalog().entries().empty(); }
-
-fs::path tempDir(const char* name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("toponav_" + std::string(name) + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 LoadedSession smallSession(const fs::path& dir, int budget) {
   LoadedSession ls;
@@ -74,7 +67,7 @@ void execSql(const std::string& path, const std::string& sql) {
 
 TEST(Recording, ARecordedRunReplaysWithEqualHashes) {
   if (!haveCatalog()) GTEST_SKIP() << "furniture catalogs missing: run scripts/setup.sh";
-  const fs::path d = tempDir("rec_replay");
+  const fs::path d = test::freshTempDir("rec_replay");
   LoadedSession ls = smallSession(d, 150);
   ls.session.episodes = 2;
   const std::string path = (d / "run.sqlite").string();
@@ -117,7 +110,7 @@ TEST(Recording, ARecordedRunReplaysWithEqualHashes) {
 
 TEST(Recording, ATuningEventChangesTheRunOnlyFromItsStep) {
   if (!haveCatalog()) GTEST_SKIP() << "furniture catalogs missing: run scripts/setup.sh";
-  const fs::path d = tempDir("rec_tuning");
+  const fs::path d = test::freshTempDir("rec_tuning");
   LoadedSession plain = smallSession(d, 120);
   LoadedSession tuned = plain;
   TuningEvent e;
@@ -161,7 +154,7 @@ TEST(Recording, DISABLED_RecordUntilKilled) {
 
 TEST(Recording, SigkillDuringRecordingLeavesEveryCompleteStep) {
   if (!haveCatalog()) GTEST_SKIP() << "furniture catalogs missing: run scripts/setup.sh";
-  const fs::path d = tempDir("rec_kill");
+  const fs::path d = test::freshTempDir("rec_kill");
   const std::string path = (d / "killed.sqlite").string();
   const LoadedSession ls = smallSession(d, 100000);
   // A fresh process (this binary, running only the recorder below): forking this one could
@@ -207,7 +200,7 @@ TEST(Recording, SigkillDuringRecordingLeavesEveryCompleteStep) {
 }
 
 TEST(Recording, RefusesToOverwriteAndRejectsForeignFiles) {
-  const fs::path d = tempDir("rec_errors");
+  const fs::path d = test::freshTempDir("rec_errors");
   const std::string path = (d / "x.sqlite").string();
   { RecordingWriter w(path, Session{}, (d / "s.json").string()); }
   try {

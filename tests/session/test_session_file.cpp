@@ -1,26 +1,18 @@
 // Session files: every config field survives save → load, and each kind of malformed session
 // gives an error that names the file and the field.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 
 #include "core/session/session.h"
+#include "tests/temp_dir.h"
 
 using namespace toponav;
 using namespace toponav::session;
 namespace fs = std::filesystem;
 
 namespace {
-
-fs::path tempDir(const char* name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("toponav_" + std::string(name) + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 /// Every leaf changed: numbers shifted, booleans flipped; strings and enums stay valid.
 void perturb(Json& j) {
@@ -72,7 +64,7 @@ TEST(SessionFile, EveryConfigFieldRoundTrips) {
   EXPECT_EQ(a.session.tuning.at(0).step, 40);
   EXPECT_DOUBLE_EQ(a.session.tuning.at(0).tuning.ekf.gateChi2, 20);
 
-  const fs::path d = tempDir("session_rt");
+  const fs::path d = test::freshTempDir("session_rt");
   saveSession(a.session, (d / "s.json").string());
   const LoadedSession b = loadSession((d / "s.json").string());
   EXPECT_EQ(sessionToJson(b.session), j);
@@ -111,7 +103,7 @@ TEST(SessionFile, MalformedSessionsGivePreciseErrors) {
   EXPECT_NE(m.find("runner.condition"), std::string::npos) << m;
   EXPECT_NE(m.find("gt-pose"), std::string::npos) << m;  // lists the accepted names
 
-  const fs::path d = tempDir("session_ckpt");
+  const fs::path d = test::freshTempDir("session_ckpt");
   m = expectLoadError(R"({"schema": 1, "policy": "policies/none"})", (d / "s.json").string());
   EXPECT_NE(m.find("policy"), std::string::npos) << m;
   EXPECT_NE(m.find((d / "policies/none").string()), std::string::npos) << m;
@@ -123,7 +115,7 @@ TEST(SessionFile, MalformedSessionsGivePreciseErrors) {
 }
 
 TEST(SessionFile, RelativePathsResolveAgainstTheSessionFileAndRebase) {
-  const fs::path d = tempDir("session_paths");
+  const fs::path d = test::freshTempDir("session_paths");
   fs::create_directories(d / "policies/p");
   fs::create_directories(d / "sub");
   std::ofstream(d / "policies/p/policy.json") << "{}";
