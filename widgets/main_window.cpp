@@ -176,6 +176,10 @@ void MainWindow::stopWorker() {
 }
 
 void MainWindow::closeEvent(QCloseEvent* e) {
+  if (!confirmLeaveSession()) {
+    e->ignore();
+    return;
+  }
   savePreferences();
   stopWorker();
   e->accept();

@@ -2,6 +2,7 @@
 #include <QMainWindow>
 #include <QStringList>
 #include <QThread>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -65,6 +66,14 @@ class MainWindow : public QMainWindow {
   QStringList recentSessions() const { return recent_; }
   /// Opens a recent session; a file that no longer exists is dropped from the list.
   void openRecent(const QString& path);
+
+  /// What to do with unsaved session changes before the window closes or opens another session.
+  enum class UnsavedChoice { Save, Discard, Cancel };
+  /// Replaces the question (a dialog; Discard when the platform is offscreen, where nobody could
+  /// answer): tests answer it themselves.
+  void setUnsavedPrompt(std::function<UnsavedChoice()> ask) { askUnsaved_ = std::move(ask); }
+  /// True when the current session may be left: unmodified, saved now, or discarded.
+  bool confirmLeaveSession();
 
   MapView* mapView() const { return map_; }
   DriftPlots* driftPlots() const { return plots_; }
@@ -135,6 +144,7 @@ class MainWindow : public QMainWindow {
   TuningPanel* tuning_ = nullptr;
   TimelineBar* timeline_ = nullptr;
   QMenu* recentMenu_ = nullptr;
+  std::function<UnsavedChoice()> askUnsaved_;
   Preferences prefs_;
   QString loadedScene_;
   int loadedSize_ = 0;

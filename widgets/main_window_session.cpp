@@ -4,8 +4,10 @@
 #include <QDropEvent>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QGuiApplication>
 #include <QMenu>
 #include <QMenuBar>
+#include <QMessageBox>
 #include <QMimeData>
 #include <QSettings>
 #include <QStatusBar>
@@ -58,6 +60,7 @@ void MainWindow::chooseSession() {
 }
 
 void MainWindow::openSession(const QString& path) {
+  if (!confirmLeaveSession()) return;
   const QString file = QFileInfo(path).absoluteFilePath();
   statusBar()->showMessage(tr("Opening %1 ...").arg(file));
   emit openSessionRequested(file);
@@ -71,6 +74,23 @@ void MainWindow::openRecent(const QString& path) {
     return;
   }
   openSession(path);
+}
+
+bool MainWindow::confirmLeaveSession() {
+  if (!isWindowModified()) return true;
+  UnsavedChoice choice = UnsavedChoice::Discard;
+  if (askUnsaved_) {
+    choice = askUnsaved_();
+  } else if (QGuiApplication::platformName() != QLatin1String("offscreen")) {
+    const auto b = QMessageBox::question(
+        this, tr("toponav"), tr("The session has unsaved changes. Save them?"),
+        QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+    choice = b == QMessageBox::Save      ? UnsavedChoice::Save
+             : b == QMessageBox::Discard ? UnsavedChoice::Discard
+                                         : UnsavedChoice::Cancel;
+  }
+  if (choice == UnsavedChoice::Save) return saveSession();  // a failed or cancelled save stays
+  return choice == UnsavedChoice::Discard;
 }
 
 bool MainWindow::saveSession() {

@@ -183,6 +183,57 @@ TEST(WorkbenchSession, TuningChangeMarksModifiedAndSaveClearsIt) {
   EXPECT_EQ(w.sessionFile(), saved);
 }
 
+TEST(WorkbenchSession, UnsavedChangesAreAskedAboutBeforeCloseOrOpen) {
+  if (!haveData()) GTEST_SKIP() << "Sweet Home 3D data missing";
+  QTemporaryDir dir;
+  const QString file = dir.filePath("asked.json"), other = dir.filePath("other.json");
+  write(file, sessionText("asked", "full", 5));
+  write(other, sessionText("other", "full", 6));
+  MainWindow w(nullptr, MainWindow::Preferences::Ignore);
+  w.show();
+  int asked = 0;
+  auto answer = MainWindow::UnsavedChoice::Cancel;
+  w.setUnsavedPrompt([&] {
+    ++asked;
+    return answer;
+  });
+  auto tuneGate = [&](double chi2) {
+    w.tuningPanel()->field("ekf.gateChi2")->setValue(chi2);
+    return waitFor(w, [&](const FrameSnapshot& s) { return s.marks.size() == 1; }) &&
+           w.isWindowModified();
+  };
+  ASSERT_TRUE(open(w, file));
+  ASSERT_TRUE(stepTo(w, 2));
+  ASSERT_TRUE(tuneGate(25.0));
+  // Cancel keeps the window, the change and the session.
+  EXPECT_FALSE(w.close());
+  w.openSession(other);
+  EXPECT_EQ(asked, 2);
+  EXPECT_TRUE(w.isVisible());
+  EXPECT_TRUE(w.isWindowModified());
+  EXPECT_EQ(w.sessionFile(), file);
+  // Discard opens the other session and leaves the file as it was.
+  answer = MainWindow::UnsavedChoice::Discard;
+  ASSERT_TRUE(open(w, other));
+  EXPECT_EQ(asked, 3);
+  EXPECT_EQ(w.sessionFile(), other);
+  EXPECT_FALSE(w.isWindowModified());
+  EXPECT_TRUE(toponav::session::loadSession(file.toStdString()).session.tuning.empty());
+  // Unmodified: no question.
+  ASSERT_TRUE(open(w, file));
+  EXPECT_EQ(asked, 3);
+  // Save writes the change to the session's file, then closes.
+  ASSERT_TRUE(stepTo(w, 2));
+  ASSERT_TRUE(tuneGate(30.0));
+  answer = MainWindow::UnsavedChoice::Save;
+  EXPECT_TRUE(w.close());
+  EXPECT_EQ(asked, 4);
+  EXPECT_FALSE(w.isVisible());
+  const toponav::session::LoadedSession l = toponav::session::loadSession(file.toStdString());
+  ASSERT_EQ(l.session.tuning.size(), 1u);
+  EXPECT_DOUBLE_EQ(l.session.tuning[0].tuning.ekf.gateChi2, 30.0);
+}
+
 TEST(WorkbenchSession, SaveThenOpenGivesTheSameSessionAndEpisode) {
   if (!haveData()) GTEST_SKIP() << "Sweet Home 3D data missing";
   QTemporaryDir dir;
