@@ -178,20 +178,39 @@ Command addBenchEpisode(CLI::App& bench) {
   sub->add_option("--episodes", o->episodes, "episodes per condition")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
-  return {sub, [o] {
-            sim::Simulator s(simConfig(*o));
+  auto conditions = std::make_shared<std::vector<std::string>>(
+      std::vector<std::string>{"gt-pose", "full", "no-ekf", "motion-only"});
+  sub->add_option("--conditions", *conditions, "conditions to run")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->check(CLI::IsMember({"gt-pose", "full", "no-ekf", "motion-only"}));
+  auto renderFile = std::make_shared<std::string>();
+  sub->add_option("--render-config", *renderFile,
+                  "JSON file with RenderConfig fields to change (width and height come from "
+                  "--size)");
+  return {sub, [o, conditions, renderFile] {
+            sim::SimConfig sc = simConfig(*o);
+            if (!renderFile->empty()) {
+              JsonReadContext ctx{*renderFile, {}};
+              fromJson(readJsonFile(*renderFile), sc.render, ctx, "render");
+              for (const auto& w : ctx.warnings) std::cerr << "warning: " << w << "\n";
+              sc.render.width = sc.render.height = o->size;
+              sim::checkRenderConfig(sc.render, *renderFile);
+            }
+            sim::Simulator s(sc);
             std::cout << "bench episode: " << o->scene << ", " << o->size << "², task " << o->task
                       << ", oracle policy, " << o->episodes
                       << " episodes per condition (median over episodes)\n"
                       << std::left << std::setw(13) << "condition" << std::setw(10) << "sim ms"
                       << std::setw(13) << "percept ms" << std::setw(10) << "loc ms" << std::setw(10)
                       << "map ms" << std::setw(11) << "ctrl ms" << std::setw(15) << "(map+ctrl)/sim"
-                      << "episodes/min\n"
+                      << std::setw(14) << "episodes/min"
+                      << "tris/frame\n"
                       << std::fixed;
-            for (const char* cond : {"gt-pose", "full", "no-ekf", "motion-only"}) {
+            for (const std::string& cond : *conditions) {
               experiment::EpisodeRunner runner(s, runnerConfig(*o, cond));
               auto policy = session::makePolicy("oracle", runner);
-              std::vector<double> simMs, perMs, locMs, mapMs, ctlMs, ratio, perMin;
+              std::vector<double> simMs, perMs, locMs, mapMs, ctlMs, ratio, perMin, tris;
               for (int i = 0; i < o->episodes; ++i) {
                 const auto r = runner.run(o->seed + static_cast<std::uint64_t>(i), *policy);
                 const auto& t = runner.times();
@@ -203,12 +222,14 @@ Command addBenchEpisode(CLI::App& bench) {
                 ctlMs.push_back(1e3 * t.control / n);
                 ratio.push_back((t.map + t.control) / std::max(1e-9, t.sim));
                 perMin.push_back(60.0 / std::max(1e-9, r.wallSeconds));
+                tris.push_back(t.triangles / n);
               }
               std::cout << std::setw(13) << cond << std::setprecision(3) << std::setw(10)
                         << median(simMs) << std::setw(13) << median(perMs) << std::setw(10)
                         << median(locMs) << std::setw(10) << median(mapMs) << std::setw(11)
                         << median(ctlMs) << std::setw(15) << median(ratio) << std::setprecision(1)
-                        << median(perMin) << "\n";
+                        << std::setw(14) << median(perMin) << std::setprecision(0) << median(tris)
+                        << "\n";
             }
             return 0;
           }};

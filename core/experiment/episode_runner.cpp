@@ -195,6 +195,7 @@ bool EpisodeRunner::step() {
     t = Clock::now();
     sim_.step(s.action);
     times_.sim += since(t);
+    times_.triangles += double(sim_.renderer().lastStats().trianglesDrawn);
     const Vec2 after = sim_.truePose().position();
     record_.pathLength += std::hypot(after.x - before.x, after.z - before.z);
     observe(s.action);

@@ -48,6 +48,7 @@ void describe(V& v, RunnerConfig& c) {
 /// Seconds spent per stage over an episode (for `toponav bench episode`).
 struct StageTimes {
   double sim = 0, perception = 0, localizer = 0, map = 0, control = 0;
+  double triangles = 0;  ///< drawn over the episode's frames (render cost follows it)
 };
 
 /// A macro boundary, as the learner needs it (semi-MDP transition parts).

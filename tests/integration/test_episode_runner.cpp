@@ -64,6 +64,10 @@ TEST(EpisodeRunner, OracleUnderGtPoseReachesTheTargetsWithoutPoseError) {
     EXPECT_EQ(r.posRmse, 0.0);
     EXPECT_EQ(r.yawRmseDeg, 0.0);
     EXPECT_DOUBLE_EQ(r.reward, r.targetsReached);  // immediate: +1 per target
+    // Every step draws something, and never more than the whole scene (targets included).
+    const double perFrame = runner.times().triangles / r.actions;
+    EXPECT_GE(perFrame, 1.0);
+    EXPECT_LE(perFrame, double(sim.scene().triangleCount()));
     successes += r.success;
   }
   EXPECT_GE(successes, 1);
