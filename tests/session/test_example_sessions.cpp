@@ -19,10 +19,13 @@ TEST(ExampleSessions, AllLoadWithoutWarnings) {
     EXPECT_FALSE(s.session.description.empty()) << e.path();
   }
   EXPECT_GE(n, 4);
-  const auto trained = session::loadSession("sessions/trained-policy.json");
-  ASSERT_TRUE(session::isCheckpoint(trained.session.policy));
-  EXPECT_TRUE(
-      fs::exists(session::resolveSessionPath(trained.file, trained.session.policy) + "/policy.pt"));
+  for (const char* file : {"sessions/trained-policy.json", "sessions/trained-2targets.json"}) {
+    const auto trained = session::loadSession(file);
+    ASSERT_TRUE(session::isCheckpoint(trained.session.policy)) << file;
+    EXPECT_TRUE(fs::exists(session::resolveSessionPath(trained.file, trained.session.policy) +
+                           "/policy.pt"))
+        << file;
+  }
   EXPECT_EQ(session::loadSession("sessions/default.json").session.runner.condition,
             localization::PoseCondition::Full);
   EXPECT_EQ(session::loadSession("sessions/no-ekf-failure.json").session.runner.condition,
