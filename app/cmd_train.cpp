@@ -141,6 +141,12 @@ Command addTrain(CLI::App& app) {
                       << trainer.trainSteps() << " environment steps, "
                       << trainer.learner().updates() << " updates); checkpoint "
                       << (std::filesystem::path(o->out) / "policy.json").string() << "\n";
+            const std::filesystem::path out(o->out);
+            const std::string title = o->condition + ", task " + o->task + ", seed " +
+                                      std::to_string(o->seed) + ", " + o->scene;
+            // The checkpoint stands even when the figure cannot be drawn (the error is printed).
+            learningCurveFigure((out / "learning_curve.csv").string(), 0, title,
+                                (out / "learning_curve").string());
             return 0;
           }};
 }

@@ -11,6 +11,8 @@
 #include <map>
 #include <memory>
 
+#include "core/experiment/learning_curve.h"
+
 namespace toponav::widgets {
 
 using experiment::Condition;
@@ -139,9 +141,14 @@ bool saveSuccessFigure(const std::vector<experiment::TableRow>& rows, const QStr
     return has([c](const auto& r) { return r.condition == c; });
   });
   QCustomPlot plot;
+  // The legend in one row under the plot: inside, it covers the tallest bars.
   plot.legend->setVisible(true);
   plot.legend->setFont(QFont("sans", 8));
-  plot.axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
+  plot.legend->setFillOrder(QCPLayoutGrid::foColumnsFirst);
+  plot.legend->setBorderPen(Qt::NoPen);
+  plot.axisRect()->insetLayout()->take(plot.legend);
+  plot.plotLayout()->addElement(1, 0, plot.legend);
+  plot.plotLayout()->setRowStretchFactor(1, 0.001);
   for (std::size_t k = 0; k < conds.size(); ++k) {
     auto* conv = new QCPBars(plot.xAxis, plot.yAxis);
     auto* genuine = new QCPBars(plot.xAxis, plot.yAxis);
@@ -186,7 +193,76 @@ bool saveSuccessFigure(const std::vector<experiment::TableRow>& rows, const QStr
   taskTicks(plot.xAxis, tasks);
   plot.yAxis->setRange(0, 105);
   plot.yAxis->setLabel("success % (light: conventional, solid: genuine; 95 % Wilson)");
-  return save(plot, base, 900, 420, error);
+  return save(plot, base, 900, 450, error);
+}
+
+bool saveLearningCurveFigure(const std::vector<experiment::TrainRow>& rows, int window,
+                             const QString& title, const QString& base, QString* error) {
+  if (rows.empty() || window < 1) return nothing(error, "no training episode");
+  const auto windows = experiment::curveWindows(rows, window);
+  QCustomPlot plot;
+  plot.plotLayout()->clear();
+  auto* heading = new QCPTextElement(&plot, title, QFont("sans", 10, QFont::Bold));
+  plot.plotLayout()->addElement(0, 0, heading);
+  plot.plotLayout()->addElement(1, 0, new QCPLayoutGrid);
+  auto* rowGrid = static_cast<QCPLayoutGrid*>(plot.plotLayout()->element(1, 0));
+  auto* rates = new QCPAxisRect(&plot);
+  auto* actions = new QCPAxisRect(&plot);
+  rowGrid->addElement(0, 0, rates);
+  rowGrid->addElement(0, 1, actions);
+  QVector<double> x, s, g, a, ex, eg;
+  for (const auto& w : windows) {
+    x << 0.5 * (w.firstEpisode + w.lastEpisode);
+    s << 100 * w.success;
+    g << 100 * w.genuine;
+    a << std::max(1.0, w.medianActions);
+  }
+  for (const auto& r : rows)
+    if (r.evalGenuine >= 0) ex << r.episode, eg << 100 * r.evalGenuine;
+  const QColor blue(31, 119, 180);
+  auto line = [&](QCPAxisRect* rect, const QVector<double>& y, QColor c, Qt::PenStyle style,
+                  QCPScatterStyle::ScatterShape shape, const QString& name) {
+    auto* gr = new QCPGraph(rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft));
+    gr->setData(x, y);
+    gr->setPen(QPen(c, 2, style));
+    gr->setScatterStyle(QCPScatterStyle(shape, 6));
+    gr->setName(name);
+    return gr;
+  };
+  line(rates, s, light(blue).darker(110), Qt::DashLine, QCPScatterStyle::ssCircle,
+       QString("training success (%1-episode windows)").arg(window));
+  line(rates, g, blue, Qt::SolidLine, QCPScatterStyle::ssDisc, "training genuine success");
+  if (!ex.isEmpty()) {
+    auto* ev = new QCPGraph(rates->axis(QCPAxis::atBottom), rates->axis(QCPAxis::atLeft));
+    ev->setData(ex, eg);
+    ev->setLineStyle(QCPGraph::lsNone);
+    ev->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssTriangle, QColor(214, 39, 40), 8));
+    ev->setName("greedy evaluation, genuine");
+  }
+  line(actions, a, QColor(80, 80, 80), Qt::SolidLine, QCPScatterStyle::ssDisc,
+       "median elementary actions");
+  const double last = rows.back().episode * 1.03 + 0.5;  // the last evaluation stays clear
+  for (QCPAxisRect* r : {rates, actions}) {
+    r->axis(QCPAxis::atBottom)->setRange(0, last);
+    r->axis(QCPAxis::atBottom)->setLabel("training episode");
+  }
+  rates->axis(QCPAxis::atLeft)->setRange(0, 105);
+  rates->axis(QCPAxis::atLeft)->setLabel("%");
+  auto* legend = new QCPLegend;
+  rates->insetLayout()->addElement(legend, Qt::AlignBottom | Qt::AlignRight);
+  legend->setLayer("legend");
+  legend->setFont(QFont("sans", 8));
+  for (int i = 0; i < plot.graphCount(); ++i)
+    if (plot.graph(i)->keyAxis()->axisRect() == rates)
+      legend->addItem(new QCPPlottableLegendItem(legend, plot.graph(i)));
+  QCPAxis* ay = actions->axis(QCPAxis::atLeft);
+  ay->setScaleType(QCPAxis::stLogarithmic);
+  ay->setTicker(QSharedPointer<QCPAxisTickerLog>::create());
+  ay->setLabel("median elementary actions per episode (log)");
+  const auto [lo, hi] = std::minmax_element(a.begin(), a.end());
+  ay->setRange(std::pow(10.0, std::floor(std::log10(*lo))),  // whole decades: labelled ends
+               std::pow(10.0, std::ceil(std::log10(*hi * 1.01))));
+  return save(plot, base, 1000, 420, error);
 }
 
 bool saveActionsFigure(const std::vector<experiment::CellResult>& cells, const QString& base,

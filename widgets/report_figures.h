@@ -3,13 +3,15 @@
 // Fig. 2 and 3): (a) success per condition and task type, two-toned bars (light = success,
 // solid = genuine success) with Wilson 95 % intervals; (b) elementary actions per successful
 // episode (box plots, log scale); (c) one episode: onboard view, bird's-eye map with the true
-// (solid) and estimated (dashed) path, position drift and heading error over the steps.
+// (solid) and estimated (dashed) path, position drift and heading error over the steps; and (d)
+// a training run's learning curve.
 
 #include <QString>
 #include <vector>
 
 #include "core/experiment/episode_trace.h"
 #include "core/experiment/results_table.h"
+#include "core/experiment/trainer.h"
 
 namespace toponav::widgets {
 
@@ -25,5 +27,9 @@ bool saveActionsFigure(const std::vector<experiment::CellResult>& cells, const Q
                        QString* error = nullptr);
 bool saveEpisodeFigure(const experiment::EpisodeTrace& trace, const QString& base,
                        QString* error = nullptr);
+/// (d) a learning curve: training success and genuine success per `window` episodes with the
+/// greedy evaluations, and the median elementary actions per window (log scale).
+bool saveLearningCurveFigure(const std::vector<experiment::TrainRow>& rows, int window,
+                             const QString& title, const QString& base, QString* error = nullptr);
 
 }  // namespace toponav::widgets

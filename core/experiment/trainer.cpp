@@ -10,6 +10,7 @@
 
 #include "core/common/check.h"
 #include "core/common/log.h"
+#include "core/experiment/learning_curve.h"
 
 namespace toponav::experiment {
 
@@ -157,8 +158,7 @@ void Trainer::run(const std::string& outDir,
   const fs::path csvPath = fs::path(outDir) / "learning_curve.csv";
   std::ofstream csv(csvPath);
   if (!csv) throw LoadError(csvPath.string(), "", "cannot write");
-  csv << "episode,seed,success,genuine,reward,actions,macros,temperature,loss,updates,seconds,"
-         "eval_success,eval_genuine\n";
+  csv << learningCurveHeader() << "\n";
 
   const auto start = Clock::now();
   int successes = 0, genuine = 0;

@@ -208,3 +208,33 @@ TEST(Cli, ReplayNamesAFileThatIsNoRecording) {
   EXPECT_NE(r.out.find(path.string()), std::string::npos) << r.out;
   std::filesystem::remove(path);
 }
+
+TEST(Cli, FigureDrawsALearningCurveAndNamesABadLine) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("toponav_cli_figure_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // A committed training run: 400 episodes.
+  Result r = run(kCli + " figure learning-curve sessions/policies/gt-pose-2immediate --out " +
+                 (dir / "curve").string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("400 episodes, windows of 50"), std::string::npos) << r.out;
+  for (const char* ext : {".png", ".pdf"})
+    EXPECT_GT(fs::file_size(dir / ("curve" + std::string(ext))), 1000u);
+  {
+    std::ifstream in("sessions/policies/gt-pose-2immediate/learning_curve.csv");
+    std::ofstream out(dir / "learning_curve.csv");
+    std::string line;
+    std::getline(in, line);
+    out << line << "\n1,2000000,1,0,2,5442,44,0.3,,0,20.7,,\n2,2000001,yes,0,2,5,4,0.3,,0,1,,\n";
+  }
+  r = run(kCli + " figure learning-curve " + dir.string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find((dir / "learning_curve.csv").string() +
+                       ": line 3, column success: expected a number, got 'yes'"),
+            std::string::npos)
+      << r.out;
+  EXPECT_FALSE(fs::exists(dir / "learning_curve.png"));
+  fs::remove_all(dir);
+}

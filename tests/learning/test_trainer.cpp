@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "core/assets/furniture_catalog.h"
+#include "core/experiment/learning_curve.h"
 #include "core/experiment/trainer.h"
 
 using namespace toponav;
@@ -117,18 +118,27 @@ TEST(Trainer, RunWritesTheCurveAndLoadableCheckpoints) {
   Trainer trainer(runner, tc, info());
   const fs::path dir = fs::temp_directory_path() / "toponav-trainer-test";
   fs::remove_all(dir);
-  int calls = 0;
+  std::vector<TrainRow> seen;
   trainer.run(dir.string(), [&](const TrainProgress& p, const TrainRow& row) {
-    ++calls;
+    seen.push_back(row);
     EXPECT_EQ(p.episode, row.episode);
     EXPECT_GT(p.stepsPerSecond, 0);
   });
-  EXPECT_EQ(calls, 2);
-  std::ifstream csv(dir / "learning_curve.csv");
-  std::string line;
-  int lines = 0;
-  while (std::getline(csv, line)) ++lines;
-  EXPECT_EQ(lines, 3);  // header + 2 episodes
+  ASSERT_EQ(seen.size(), 2u);
+  // The CSV reads back as the rows the trainer reported.
+  const std::vector<TrainRow> read = readLearningCurve((dir / "learning_curve.csv").string());
+  ASSERT_EQ(read.size(), 2u);
+  for (std::size_t i = 0; i < read.size(); ++i) {
+    EXPECT_EQ(read[i].episode, seen[i].episode);
+    EXPECT_EQ(read[i].seed, seen[i].seed);
+    EXPECT_EQ(read[i].success, seen[i].success);
+    EXPECT_EQ(read[i].genuine, seen[i].genuine);
+    EXPECT_EQ(read[i].actions, seen[i].actions);
+    EXPECT_EQ(read[i].macros, seen[i].macros);
+    EXPECT_EQ(read[i].updates, seen[i].updates);
+    EXPECT_NEAR(read[i].temperature, seen[i].temperature, 1e-5 * seen[i].temperature);
+    EXPECT_NEAR(read[i].evalGenuine, seen[i].evalGenuine, 1e-5);
+  }
   for (const fs::path& ck : {dir, dir / "best"}) {
     learning::Checkpoint c = learning::loadCheckpoint(ck.string());
     EXPECT_EQ(c.info.condition, "gt-pose");

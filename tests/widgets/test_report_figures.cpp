@@ -5,6 +5,7 @@
 #include <QImage>
 #include <filesystem>
 
+#include "tests/temp_dir.h"
 #include "widgets/report_figures.h"
 
 using namespace toponav;
@@ -34,12 +35,8 @@ std::vector<CellResult> constructed() {
   return out;
 }
 
-fs::path outDir() {
-  const fs::path d = fs::temp_directory_path() / "toponav_test_figures";
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+// One folder per test: ctest runs the test cases of this file in parallel processes.
+fs::path outDir(const char* test) { return test::freshTempDir(std::string("figures_") + test); }
 
 void expectFiles(const fs::path& base) {
   for (const char* ext : {".png", ".pdf"}) {
@@ -61,7 +58,7 @@ void expectFiles(const fs::path& base) {
 
 TEST(ReportFigures, SuccessAndActionsFiguresRender) {
   widgets::ensureGuiApplication();
-  const fs::path d = outDir();
+  const fs::path d = outDir("bars");
   const auto cells = constructed();
   QString error;
   EXPECT_TRUE(widgets::saveSuccessFigure(tabulate(cells),
@@ -80,7 +77,7 @@ TEST(ReportFigures, SuccessAndActionsFiguresRender) {
 
 TEST(ReportFigures, EpisodeFigureRenders) {
   widgets::ensureGuiApplication();
-  const fs::path d = outDir();
+  const fs::path d = outDir("episode");
   EpisodeTrace t;
   t.rgbWidth = t.rgbHeight = 32;
   for (int i = 0; i < 32 * 32; ++i) t.rgb.insert(t.rgb.end(), {std::uint8_t(i % 256), 90, 200});
@@ -106,4 +103,29 @@ TEST(ReportFigures, EpisodeFigureRenders) {
   EpisodeTrace empty;
   EXPECT_FALSE(
       widgets::saveEpisodeFigure(empty, QString::fromStdString((d / "e").string()), &error));
+}
+
+TEST(ReportFigures, LearningCurveFigureRenders) {
+  widgets::ensureGuiApplication();
+  const fs::path d = outDir("curve");
+  std::vector<TrainRow> rows;
+  for (int e = 1; e <= 40; ++e) {
+    TrainRow r;
+    r.episode = e;
+    r.success = e % 4 != 0;
+    r.genuine = r.success && e > 20;
+    r.actions = 4000 / e + 50;
+    r.temperature = 0.3 / e;
+    if (e % 10 == 0) r.evalSuccess = 1.0, r.evalGenuine = e / 40.0;
+    rows.push_back(r);
+  }
+  QString error;
+  ASSERT_TRUE(widgets::saveLearningCurveFigure(
+      rows, 5, "constructed run", QString::fromStdString((d / "curve").string()), &error))
+      << error.toStdString();
+  expectFiles(d / "curve");
+  EXPECT_FALSE(widgets::saveLearningCurveFigure(
+      {}, 5, "empty", QString::fromStdString((d / "none").string()), &error));
+  EXPECT_TRUE(error.contains("nothing to draw")) << error.toStdString();
+  EXPECT_FALSE(fs::exists(d / "none.png"));
 }
