@@ -119,6 +119,13 @@ SizeResult benchSize(const assets::Scene& scene, const std::string& sceneName,
 
 }  // namespace
 
+void applyRenderConfigFile(const std::string& file, sim::RenderConfig& render) {
+  JsonReadContext ctx{file, {}};
+  fromJson(readJsonFile(file), render, ctx, "render");
+  for (const auto& w : ctx.warnings) std::cerr << "warning: " << w << "\n";
+  sim::checkRenderConfig(render, file);
+}
+
 Command addBench(CLI::App& app) {
   auto* bench = app.add_subcommand("bench", "Benchmarks (medians over repeats)");
   bench->require_subcommand(1);
@@ -146,12 +153,7 @@ Command addBench(CLI::App& app) {
                      "--sizes)");
   return {simCmd, [=] {
             sim::RenderConfig render;
-            if (!renderFile->empty()) {
-              JsonReadContext ctx{*renderFile, {}};
-              fromJson(readJsonFile(*renderFile), render, ctx, "render");
-              for (const auto& w : ctx.warnings) std::cerr << "warning: " << w << "\n";
-              sim::checkRenderConfig(render, *renderFile);
-            }
+            if (!renderFile->empty()) applyRenderConfigFile(*renderFile, render);
             const assets::Scene sc = assets::loadScene(*scene);
             std::cout << "bench sim: " << *scene << ", " << sc.triangleCount()
                       << " triangles in the scene, route of " << *frames << " steps, median of "

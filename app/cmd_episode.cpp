@@ -191,11 +191,8 @@ Command addBenchEpisode(CLI::App& bench) {
   return {sub, [o, conditions, renderFile] {
             sim::SimConfig sc = simConfig(*o);
             if (!renderFile->empty()) {
-              JsonReadContext ctx{*renderFile, {}};
-              fromJson(readJsonFile(*renderFile), sc.render, ctx, "render");
-              for (const auto& w : ctx.warnings) std::cerr << "warning: " << w << "\n";
-              sc.render.width = sc.render.height = o->size;
-              sim::checkRenderConfig(sc.render, *renderFile);
+              applyRenderConfigFile(*renderFile, sc.render);
+              sc.render.width = sc.render.height = o->size;  // --size wins over the file
             }
             sim::Simulator s(sc);
             std::cout << "bench episode: " << o->scene << ", " << o->size << "², task " << o->task

@@ -8,6 +8,10 @@
 #include <string>
 #include <vector>
 
+namespace toponav::sim {
+struct RenderConfig;
+}
+
 namespace toponav::app {
 
 struct Command {
@@ -52,6 +56,10 @@ inline double median(std::vector<double> v) {
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
+
+/// Overrides `render`'s fields with those in the JSON file `file` (warnings to stderr), then checks
+/// them; LoadError naming the file and field.
+void applyRenderConfigFile(const std::string& file, sim::RenderConfig& render);
 
 /// Parses "x,z,yaw_deg" (LoadError naming the flag otherwise).
 void parsePoseArg(const std::string& text, double& x, double& z, double& yawDeg);

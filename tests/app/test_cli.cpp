@@ -238,3 +238,27 @@ TEST(Cli, FigureDrawsALearningCurveAndNamesABadLine) {
   EXPECT_FALSE(fs::exists(dir / "learning_curve.png"));
   fs::remove_all(dir);
 }
+
+TEST(Cli, BenchEpisodeCountsTrianglesAndNamesABadRenderField) {
+  namespace fs = std::filesystem;
+  const fs::path bad =
+      fs::temp_directory_path() / ("toponav_cli_render_" + std::to_string(getpid()) + ".json");
+  std::ofstream(bad) << R"({"lodPixelError": -1})";
+  Result r = run(kCli + " bench episode --episodes 1 --budget 20 --size 32 --conditions gt-pose" +
+                 " --render-config " + bad.string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find(bad.string() + ": render.lodPixelError: must be >= 0"), std::string::npos)
+      << r.out;
+  fs::remove(bad);
+  r = run(kCli + " bench episode --episodes 1 --budget 20 --size 32 --conditions gt-pose");
+  if (r.code != 0 && r.out.find("Sweet Home") != std::string::npos)
+    GTEST_SKIP() << "Sweet Home 3D data missing";
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("tris/frame"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("\nfull "), std::string::npos) << r.out;  // only the condition asked for
+  // The gt-pose row ends with a positive triangle count.
+  const auto row = r.out.find("\ngt-pose");
+  ASSERT_NE(row, std::string::npos) << r.out;
+  const std::string line = r.out.substr(row + 1, r.out.find('\n', row + 1) - row - 1);
+  EXPECT_GT(std::stod(line.substr(line.find_last_of(' ') + 1)), 0.0) << line;
+}
