@@ -204,8 +204,8 @@ bool saveLearningCurveFigure(const std::vector<experiment::TrainRow>& rows, int 
   plot.plotLayout()->clear();
   auto* heading = new QCPTextElement(&plot, title, QFont("sans", 10, QFont::Bold));
   plot.plotLayout()->addElement(0, 0, heading);
-  plot.plotLayout()->addElement(1, 0, new QCPLayoutGrid);
-  auto* rowGrid = static_cast<QCPLayoutGrid*>(plot.plotLayout()->element(1, 0));
+  auto* rowGrid = new QCPLayoutGrid;
+  plot.plotLayout()->addElement(1, 0, rowGrid);
   auto* rates = new QCPAxisRect(&plot);
   auto* actions = new QCPAxisRect(&plot);
   rowGrid->addElement(0, 0, rates);

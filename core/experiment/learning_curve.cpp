@@ -9,6 +9,7 @@
 
 #include "core/common/check.h"
 #include "core/common/files.h"
+#include "core/experiment/metrics.h"
 
 namespace toponav::experiment {
 
@@ -101,9 +102,7 @@ std::vector<CurveWindow> curveWindows(const std::vector<TrainRow>& rows, int win
     const double n = double(end - i);
     w.success /= n;
     w.genuine /= n;
-    std::sort(actions.begin(), actions.end());
-    const std::size_t m = actions.size();
-    w.medianActions = m % 2 ? actions[m / 2] : 0.5 * (actions[m / 2 - 1] + actions[m / 2]);
+    w.medianActions = median(std::move(actions));
     w.temperature = rows[end - 1].temperature;
     out.push_back(w);
   }
