@@ -137,3 +137,22 @@ TEST(ExperimentConfig, BadConfigsNameTheField) {
   EXPECT_EQ(errorWhere(R"({"stepBudget": 500})"), "");
   EXPECT_THROW(presetConfig("huge"), LoadError);
 }
+
+TEST(ExperimentConfig, ShippedConfigsLoadWithoutWarnings) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator("resources/experiments")) {
+    if (e.path().extension() != ".json") continue;
+    ++n;
+    JsonReadContext ctx;
+    const ExperimentConfig c = loadExperimentConfig(e.path().string(), ctx);
+    EXPECT_TRUE(ctx.warnings.empty()) << e.path() << ": " << ctx.warnings.front();
+    EXPECT_FALSE(cells(c).empty()) << e.path();
+    EXPECT_EQ(c.trainer.evalEvery, 0) << e.path() << ": the cell evaluates at the end anyway";
+  }
+  EXPECT_GE(n, 1);
+  // The longer-trained 2-target comparison of docs/results.md: 3 conditions x 2 tasks.
+  JsonReadContext ctx;
+  const auto tt = cells(loadExperimentConfig("resources/experiments/two-target-100.json", ctx));
+  ASSERT_EQ(tt.size(), 6u);
+  for (const Cell& c : tt) EXPECT_EQ(c.trainEpisodes, 100) << c.name;
+}
