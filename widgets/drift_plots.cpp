@@ -49,6 +49,9 @@ DriftPlots::DriftPlots(QWidget* parent) : QWidget(parent) {
     p->legend->setRowSpacing(-3);
     p->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignLeft);
     if (r == MatchesRow) p->xAxis->setLabel(tr("elementary step"));
+    // Tuning labels sit above the legend (an early change would hide under it otherwise).
+    if (r == PositionRow)
+      p->addLayer(QStringLiteral("marks"), p->layer("legend"), QCustomPlot::limAbove);
     auto* c = new QCPItemStraightLine(p);
     c->setPen(QPen(QColor(90, 90, 90), 1, Qt::DotLine));
     c->point1->setCoords(0, 0);
@@ -88,7 +91,7 @@ void DriftPlots::clear() {
   for (QCPAbstractItem* it : markItems_) it->parentPlot()->removeItem(it);
   markItems_.clear();
   markSteps_.clear();
-  lastLabel_ = nullptr;
+  labels_.clear();
   lastStep_ = 0;
   following_ = true;
 }
@@ -106,8 +109,8 @@ void DriftPlots::addMark(const TuningMark& m) {
   if (m.what.contains(QLatin1Char(';'))) what += QStringLiteral(" …");
   markSteps_.push_back(m.step);
   // Several changes at one step share one label.
-  if (markSteps_.size() > 1 && markSteps_[markSteps_.size() - 2] == m.step && lastLabel_) {
-    lastLabel_->setText(lastLabel_->text() + QStringLiteral("\n") + what);
+  if (markSteps_.size() > 1 && markSteps_[markSteps_.size() - 2] == m.step && !labels_.empty()) {
+    labels_.back()->setText(labels_.back()->text() + QStringLiteral("\n") + what);
     return;
   }
   auto* text = new QCPItemText(plots_[PositionRow]);
@@ -115,12 +118,45 @@ void DriftPlots::addMark(const TuningMark& m) {
   text->position->setCoords(m.step, 0.02);
   text->setPositionAlignment(Qt::AlignLeft | Qt::AlignTop);
   text->setTextAlignment(Qt::AlignLeft);
-  text->setPadding(QMargins(3, 0, 0, 0));
+  text->setLayer(QStringLiteral("marks"));
+  text->setBrush(QColor(255, 255, 255, 225));  // readable over the legend and the curves
+  text->setPadding(QMargins(3, 0, 3, 0));
   text->setColor(orange);
   text->setFont(QFont(font().family(), 7));
   text->setText(what);
-  lastLabel_ = text;
+  labels_.push_back(text);
   markItems_.push_back(text);
+}
+
+void DriftPlots::layoutLabels() {
+  QCustomPlot* p = plots_[PositionRow];
+  const QRect area = p->axisRect()->rect();
+  if (area.height() <= 0) return;  // not laid out yet
+  std::vector<QRectF> placed;
+  for (QCPItemText* t : labels_) {
+    const QPointF size = t->bottomRight->pixelPosition() - t->topLeft->pixelPosition();
+    QRectF r(p->xAxis->coordToPixel(t->position->key()), area.top() + 0.02 * area.height(),
+             size.x() + 2, size.y());
+    // Lower the label below every placed one it meets; labels go left to right, so one pass
+    // over the placed ones in order finds the first free slot.
+    for (bool moved = true; moved;) {
+      moved = false;
+      for (const QRectF& q : placed)
+        if (r.intersects(q)) {
+          r.moveTop(q.bottom() + 1);
+          moved = true;
+        }
+    }
+    placed.push_back(r);
+    t->position->setCoords(t->position->key(), (r.top() - area.top()) / area.height());
+  }
+}
+
+std::vector<QRectF> DriftPlots::markLabelRects() const {
+  std::vector<QRectF> out;
+  for (const QCPItemText* t : labels_)
+    out.emplace_back(t->topLeft->pixelPosition(), t->bottomRight->pixelPosition());
+  return out;
 }
 
 void DriftPlots::show(SnapshotPtr s) {
@@ -154,6 +190,7 @@ void DriftPlots::show(SnapshotPtr s) {
     const double pad = 0.08 * (y.upper - y.lower);
     p->yAxis->setRange(p == head ? y.lower - pad : 0.0, y.upper + pad);
   }
+  layoutLabels();
   if (following_) setCursorStep(lastStep_);
   for (QCustomPlot* p : plots_) p->replot(QCustomPlot::rpQueuedReplot);
 }

@@ -5,6 +5,7 @@
 // follows the newest step, or the mouse while a button is held; cursorMoved() reports it.
 // Live tuning changes show as orange vertical markers at the first step that ran with them.
 
+#include <QRectF>
 #include <QWidget>
 #include <array>
 #include <vector>
@@ -29,6 +30,8 @@ class DriftPlots : public QWidget {
   int cursorStep() const { return cursor_; }
   /// Steps of the tuning markers drawn (each on every row), ascending.
   const std::vector<int>& markSteps() const { return markSteps_; }
+  /// The tuning labels' boxes in the position row, widget pixels, in step order.
+  std::vector<QRectF> markLabelRects() const;
   /// Writes the three rows as one PNG; false if it cannot.
   bool savePng(const QString& path, int width, int height) const;
 
@@ -43,12 +46,14 @@ class DriftPlots : public QWidget {
   void clear();
   void mouseAt(QCustomPlot* p, double pixelX);
   void addMark(const TuningMark& m);
+  /// Stacks labels downwards where they would overlap a label to their left.
+  void layoutLabels();
 
   std::array<QCustomPlot*, 3> plots_{};
   std::array<QCPItemStraightLine*, 3> cursors_{};
   std::vector<QCPAbstractItem*> markItems_;
   std::vector<int> markSteps_;
-  QCPItemText* lastLabel_ = nullptr;
+  std::vector<QCPItemText*> labels_;  // one per distinct mark step, ascending
   int episode_ = -1;
   int cursor_ = -1;
   int lastStep_ = 0;

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <qcustomplot.h>
 
 #include <QApplication>
 #include <QDoubleSpinBox>
@@ -20,6 +21,7 @@
 #include "widgets/main_window.h"
 #include "widgets/map_view.h"
 #include "widgets/onboard_view.h"
+#include "widgets/snapshot.h"
 #include "widgets/tuning_panel.h"
 
 namespace {
@@ -366,6 +368,41 @@ TEST(OnboardView, DrawsMatchedAndNewKeypointsInTwoColours) {
   const QImage off = v.grab().toImage();
   EXPECT_EQ(count(off, QColor(40, 230, 90)), 0);
   EXPECT_EQ(count(off, QColor(255, 60, 200)), 0);
+}
+
+TEST(DriftPlots, TuningLabelsStackInsteadOfOverlapping) {
+  app();
+  auto snap = std::make_shared<toponav::widgets::FrameSnapshot>();
+  for (int k = 0; k <= 1000; ++k) {
+    toponav::widgets::StepSample m;
+    m.step = k;
+    snap->samples.push_back(m);
+  }
+  // Three changes close together (a few pixels apart), two at one step, one far away.
+  snap->marks = {{100, "ekf.gateChi2 11.34 → 20"},
+                 {104, "actuation.turnNoiseSdDeg 1 → 3"},
+                 {104, "actuation.forwardNoiseSd 0.01 → 0.02"},
+                 {110, "ekf.noiseInflation 1.5 → 2"},
+                 {800, "ekf.turnSd 0.017 → 0.03"}};
+  DriftPlots d;
+  d.resize(600, 450);
+  d.QWidget::show();
+  d.show(snap);
+  d.plot(DriftPlots::PositionRow)->replot();  // lays the axis rect out
+  d.show(snap);                               // places the labels in it
+  const std::vector<QRectF> r = d.markLabelRects();
+  ASSERT_EQ(r.size(), 4u);  // the two changes at step 104 share one label
+  for (std::size_t i = 0; i < r.size(); ++i)
+    for (std::size_t j = i + 1; j < r.size(); ++j)
+      EXPECT_FALSE(r[i].intersects(r[j])) << i << " and " << j << " overlap";
+  // Close labels stack downwards; the far one has room at the top again.
+  EXPECT_GT(r[1].top(), r[0].top());
+  EXPECT_GT(r[2].top(), r[1].top());
+  EXPECT_DOUBLE_EQ(r[3].top(), r[0].top());
+  // Each label starts at its marker.
+  const auto* x = d.plot(DriftPlots::PositionRow)->xAxis;
+  EXPECT_NEAR(r[0].left(), x->coordToPixel(100), 1.0);
+  EXPECT_NEAR(r[3].left(), x->coordToPixel(800), 1.0);
 }
 
 TEST(MapView, WheelZoomsAndDoubleClickFits) {
