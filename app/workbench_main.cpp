@@ -105,15 +105,28 @@ int main(int argc, char** argv) {
     int step;
   };
   std::vector<Tune> tunes;
+  const toponav::Json tuningFields = toponav::toJson(toponav::widgets::Tuning{}).flatten();
   for (const QString& t : parser.values(tune)) {
     const QRegularExpressionMatch m =
-        QRegularExpression(R"(^([A-Za-z.]+)=([-+0-9.eE]+)@(\d+)$)").match(t);
+        QRegularExpression(R"(^([A-Za-z][A-Za-z0-9_.]*)=([-+0-9.eE]+)@(\d+)$)").match(t);
     Tune x{"/" + m.captured(1).replace('.', '/').toStdString(), m.captured(2).toDouble(&ok),
            m.captured(3).toInt()};
-    if (!m.hasMatch() || !ok ||
-        !toponav::toJson(toponav::widgets::Tuning{})
-             .contains(toponav::Json::json_pointer(x.path))) {
-      std::fprintf(stderr, "toponav-workbench: --tune: cannot use '%s'\n", t.toLocal8Bit().data());
+    if (!m.hasMatch() || !ok) {
+      std::fprintf(stderr,
+                   "toponav-workbench: --tune '%s': expected PATH=VALUE@STEP, e.g. "
+                   "ekf.gateChi2=20@150\n",
+                   t.toLocal8Bit().data());
+      return 2;
+    }
+    if (!tuningFields.contains(x.path)) {
+      std::string names;
+      for (auto it = tuningFields.begin(); it != tuningFields.end(); ++it) {
+        std::string k = it.key().substr(1);
+        std::replace(k.begin(), k.end(), '/', '.');
+        names += (names.empty() ? "" : ", ") + k;
+      }
+      std::fprintf(stderr, "toponav-workbench: --tune '%s': no tuning field '%s'; fields: %s\n",
+                   t.toLocal8Bit().data(), m.captured(1).toLocal8Bit().data(), names.c_str());
       return 2;
     }
     tunes.push_back(x);

@@ -107,6 +107,33 @@ TEST(Workbench, SessionScreenshotIsWritten) {
   fs::remove_all(dir);
 }
 
+TEST(Workbench, TuneArgumentsAreCheckedAndApplied) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("toponav_wb_tune_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "s.json") << R"({"schema": 1, "name": "CLI", "sim": {"render":
+    {"width": 48, "height": 48}}, "runner": {"condition": "full"}, "seed": 3})";
+  const std::string base = std::string(TOPONAV_WORKBENCH) + " --offscreen --session " +
+                           (dir / "s.json").string() + " --steps 4 --screenshot " +
+                           (dir / "s.png").string();
+  const Result syntax = run(base + " --tune ekf.gateChi2=20");
+  EXPECT_EQ(syntax.code, 2) << syntax.out;
+  EXPECT_NE(syntax.out.find("expected PATH=VALUE@STEP"), std::string::npos) << syntax.out;
+  const Result unknown = run(base + " --tune ekf.noSuchField=1@2");
+  EXPECT_EQ(unknown.code, 2) << unknown.out;
+  EXPECT_NE(unknown.out.find("no tuning field 'ekf.noSuchField'"), std::string::npos)
+      << unknown.out;
+  EXPECT_NE(unknown.out.find("ekf.gateChi2"), std::string::npos) << unknown.out;  // the list
+  EXPECT_FALSE(fs::exists(dir / "s.png"));
+  // A field name with a digit (the documented example) is accepted and the run completes.
+  const Result ok = run(base + " --tune ekf.gateChi2=20@2");
+  if (ok.code != 0 && ok.out.find("Sweet Home") != std::string::npos)
+    GTEST_SKIP() << "Sweet Home 3D data missing";
+  EXPECT_EQ(ok.code, 0) << ok.out;
+  EXPECT_TRUE(fs::exists(dir / "s.png"));
+  fs::remove_all(dir);
+}
+
 TEST(Cli, EpisodeRejectsAnUnknownPolicyByName) {
   const Result r = run(kCli + " episode --policy nosuchthing --budget 5 --size 32 --out " +
                        (std::filesystem::temp_directory_path() / "toponav_cli_ep_bad").string());
