@@ -137,8 +137,8 @@ void DriftPlots::layoutLabels() {
     const QPointF size = t->bottomRight->pixelPosition() - t->topLeft->pixelPosition();
     QRectF r(p->xAxis->coordToPixel(t->position->key()), area.top() + 0.02 * area.height(),
              size.x() + 2, size.y());
-    // Lower the label below every placed one it meets; labels go left to right, so one pass
-    // over the placed ones in order finds the first free slot.
+    // Lower the label below every placed one it meets, until it meets none (each move goes
+    // strictly down, so this ends).
     for (bool moved = true; moved;) {
       moved = false;
       for (const QRectF& q : placed)
