@@ -23,6 +23,7 @@
 #include "core/experiment/episode_trace.h"
 #include "core/experiment/experiment_driver.h"
 #include "core/experiment/results_table.h"
+#include "core/experiment/slurm_queue.h"
 #include "core/experiment/slurm_script.h"
 #include "core/learning/dqn_policy.h"
 #include "widgets/report_figures.h"
@@ -204,13 +205,45 @@ int runOneCell(const ExperimentOpts& o) {
   return 0;
 }
 
+/// Removes from `todo` the cells whose task an earlier submission still has in the queue (a second
+/// task would write the same cell directory) and says so; false if none is left.
+bool dropQueuedCells(const SlurmJobs& jobs, std::vector<std::string>& todo) {
+  std::vector<QueuedTask> queue;
+  try {
+    queue = querySqueue();
+  } catch (const LoadError&) {
+    std::cerr << "experiment: squeue tells which cells of the earlier submissions are still "
+                 "queued; without it nothing is submitted (--no-submit only writes the script)\n";
+    throw;
+  }
+  const std::map<std::string, QueuedTask> queued = queuedCells(jobs, queue);
+  std::vector<std::string> left;
+  std::string shown;
+  for (const std::string& c : todo) {
+    const auto it = queued.find(c);
+    if (it == queued.end()) {
+      left.push_back(c);
+      continue;
+    }
+    shown += "\n  " + c + ": job " + it->second.jobId + "_" +
+             std::to_string(it->second.arrayIndex) + " " + it->second.state;
+  }
+  if (left.size() < todo.size())
+    std::cout << "experiment: " << todo.size() - left.size()
+              << " cells still in the queue, not submitted again:" << shown << "\n";
+  todo = left;
+  if (todo.empty())
+    std::cout << "experiment: nothing to submit; collect when squeue lists them no more\n";
+  return !todo.empty();
+}
+
 /// Writes DIR/slurm/array-<n>.sbatch for the unfinished (or the named) cells and submits it.
 int runSlurm(const ExperimentOpts& o) {
   const ExperimentConfig cfg = resolveConfig(o);
   // Absolute paths: the array tasks may start in another directory (or on another node).
   const std::string dir = fs::weakly_canonical(fs::absolute(o.out)).string();
   prepareExperimentDir(cfg, dir);
-  const std::vector<std::string> todo = cellsToSubmit(cfg, dir, o.cells);
+  std::vector<std::string> todo = cellsToSubmit(cfg, dir, o.cells);
   const std::size_t total = cells(cfg).size();
   if (todo.empty()) {
     std::cout << "experiment: all " << (o.cells.empty() ? total : o.cells.size())
@@ -219,6 +252,7 @@ int runSlurm(const ExperimentOpts& o) {
     return 0;
   }
   SlurmJobs jobs = readSlurmJobs(dir);
+  if (!o.noSubmit && !submittedJobIds(jobs).empty() && !dropQueuedCells(jobs, todo)) return 0;
   SlurmSubmission sub = writeSlurmBatch(cfg, dir, selfExe(), todo, o.slurmOpts, jobs);
   const std::string script = slurmScriptPath(dir, sub.batch);
   std::cout << "experiment " << cfg.preset << ": " << todo.size() << " of " << total
@@ -240,7 +274,22 @@ int runSlurm(const ExperimentOpts& o) {
 /// Reports unfinished cells (with their Slurm logs), then tabulates like a local run.
 int runCollect(const ExperimentOpts& o) {
   const ExperimentConfig cfg = readExperimentDir(o.collect);
-  const CollectReport r = collectStatus(cfg, o.collect);
+  CollectReport r = collectStatus(cfg, o.collect);
+  const SlurmJobs jobs = readSlurmJobs(o.collect);
+  if (!r.unfinished.empty() && !submittedJobIds(jobs).empty()) {
+    try {  // a report still helps without Slurm (e.g. a copied directory): squeue is optional
+      const std::map<std::string, QueuedTask> queued = queuedCells(jobs, querySqueue());
+      for (CellStatus& s : r.unfinished) {
+        const auto it = queued.find(s.cell);
+        if (it != queued.end())
+          s.queueState = it->second.jobId + "_" + std::to_string(it->second.arrayIndex) + " " +
+                         it->second.state;
+      }
+      r.queueChecked = true;
+    } catch (const LoadError& e) {
+      std::cerr << "collect: cannot check the queue: " << e.what() << "\n";
+    }
+  }
   writeCollectReport(std::cout, r, o.collect, selfExe());
   const int tab = tabulateDir(o.collect, !o.noFigures);
   return r.unfinished.empty() && tab == 0 ? 0 : 1;

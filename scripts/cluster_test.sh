@@ -27,7 +27,7 @@ start_s=$SECONDS
 
 # --- Slurm and munge: install if missing --------------------------------------------------------
 need=()
-for b in slurmctld slurmd sbatch squeue sinfo scancel munged mungekey; do
+for b in slurmctld slurmd sbatch squeue sinfo scancel scontrol munged mungekey; do
   command -v "$b" >/dev/null 2>&1 || PATH="$PATH:/usr/sbin" command -v "$b" >/dev/null 2>&1 ||
     need+=("$b")
 done
@@ -161,11 +161,15 @@ job="$(sed -n 's/^submitted job \([0-9]*\).*/\1/p' "$T/submit.txt")"
 grep -q "\"jobId\": \"$job\"" "$out/slurm/jobs.json" || fail "jobs.json does not record job $job"
 grep -q -- "--array=0-1" "$out/slurm/array-0.sbatch" || fail "array-0.sbatch is not an array 0-1"
 slurm_s=$SECONDS
-for _ in $(seq 1800); do
-  [[ -z "$(squeue -h -j "$job" 2>/dev/null)" ]] && break
-  sleep 1
-done
-if [[ -n "$(squeue -h -j "$job" 2>/dev/null)" ]]; then fail "job $job still queued after 30 min"; fi
+# Waits until squeue no longer lists job $1 (at most 30 min).
+wait_job() {
+  for _ in $(seq 1800); do
+    [[ -z "$(squeue -h -j "$1" 2>/dev/null)" ]] && return 0
+    sleep 1
+  done
+  fail "job $1 still queued after 30 min"
+}
+wait_job "$job"
 say "job $job done in $((SECONDS - slurm_s)) s"
 collect_rc=0
 "$exe" experiment --collect "$out" --no-figures >"$T/collect.txt" 2>&1 || collect_rc=$?
@@ -190,13 +194,32 @@ grep -q "$redo: job ${job}_1" "$T/collect2.txt" && grep -q "slurm-${job}_1.log" 
 job2="$(sed -n 's/^submitted job \([0-9]*\).*/\1/p' "$T/submit2.txt")"
 [[ -n "$job2" ]] && grep -q -- "--array=0-0" "$out/slurm/array-1.sbatch" &&
   [[ "$(cat "$out/slurm/cells-1.txt")" == "$redo" ]] || fail "the resubmission is not $redo alone"
-for _ in $(seq 1800); do
-  [[ -z "$(squeue -h -j "$job2" 2>/dev/null)" ]] && break
-  sleep 1
-done
+wait_job "$job2"
 "$exe" experiment --collect "$out" --no-figures >"$T/collect3.txt" 2>&1 ||
   { cat "$T/collect3.txt"; fail "--collect after the resubmission"; }
 say "resubmitted $redo alone (job $job2) and collected again"
+# A cell still in the queue is not submitted twice: on a drained node its task stays pending.
+rm "$out/cells/$redo/done.json"
+scontrol update NodeName=toponav1 State=DRAIN Reason=toponav-test
+"$exe" experiment --out "$out" --slurm --time 30 --cell "$redo" >"$T/submit3.txt"
+job3="$(sed -n 's/^submitted job \([0-9]*\).*/\1/p' "$T/submit3.txt")"
+[[ -n "$job3" ]] || { cat "$T/submit3.txt"; fail "no job id for the submission to the drained node"; }
+"$exe" experiment --out "$out" --slurm --time 30 >"$T/submit4.txt" 2>&1 ||
+  { cat "$T/submit4.txt"; fail "--slurm with a queued cell failed"; }
+grep -q "$redo: job ${job3}_0 PENDING" "$T/submit4.txt" && grep -q "nothing to submit" "$T/submit4.txt" &&
+  [[ ! -e "$out/slurm/array-3.sbatch" ]] ||
+  { cat "$T/submit4.txt"; fail "--slurm submitted a cell still in the queue"; }
+if "$exe" experiment --collect "$out" --no-figures >"$T/collect4.txt" 2>&1; then
+  fail "--collect exited 0 with $redo still queued"
+fi
+grep -q "still in the queue: ${job3}_0 PENDING" "$T/collect4.txt" &&
+  ! grep -q "resubmit alone" "$T/collect4.txt" ||
+  { cat "$T/collect4.txt"; fail "--collect offered to resubmit a cell still in the queue"; }
+scontrol update NodeName=toponav1 State=RESUME
+wait_job "$job3"
+"$exe" experiment --collect "$out" --no-figures >"$T/collect5.txt" 2>&1 ||
+  { cat "$T/collect5.txt"; fail "--collect after the drained node resumed"; }
+say "a queued cell (job $job3, pending on a drained node) was not submitted again"
 
 # --- equality with a local run ------------------------------------------------------------------
 if [[ -z "$local_dir" ]]; then

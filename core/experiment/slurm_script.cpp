@@ -1,12 +1,6 @@
 #include "core/experiment/slurm_script.h"
 
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cctype>
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -14,8 +8,7 @@
 
 #include "core/common/files.h"
 #include "core/experiment/cell_runner.h"
-
-extern char** environ;
+#include "core/experiment/slurm_queue.h"
 
 namespace toponav::experiment {
 
@@ -175,37 +168,11 @@ SlurmSubmission writeSlurmBatch(const ExperimentConfig& config, const std::strin
 }
 
 std::string submitSbatch(const std::string& script, const std::string& sbatch) {
-  int fds[2];
-  if (pipe(fds) != 0) throw LoadError(sbatch, "", std::strerror(errno));
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_adddup2(&fa, fds[1], 1);
-  posix_spawn_file_actions_adddup2(&fa, fds[1], 2);
-  posix_spawn_file_actions_addclose(&fa, fds[0]);
-  std::vector<std::string> argv = {sbatch, "--parsable", script};
-  std::vector<char*> cargv;
-  for (auto& a : argv) cargv.push_back(a.data());
-  cargv.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, sbatch.c_str(), &fa, nullptr, cargv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  close(fds[1]);
-  if (rc != 0) {
-    close(fds[0]);
-    throw LoadError(sbatch, "",
-                    std::string("cannot run it (") + std::strerror(rc) +
-                        "): is Slurm installed and sbatch on PATH? --no-submit only writes the "
-                        "script");
-  }
-  std::string out;
-  char buf[512];
-  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) out.append(buf, n);
-  close(fds[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw LoadError(sbatch, "", "sbatch " + script + " failed: " + out);
+  const CommandOutput r =
+      runCommand({sbatch, "--parsable", script},
+                 ": is Slurm installed and sbatch on PATH? --no-submit only writes the script");
+  const std::string& out = r.output;
+  if (r.exitStatus != 0) throw LoadError(sbatch, "", "sbatch " + script + " failed: " + out);
   // --parsable prints "JOBID" or "JOBID;CLUSTER", possibly after warnings on other lines
   std::string id = out.substr(out.rfind('\n') == std::string::npos ? 0 : out.rfind('\n') + 1);
   id = id.substr(0, id.find(';'));
@@ -265,10 +232,9 @@ void writeCollectReport(std::ostream& os, const CollectReport& r, const std::str
     return;
   }
   os << ", " << r.unfinished.size() << " not:\n";
-  std::vector<std::string> names;
+  std::vector<std::string> names;  // those a resubmission may run
   SlurmOptions last;
   for (const CellStatus& s : r.unfinished) {
-    names.push_back(s.cell);
     os << "  " << s.cell << ": ";
     if (s.batch >= 0) last = s.options;
     if (s.batch < 0) {
@@ -280,14 +246,27 @@ void writeCollectReport(std::ostream& os, const CollectReport& r, const std::str
       os << "job " << s.jobId << "_" << s.arrayIndex << " (array index " << s.arrayIndex << " of "
          << slurmScriptPath(outDir, s.batch) << ")";
       if (!s.phase.empty()) os << ", last phase " << s.phase;
-      os << "\n    log: " << s.log << (s.logExists ? "" : " (not there: still queued?)") << "\n";
+      if (!s.queueState.empty()) os << ", still in the queue: " << s.queueState;
+      os << "\n    log: " << s.log;
+      if (!s.logExists) os << (s.queueState.empty() ? " (not there: still queued?)" : " (not yet)");
+      os << "\n";
       if (!s.lastLogLine.empty()) os << "    last line: " << s.lastLogLine << "\n";
     }
+    if (!s.queueState.empty()) continue;
+    names.push_back(s.cell);
     os << "    resubmit alone: " << resubmitCommand(executable, outDir, {s.cell}, s.options)
        << "\n";
   }
-  os << "if none is still queued or running (squeue --me), resubmit all of them:\n  "
-     << resubmitCommand(executable, outDir, names, last) << "\n";
+  if (names.empty()) {
+    os << "all " << r.unfinished.size()
+       << " are still in the queue; collect again when squeue lists them no more\n";
+  } else if (r.queueChecked) {
+    os << "resubmit the " << names.size() << " not in the queue:\n  "
+       << resubmitCommand(executable, outDir, names, last) << "\n";
+  } else {
+    os << "if none is still queued or running (squeue --me), resubmit all of them:\n  "
+       << resubmitCommand(executable, outDir, names, last) << "\n";
+  }
 }
 
 }  // namespace toponav::experiment

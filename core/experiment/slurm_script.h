@@ -96,17 +96,20 @@ struct CellStatus {
   std::string lastLogLine;  ///< its last non-empty line, if any
   std::string phase;        ///< from progress.json, if any (start, load, train, evaluate)
   SlurmOptions options;     ///< of that submission (for the resubmit command)
+  std::string queueState;   ///< "JOB_INDEX STATE" if squeue still lists its task; else empty
 };
 
 struct CollectReport {
   int total = 0;
   int finished = 0;
   std::vector<CellStatus> unfinished;  ///< cells() order
+  bool queueChecked = false;           ///< queueState was filled from squeue
 };
 
 CollectReport collectStatus(const ExperimentConfig& config, const std::string& outDir);
-/// Per unfinished cell: its job, array index, log (and the log's last line) and the command that
-/// resubmits it alone; then one command resubmitting all of them.
+/// Per unfinished cell: its job, array index, log (and the log's last line) and, unless it is
+/// still in the queue, the command that resubmits it alone; then one command resubmitting all
+/// those not in the queue.
 void writeCollectReport(std::ostream& os, const CollectReport& r, const std::string& outDir,
                         const std::string& executable);
 /// `EXE experiment --out DIR --slurm [options] --cell A [--cell B ...]`, shell-quoted.

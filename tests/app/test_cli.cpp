@@ -88,6 +88,7 @@ TEST(Workbench, BadSessionPrintsTheErrorAndFailsOffscreen) {
   EXPECT_NE(s.code, 0) << s.out;
   EXPECT_NE(s.out.find("/no/such/home.sh3d"), std::string::npos) << s.out;
   fs::remove(bad);
+  fs::remove(bad.string() + ".png");  // the window image shows the error
 }
 
 TEST(Workbench, SessionScreenshotIsWritten) {
