@@ -17,23 +17,11 @@ namespace toponav::app {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-struct EpisodeOpts {
-  std::string scene = "2BedroomApartment", task = "1", condition = "full", policy = "random";
-  std::string out, session, record;
-  bool trace = false;
-  std::uint64_t seed = 0;
-  int episodes = 1, size = 128, budget = 10000;
-};
-
-void addCommonOptions(CLI::App* sub, EpisodeOpts& o) {
+void addEpisodeSetupOptions(CLI::App* sub, EpisodeSetup& o) {
   sub->add_option("--scene", o.scene, "example home name or path")->capture_default_str();
   sub->add_option("--task", o.task, "1, 2-immediate, 2-terminal, 3-immediate or 3-terminal")
       ->capture_default_str()
       ->check(CLI::IsMember({"1", "2-immediate", "2-terminal", "3-immediate", "3-terminal"}));
-  sub->add_option("--seed", o.seed, "seed of the first episode (then seed+1, ...)")
-      ->capture_default_str();
   sub->add_option("--size", o.size, "image size, pixels")
       ->capture_default_str()
       ->check(CLI::Range(32, 1024));
@@ -42,19 +30,35 @@ void addCommonOptions(CLI::App* sub, EpisodeOpts& o) {
       ->check(CLI::Range(1, 1000000));
 }
 
-sim::SimConfig simConfig(const EpisodeOpts& o) {
+sim::SimConfig simConfig(const EpisodeSetup& o) {
   sim::SimConfig sc;
   sc.scene = o.scene;
   sc.render.width = sc.render.height = o.size;
   return sc;
 }
 
-experiment::RunnerConfig runnerConfig(const EpisodeOpts& o, const std::string& condition) {
+experiment::RunnerConfig runnerConfig(const EpisodeSetup& o, const std::string& condition) {
   experiment::RunnerConfig rc;
   rc.task = enumFromName<experiment::TaskType>(o.task, "", "--task");
   rc.condition = enumFromName<localization::PoseCondition>(condition, "", "--condition");
   rc.stepBudget = o.budget;
   return rc;
+}
+
+namespace {
+
+struct EpisodeOpts : EpisodeSetup {
+  std::string condition = "full", policy = "random";
+  std::string out, session, record;
+  bool trace = false;
+  std::uint64_t seed = 0;
+  int episodes = 1;
+};
+
+void addCommonOptions(CLI::App* sub, EpisodeOpts& o) {
+  addEpisodeSetupOptions(sub, o);
+  sub->add_option("--seed", o.seed, "seed of the first episode (then seed+1, ...)")
+      ->capture_default_str();
 }
 
 std::string pct(double f) {

@@ -22,46 +22,22 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-struct TrainOpts {
-  std::string scene = "2BedroomApartment", task = "1", condition = "full", out, config;
+struct TrainOpts : EpisodeSetup {
+  std::string condition = "full", out, config;
   std::uint64_t seed = 0;
-  int episodes = 300, size = 128, budget = 10000, evalEvery = -1, evalEpisodes = -1, threads = 1;
+  int episodes = 300, evalEvery = -1, evalEpisodes = -1, threads = 1;
 };
 
 void addOptions(CLI::App* sub, TrainOpts& o) {
-  sub->add_option("--scene", o.scene, "example home name or path")->capture_default_str();
-  sub->add_option("--task", o.task, "1, 2-immediate, 2-terminal, 3-immediate or 3-terminal")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"1", "2-immediate", "2-terminal", "3-immediate", "3-terminal"}));
+  addEpisodeSetupOptions(sub, o);
   sub->add_option("--condition", o.condition, "full, no-ekf, motion-only or gt-pose")
       ->capture_default_str()
       ->check(CLI::IsMember({"full", "no-ekf", "motion-only", "gt-pose"}));
   sub->add_option("--seed", o.seed, "training seed (weights, exploration, episodes)")
       ->capture_default_str();
-  sub->add_option("--size", o.size, "image size, pixels")
-      ->capture_default_str()
-      ->check(CLI::Range(32, 1024));
-  sub->add_option("--budget", o.budget, "elementary actions per episode")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000000));
   sub->add_option("--threads", o.threads, "torch threads")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
-}
-
-experiment::RunnerConfig runnerConfig(const TrainOpts& o) {
-  experiment::RunnerConfig rc;
-  rc.task = enumFromName<experiment::TaskType>(o.task, "", "--task");
-  rc.condition = enumFromName<localization::PoseCondition>(o.condition, "", "--condition");
-  rc.stepBudget = o.budget;
-  return rc;
-}
-
-sim::SimConfig simConfig(const TrainOpts& o) {
-  sim::SimConfig sc;
-  sc.scene = o.scene;
-  sc.render.width = sc.render.height = o.size;
-  return sc;
 }
 
 experiment::TrainerConfig trainerConfig(const TrainOpts& o) {
@@ -118,7 +94,7 @@ Command addTrain(CLI::App& app) {
   sub->add_option("--out", o->out, "output directory")->required();
   return {sub, [o] {
             sim::Simulator s(simConfig(*o));
-            experiment::EpisodeRunner runner(s, runnerConfig(*o));
+            experiment::EpisodeRunner runner(s, runnerConfig(*o, o->condition));
             experiment::Trainer trainer(runner, trainerConfig(*o), provenance(*o));
             const auto start = Clock::now();
             trainer.run(
@@ -168,7 +144,7 @@ Command addBenchTrain(CLI::App& bench) {
   return {
       sub, [o, repeats] {
         sim::Simulator s(simConfig(*o));
-        experiment::EpisodeRunner runner(s, runnerConfig(*o));
+        experiment::EpisodeRunner runner(s, runnerConfig(*o, o->condition));
         auto rate = [](long long steps, double secs) { return steps / std::max(1e-9, secs); };
         // Training: updates from the first batch on (no long warm-up), no evaluation. The
         // trainer keeps learning across repeats, as it would in a long run.

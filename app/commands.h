@@ -10,6 +10,10 @@
 
 namespace toponav::sim {
 struct RenderConfig;
+struct SimConfig;
+}  // namespace toponav::sim
+namespace toponav::experiment {
+struct RunnerConfig;
 }
 
 namespace toponav::app {
@@ -60,6 +64,18 @@ inline double median(std::vector<double> v) {
 /// Overrides `render`'s fields with those in the JSON file `file` (warnings to stderr), then checks
 /// them; LoadError naming the file and field.
 void applyRenderConfigFile(const std::string& file, sim::RenderConfig& render);
+
+/// What `episode`, `bench episode`, `train` and `bench train` share: the home, the task, the image
+/// size and the step budget, as options.
+struct EpisodeSetup {
+  std::string scene = "2BedroomApartment", task = "1";
+  int size = 128, budget = 10000;
+};
+/// --scene, --task, --size and --budget on `sub`, bound to `o`.
+void addEpisodeSetupOptions(CLI::App* sub, EpisodeSetup& o);
+sim::SimConfig simConfig(const EpisodeSetup& o);
+/// LoadError naming --task or --condition for an unknown name.
+experiment::RunnerConfig runnerConfig(const EpisodeSetup& o, const std::string& condition);
 
 /// Parses "x,z,yaw_deg" (LoadError naming the flag otherwise).
 void parsePoseArg(const std::string& text, double& x, double& z, double& yawDeg);

@@ -11,51 +11,12 @@
 #include "core/assets/home_loader.h"
 #include "core/sim/episode.h"
 #include "core/sim/simulator.h"
+#include "tests/integration/two_rooms_home.h"
 
 using namespace toponav;
 namespace fs = std::filesystem;
 
 namespace {
-
-// A unit cube OBJ centred anywhere: Sweet Home 3D rescales every model to the piece's size.
-const char* kBoxObj = R"(mtllib box.mtl
-v 0 0 0
-v 1 0 0
-v 1 1 0
-v 0 1 0
-v 0 0 1
-v 1 0 1
-v 1 1 1
-v 0 1 1
-usemtl wood
-f 1 4 3 2
-f 5 6 7 8
-f 1 2 6 5
-f 4 8 7 3
-f 1 5 8 4
-f 2 3 7 6
-)";
-const char* kBoxMtl = "newmtl wood\nKd 0.6 0.4 0.2\n";
-
-// Plan in cm, y down. Room A: x 0..400, room B: x 400..800, both y 0..400. The shared wall at
-// x = 400 is 10 cm thick with a 90 cm door at y 155..245. A 60 cm box stands in room A.
-const char* kHomeXml = R"(<?xml version='1.0'?>
-<home version='5500' name='TwoRooms' wallHeight='250.0'>
-  <pieceOfFurniture name='Box' catalogId='test#box' model='box.obj' x='150' y='100' width='60' depth='60' height='80'/>
-  <doorOrWindow name='Door' catalogId='test#door' model='box.obj' x='400' y='200' angle='1.5707964' width='90' depth='10' height='210' wallThickness='1' wallDistance='0'/>
-  <wall id='w0' xStart='0' yStart='0' xEnd='800' yEnd='0' height='250' thickness='10'/>
-  <wall id='w1' xStart='800' yStart='0' xEnd='800' yEnd='400' height='250' thickness='10'/>
-  <wall id='w2' xStart='800' yStart='400' xEnd='0' yEnd='400' height='250' thickness='10'/>
-  <wall id='w3' xStart='0' yStart='400' xEnd='0' yEnd='0' height='250' thickness='10'/>
-  <wall id='w4' xStart='400' yStart='0' xEnd='400' yEnd='400' height='250' thickness='10'/>
-  <room name='A' floorColor='FF808080'>
-    <point x='5' y='5'/><point x='395' y='5'/><point x='395' y='395'/><point x='5' y='395'/>
-  </room>
-  <room name='B' floorColor='FF808080'>
-    <point x='405' y='5'/><point x='795' y='5'/><point x='795' y='395'/><point x='405' y='395'/>
-  </room>
-</home>
-)";
 
 class HomeSim : public ::testing::Test {
  protected:
@@ -63,9 +24,7 @@ class HomeSim : public ::testing::Test {
     // One folder per process: ctest runs the suite's cases in parallel processes.
     dir_ = fs::temp_directory_path() / ("toponav_home_sim_" + std::to_string(::getpid()));
     fs::create_directories(dir_);
-    std::ofstream(dir_ / "Home.xml") << kHomeXml;
-    std::ofstream(dir_ / "box.obj") << kBoxObj;
-    std::ofstream(dir_ / "box.mtl") << kBoxMtl;
+    test::writeTwoRoomsHome(dir_, false);
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 
