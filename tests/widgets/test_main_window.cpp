@@ -17,6 +17,7 @@
 
 #include "core/common/check.h"
 #include "core/common/paths.h"
+#include "tests/widgets/workbench_test_support.h"
 #include "widgets/drift_plots.h"
 #include "widgets/main_window.h"
 #include "widgets/map_view.h"
@@ -32,18 +33,8 @@ using toponav::widgets::SnapshotPtr;
 // The application lives in main() (below), not in a static: Qt's input devices must be torn
 // down before the static destructors run.
 void app() { ASSERT_NE(qApp, nullptr); }
-bool haveData() { return std::filesystem::exists(toponav::sweetHome3dDir() + "/sweethome3d.jar"); }
-
-/// Waits until the window shows a snapshot with `pred` true (snapshots may coalesce).
-template <class Pred>
-bool waitFor(MainWindow& w, Pred pred, int timeoutMs) {
-  QSignalSpy shown(&w, &MainWindow::snapshotShown);
-  for (int waited = 0; waited < timeoutMs; waited += 200) {
-    if (w.lastSnapshot() && pred(*w.lastSnapshot())) return true;
-    shown.wait(200);
-  }
-  return w.lastSnapshot() && pred(*w.lastSnapshot());
-}
+using toponav::test::haveData;
+using toponav::test::waitFor;
 
 /// A window with the default apartment loaded at 64², episode `seed` shown.
 bool openDefault(MainWindow& w, std::uint64_t seed, const char* condition = "full") {
@@ -418,17 +409,5 @@ TEST(MapView, WheelZoomsAndDoubleClickFits) {
 }
 
 int main(int argc, char** argv) {
-  ::testing::InitGoogleTest(&argc, argv);
-  // Test discovery runs without the ctest environment: never need a display.
-  if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-  QStandardPaths::setTestModeEnabled(true);  // QSettings go to a test folder
-  QApplication a(argc, argv);
-  QApplication::setOrganizationName("toponav");
-  // One settings file per process: test processes may run in parallel.
-  QApplication::setApplicationName(
-      QStringLiteral("toponav-workbench-test-%1").arg(QCoreApplication::applicationPid()));
-  const int rc = RUN_ALL_TESTS();
-  const QString file = QSettings().fileName();
-  QFile::remove(file);
-  return rc;
+  return toponav::test::runWorkbenchTests(argc, argv, "toponav-workbench-test");
 }

@@ -21,6 +21,7 @@
 #include "core/session/recording.h"
 #include "core/session/session.h"
 #include "core/session/session_run.h"
+#include "tests/widgets/workbench_test_support.h"
 #include "widgets/drift_plots.h"
 #include "widgets/main_window.h"
 #include "widgets/map_view.h"
@@ -33,17 +34,8 @@ using toponav::widgets::FrameSnapshot;
 using toponav::widgets::MainWindow;
 using toponav::widgets::SnapshotPtr;
 
-bool haveData() { return std::filesystem::exists(toponav::sweetHome3dDir() + "/sweethome3d.jar"); }
-
-template <class Pred>
-bool waitFor(MainWindow& w, Pred pred, int timeoutMs = 120000) {
-  QSignalSpy shown(&w, &MainWindow::snapshotShown);
-  for (int waited = 0; waited < timeoutMs; waited += 200) {
-    if (w.lastSnapshot() && pred(*w.lastSnapshot())) return true;
-    shown.wait(200);
-  }
-  return w.lastSnapshot() && pred(*w.lastSnapshot());
-}
+using toponav::test::haveData;
+using toponav::test::waitFor;
 
 void write(const QString& path, const QByteArray& text) {
   QFile f(path);
@@ -390,16 +382,7 @@ TEST(WorkbenchSession, RecentSessionsDropMissingFiles) {
 }
 
 int main(int argc, char** argv) {
-  ::testing::InitGoogleTest(&argc, argv);
-  if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-  QStandardPaths::setTestModeEnabled(true);  // QSettings go to a test folder
-  QApplication a(argc, argv);
-  QApplication::setOrganizationName("toponav");
-  QApplication::setApplicationName(
-      QStringLiteral("toponav-workbench-sessions-test-%1").arg(QCoreApplication::applicationPid()));
-  const int rc = RUN_ALL_TESTS();
-  QFile::remove(QSettings().fileName());
-  return rc;
+  return toponav::test::runWorkbenchTests(argc, argv, "toponav-workbench-sessions-test");
 }
 
 TEST(WorkbenchSession, ASessionWithARecordingOpensAtItsEndAndChecksTheHash) {
