@@ -225,8 +225,7 @@ bool dropQueuedCells(const SlurmJobs& jobs, std::vector<std::string>& todo) {
       left.push_back(c);
       continue;
     }
-    shown += "\n  " + c + ": job " + it->second.jobId + "_" +
-             std::to_string(it->second.arrayIndex) + " " + it->second.state;
+    shown += "\n  " + c + ": job " + taskLabel(it->second);
   }
   if (left.size() < todo.size())
     std::cout << "experiment: " << todo.size() - left.size()
@@ -278,14 +277,7 @@ int runCollect(const ExperimentOpts& o) {
   const SlurmJobs jobs = readSlurmJobs(o.collect);
   if (!r.unfinished.empty() && !submittedJobIds(jobs).empty()) {
     try {  // a report still helps without Slurm (e.g. a copied directory): squeue is optional
-      const std::map<std::string, QueuedTask> queued = queuedCells(jobs, querySqueue());
-      for (CellStatus& s : r.unfinished) {
-        const auto it = queued.find(s.cell);
-        if (it != queued.end())
-          s.queueState = it->second.jobId + "_" + std::to_string(it->second.arrayIndex) + " " +
-                         it->second.state;
-      }
-      r.queueChecked = true;
+      markQueuedCells(r, queuedCells(jobs, querySqueue()));
     } catch (const LoadError& e) {
       std::cerr << "collect: cannot check the queue: " << e.what() << "\n";
     }

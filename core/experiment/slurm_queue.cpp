@@ -102,4 +102,16 @@ std::map<std::string, QueuedTask> queuedCells(const SlurmJobs& jobs,
   return cells;
 }
 
+std::string taskLabel(const QueuedTask& t) {
+  return t.jobId + "_" + std::to_string(t.arrayIndex) + " " + t.state;
+}
+
+void markQueuedCells(CollectReport& r, const std::map<std::string, QueuedTask>& queued) {
+  for (CellStatus& s : r.unfinished) {
+    const auto it = queued.find(s.cell);
+    if (it != queued.end()) s.queueState = taskLabel(it->second);
+  }
+  r.queueChecked = true;
+}
+
 }  // namespace toponav::experiment

@@ -43,4 +43,10 @@ std::vector<std::string> submittedJobIds(const SlurmJobs& jobs);
 std::map<std::string, QueuedTask> queuedCells(const SlurmJobs& jobs,
                                               const std::vector<QueuedTask>& queue);
 
+/// "123_4 PENDING": the task and its state, as the reports show it.
+std::string taskLabel(const QueuedTask& t);
+
+/// Sets each unfinished cell's queueState from `queued` (queuedCells) and marks the report checked.
+void markQueuedCells(CollectReport& r, const std::map<std::string, QueuedTask>& queued);
+
 }  // namespace toponav::experiment

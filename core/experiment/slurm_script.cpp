@@ -260,12 +260,12 @@ void writeCollectReport(std::ostream& os, const CollectReport& r, const std::str
   if (names.empty()) {
     os << "all " << r.unfinished.size()
        << " are still in the queue; collect again when squeue lists them no more\n";
-  } else if (r.queueChecked) {
-    os << "resubmit the " << names.size() << " not in the queue:\n  "
-       << resubmitCommand(executable, outDir, names, last) << "\n";
   } else {
-    os << "if none is still queued or running (squeue --me), resubmit all of them:\n  "
-       << resubmitCommand(executable, outDir, names, last) << "\n";
+    if (r.queueChecked)
+      os << "resubmit the " << names.size() << " not in the queue:";
+    else
+      os << "if none is still queued or running (squeue --me), resubmit all of them:";
+    os << "\n  " << resubmitCommand(executable, outDir, names, last) << "\n";
   }
 }
 
