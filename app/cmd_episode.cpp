@@ -48,7 +48,7 @@ experiment::RunnerConfig runnerConfig(const EpisodeSetup& o, const std::string& 
 namespace {
 
 struct EpisodeOpts : EpisodeSetup {
-  std::string condition = "full", policy = "random";
+  std::string condition = "full", policy = "random", candidates = "not-arrived";
   std::string out, session, record;
   bool trace = false;
   std::uint64_t seed = 0;
@@ -71,14 +71,23 @@ void printSummary(std::ostream& os, const EpisodeOpts& o, const experiment::Summ
   os << std::fixed << std::setprecision(2);
   os << "scene " << o.scene << ", task " << o.task << ", condition " << o.condition << ", policy "
      << o.policy << ", " << s.episodes << " episodes\n"
-     << std::left << std::setw(10) << "success" << std::setw(10) << "genuine" << std::setw(14)
-     << "actions(med)" << std::setw(13) << "macros(med)" << std::setw(13) << "pos RMSE m"
-     << std::setw(14) << "yaw RMSE deg" << std::setw(8) << "SPL" << std::setw(10) << "progress"
+     << std::left << std::setw(10) << "success" << std::setw(10) << "genuine" << std::setw(12)
+     << "deliberate" << std::setw(14) << "actions(med)" << std::setw(13) << "macros(med)"
+     << std::setw(13) << "pos RMSE m" << std::setw(14) << "yaw RMSE deg" << std::setw(8) << "SPL"
+     << std::setw(10) << "progress"
      << "FOUNDs arrived/gave_up\n"
-     << std::setw(10) << pct(s.successRate) << std::setw(10) << pct(s.genuineRate) << std::setw(14)
-     << s.actionsMedian << std::setw(13) << s.macrosMedian << std::setw(13) << s.posRmseMedian
-     << std::setw(14) << s.yawRmseMedian << std::setw(8) << s.splMean << std::setw(10)
-     << s.progressMean << s.foundsArrived << "/" << s.foundsGaveUp << "\n";
+     << std::setw(10) << pct(s.successRate) << std::setw(10) << pct(s.genuineRate) << std::setw(12)
+     << pct(s.deliberateRate) << std::setw(14) << s.actionsMedian << std::setw(13) << s.macrosMedian
+     << std::setw(13) << s.posRmseMedian << std::setw(14) << s.yawRmseMedian << std::setw(8)
+     << s.splMean << std::setw(10) << s.progressMean << s.foundsArrived << "/" << s.foundsGaveUp
+     << "\n";
+  if (s.decisions > 0) {
+    auto share = [&](int k, int n) { return n > 0 ? pct(double(k) / n) : std::string("-"); };
+    os << "decisions " << s.decisions << ": current target offered "
+       << share(s.targetOffered, s.decisions) << ", top-ranked when offered "
+       << share(s.targetTop, s.targetOffered) << ", chosen " << share(s.targetChosen, s.decisions)
+       << ", another step's target chosen " << share(s.otherTargetChosen, s.decisions) << "\n";
+  }
 }
 
 /// Runs one episode, one CSV row per step.
@@ -111,6 +120,12 @@ Command addEpisode(CLI::App& app) {
   sub->add_option("--policy", o->policy,
                   "random, oracle, or a trained checkpoint (DIR or DIR/policy.json), greedy")
       ->capture_default_str();
+  sub->add_option("--candidates", o->candidates,
+                  "a checkpoint's action set: not-arrived (default: minus objects arrived at since "
+                  "the last progress, a give-up sits out one decision), not-chosen (the old rule) "
+                  "or all (A_t = O_t)")
+      ->capture_default_str()
+      ->check(CLI::IsMember(enumNames<control::CandidateRule>()));
   sub->add_option("--episodes", o->episodes, "number of episodes")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
@@ -121,55 +136,59 @@ Command addEpisode(CLI::App& app) {
                   "with --session: record every step into this new SQLite file");
   sub->add_flag("--trace", o->trace,
                 "also write trace-<seed>.csv per episode: phase, action and poses per step");
-  return {sub, [o, sub] {
-            if (!o->session.empty()) {
-              for (const char* flag : {"--scene", "--task", "--condition", "--policy", "--seed",
-                                       "--size", "--budget", "--episodes", "--trace"})
-                if (sub->count(flag) > 0)
-                  throw LoadError(o->session, flag,
-                                  "comes from the session file; do not combine it with --session");
-              return runSessionEpisodes(o->session, o->out, o->record);
-            }
-            if (o->out.empty()) throw LoadError("", "--out", "required (or give --session)");
-            if (!o->record.empty()) throw LoadError("", "--record", "needs --session");
-            // Before the (slow) scene load: a policy must be a known name or an existing path.
-            if (o->policy != "random" && o->policy != "oracle" && !fs::exists(o->policy))
-              throw LoadError(o->policy, "--policy",
-                              "expected random, oracle or the path of a trained checkpoint");
-            sim::Simulator s(simConfig(*o));
-            experiment::EpisodeRunner runner(s, runnerConfig(*o, o->condition));
-            auto policy = session::makePolicy(o->policy, runner);
-            std::error_code ec;
-            fs::create_directories(o->out, ec);
-            if (ec) throw LoadError(o->out, "", "cannot create directory: " + ec.message());
-            const fs::path linesPath = fs::path(o->out) / "episodes.jsonl";
-            std::ofstream lines(linesPath);
-            if (!lines) throw LoadError(linesPath.string(), "", "cannot write");
-            std::vector<experiment::EpisodeRecord> records;
-            for (int i = 0; i < o->episodes; ++i) {
-              const std::uint64_t seed = o->seed + static_cast<std::uint64_t>(i);
-              if (!o->trace) {
-                runner.run(seed, *policy);
-              } else {
-                std::ofstream csv(fs::path(o->out) / ("trace-" + std::to_string(seed) + ".csv"));
-                writeTrace(runner, seed, *policy, csv);
-              }
-              const auto& r = runner.record();
-              lines << toJson(r).dump() << '\n' << std::flush;
-              records.push_back(r);
-              std::cerr << "episode " << (i + 1) << "/" << o->episodes << " seed " << r.seed << ": "
-                        << (r.genuine   ? "genuine"
-                            : r.success ? "success"
-                                        : "failure")
-                        << ", " << r.actions << " actions, " << r.macros << " macros, "
-                        << std::fixed << std::setprecision(1) << r.wallSeconds << " s\n";
-            }
-            const auto summary = experiment::summarize(records);
-            printSummary(std::cout, *o, summary);
-            std::ofstream table(fs::path(o->out) / "summary.txt");
-            printSummary(table, *o, summary);
-            return 0;
-          }};
+  return {
+      sub, [o, sub] {
+        if (!o->session.empty()) {
+          for (const char* flag : {"--scene", "--task", "--condition", "--policy", "--seed",
+                                   "--size", "--budget", "--episodes", "--trace", "--candidates"})
+            if (sub->count(flag) > 0)
+              throw LoadError(o->session, flag,
+                              "comes from the session file; do not combine it with --session");
+          return runSessionEpisodes(o->session, o->out, o->record);
+        }
+        if (o->out.empty()) throw LoadError("", "--out", "required (or give --session)");
+        if (!o->record.empty()) throw LoadError("", "--record", "needs --session");
+        // Before the (slow) scene load: a policy must be a known name or an existing path.
+        if (o->policy != "random" && o->policy != "oracle" && !fs::exists(o->policy))
+          throw LoadError(o->policy, "--policy",
+                          "expected random, oracle or the path of a trained checkpoint");
+        sim::Simulator s(simConfig(*o));
+        experiment::EpisodeRunner runner(s, runnerConfig(*o, o->condition));
+        auto policy = session::makePolicy(
+            o->policy, runner,
+            enumFromName<control::CandidateRule>(o->candidates, "", "--candidates"));
+        std::error_code ec;
+        fs::create_directories(o->out, ec);
+        if (ec) throw LoadError(o->out, "", "cannot create directory: " + ec.message());
+        const fs::path linesPath = fs::path(o->out) / "episodes.jsonl";
+        std::ofstream lines(linesPath);
+        if (!lines) throw LoadError(linesPath.string(), "", "cannot write");
+        std::vector<experiment::EpisodeRecord> records;
+        for (int i = 0; i < o->episodes; ++i) {
+          const std::uint64_t seed = o->seed + static_cast<std::uint64_t>(i);
+          if (!o->trace) {
+            runner.run(seed, *policy);
+          } else {
+            std::ofstream csv(fs::path(o->out) / ("trace-" + std::to_string(seed) + ".csv"));
+            writeTrace(runner, seed, *policy, csv);
+          }
+          const auto& r = runner.record();
+          lines << toJson(r).dump() << '\n' << std::flush;
+          records.push_back(r);
+          std::cerr << "episode " << (i + 1) << "/" << o->episodes << " seed " << r.seed << ": "
+                    << (r.deliberate ? "deliberate"
+                        : r.genuine  ? "genuine"
+                        : r.success  ? "success"
+                                     : "failure")
+                    << ", " << r.actions << " actions, " << r.macros << " macros, " << std::fixed
+                    << std::setprecision(1) << r.wallSeconds << " s\n";
+        }
+        const auto summary = experiment::summarize(records);
+        printSummary(std::cout, *o, summary);
+        std::ofstream table(fs::path(o->out) / "summary.txt");
+        printSummary(table, *o, summary);
+        return 0;
+      }};
 }
 
 Command addBenchEpisode(CLI::App& bench) {

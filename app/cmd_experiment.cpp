@@ -72,7 +72,8 @@ void episodeFigure(const ExperimentConfig& cfg, const std::string& dir,
     }
   sim::Simulator s(cellSimConfig(cfg, c->cell));
   EpisodeRunner runner(s, cellRunnerConfig(cfg, c->cell));
-  auto policy = learning::loadGreedyPolicy(cellDir(dir, c->cell.name), numTargets(c->cell.task));
+  auto policy = learning::loadGreedyPolicy(cellDir(dir, c->cell.name), numTargets(c->cell.task),
+                                           cellTrainerConfig(cfg, c->cell).candidates);
   EpisodeTrace trace = traceEpisode(s, runner, pick->seed, *policy);
   trace.title = c->cell.name + ", seed " + std::to_string(pick->seed);
   if (trace.record.actions != pick->actions || trace.record.success != pick->success)

@@ -26,6 +26,7 @@ struct TrainOpts : EpisodeSetup {
   std::string condition = "full", out, config;
   std::uint64_t seed = 0;
   int episodes = 300, evalEvery = -1, evalEpisodes = -1, threads = 1;
+  bool dump = false;
 };
 
 void addOptions(CLI::App* sub, TrainOpts& o) {
@@ -51,6 +52,7 @@ experiment::TrainerConfig trainerConfig(const TrainOpts& o) {
   tc.dqn.threads = o.threads;
   if (o.evalEvery >= 0) tc.evalEvery = o.evalEvery;
   if (o.evalEpisodes >= 0) tc.evalEpisodes = o.evalEpisodes;
+  if (o.dump) tc.dumpTransitions = true;
   return tc;
 }
 
@@ -91,6 +93,8 @@ Command addTrain(CLI::App& app) {
   sub->add_option("--eval-episodes", o->evalEpisodes,
                   "greedy episodes per evaluation (default: the config's, 10)");
   sub->add_option("--config", o->config, "trainer config JSON (TrainerConfig fields)");
+  sub->add_flag("--dump", o->dump,
+                "also write every macro transition to OUT/transitions.bin (toponav relearn)");
   sub->add_option("--out", o->out, "output directory")->required();
   return {sub, [o] {
             sim::Simulator s(simConfig(*o));

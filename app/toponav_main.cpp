@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
                                          addReplay(app),
                                          addBenchEpisode(*app.get_subcommand("bench")),
                                          addTrain(app),
+                                         addRelearn(app),
                                          addFigure(app),
                                          addBenchTrain(*app.get_subcommand("bench")),
                                          addExperiment(app),

@@ -311,7 +311,10 @@ void MainWindow::showSnapshot(SnapshotPtr s) {
                                ? tr("no measurement")
                                : (m->accepted ? tr("<font color=green>accepted</font>")
                                               : tr("<font color=red>rejected by the gate</font>"));
-  QString state = s->finished ? (s->success ? tr("<font color=green><b>success</b></font>")
+  const QString kind = s->deliberate ? tr(" (genuine, deliberate)")
+                       : s->genuine  ? tr(" (genuine)")
+                                     : tr(" (won by a give-up)");
+  QString state = s->finished ? (s->success ? tr("<font color=green><b>success</b></font>") + kind
                                             : tr("<font color=red><b>failed</b></font>"))
                               : s->phase;
   summary_->setText(

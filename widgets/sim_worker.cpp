@@ -516,6 +516,8 @@ void SimWorker::publish() {
                           .arg(f.reached ? QStringLiteral(", reached") : QString());
   }
   snap->success = r.finished() && rec.success;
+  snap->genuine = r.finished() && rec.genuine;
+  snap->deliberate = r.finished() && rec.deliberate;
   const double n = std::max(1, sampled_);
   snap->posRmse = std::sqrt(sumPos2_ / n);
   snap->yawRmseDeg = std::sqrt(sumYaw2_ / n);

@@ -125,6 +125,8 @@ struct FrameSnapshot {
   double posRmse = 0, yawRmseDeg = 0;  ///< so far: metres, degrees
   QString lastFound;                   ///< the latest FOUND, described
   bool success = false;
+  bool genuine = false;                 ///< success with no target reached by a give-up (paper)
+  bool deliberate = false;              ///< every target reached by arriving at it (ours)
   std::vector<StepSample> samples;      ///< steps since the previous snapshot taken, ascending
   std::vector<KeypointView> keypoints;  ///< this frame's ORB keypoints (vision conditions)
   HomingView homing;

@@ -35,6 +35,14 @@ const char* enumName(E e) {
   return "?";
 }
 
+/// Every name of E, in table order (for choice lists).
+template <class E>
+std::vector<std::string> enumNames() {
+  std::vector<std::string> out;
+  for (const auto& [v, n] : EnumNames<E>::table) out.emplace_back(n);
+  return out;
+}
+
 /// Parses an enum name; throws LoadError listing the accepted names.
 template <class E>
 E enumFromName(const std::string& name, const std::string& file = {},

@@ -13,11 +13,26 @@
 
 namespace toponav::control {
 
+/// How the previous macro of the episode ended (what the agent itself knows of it).
+struct MacroOutcome {
+  int macro = -1;            ///< its index in the episode; -1: no macro yet
+  std::uint32_t chosen = 0;  ///< the object it went for
+  bool arrived = false;      ///< its FOUND was `arrived` (else `gave_up`)
+};
+
 struct DecisionInput {
   std::vector<const map::ObjectNode*> objects;  ///< known objects, in map order; never empty
   std::vector<float> progress;                  ///< one-hot g_t, length N_T
   int progressIndex = 0;                        ///< the active entry of g_t
   int step = 0;                                 ///< elementary steps so far
+  MacroOutcome last;                            ///< the previous macro
+};
+
+/// What a policy offered and how it scored it at its latest decision (for the evaluator's
+/// decision log). Policies without scores leave it empty.
+struct DecisionTrace {
+  std::vector<std::uint32_t> candidates;  ///< object ids offered, in map order
+  std::vector<float> scores;              ///< per candidate (e.g. Q); empty if none
 };
 
 /// `progress` as a one-hot vector of length numTargets (index clamped to the last entry).
@@ -31,6 +46,8 @@ class Policy {
   virtual void reset(std::uint64_t episodeSeed) = 0;
   /// One of input.objects' ids.
   virtual std::uint32_t choose(const DecisionInput& input) = 0;
+  /// The latest decision's candidates and scores; nullptr if the policy keeps none.
+  virtual const DecisionTrace* lastTrace() const { return nullptr; }
 };
 
 /// Random-Macro (paper §4): uniform over the known objects.

@@ -100,7 +100,8 @@ CellTimes runCell(const ExperimentConfig& config, const Cell& cell, const std::s
     times.trainSeconds = since(start) - t0;
     times.trainSteps = trainer.trainSteps();
     // Evaluate what the checkpoint holds (the final weights), as `toponav episode` would.
-    policy = learning::loadGreedyPolicy(dir.string(), numTargets(cell.task));
+    policy = learning::loadGreedyPolicy(dir.string(), numTargets(cell.task),
+                                        cellTrainerConfig(config, cell).candidates);
   } else {
     policy = std::make_unique<control::RandomPolicy>();
   }

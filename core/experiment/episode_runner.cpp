@@ -68,6 +68,11 @@ void EpisodeRunner::setLocalizerTuning(const localization::EkfConfig& ekf,
   localizer_->setConfig(lc);
 }
 
+void EpisodeRunner::setStepBudget(int steps) {
+  TOPONAV_ASSERT(steps > 0);
+  config_.stepBudget = steps;
+}
+
 void EpisodeRunner::begin(std::uint64_t seed, control::Policy& policy) {
   started_ = Clock::now();
   policy_ = &policy;
@@ -132,6 +137,12 @@ void EpisodeRunner::decide() {
   in.progress = control::progressOneHot(progress_, record_.numTargets);
   in.progressIndex = progress_;
   in.step = steps_;
+  if (!record_.founds.empty() && !macros_.empty()) {
+    const FoundRecord& f = record_.founds.back();
+    in.last.macro = f.macro;
+    in.last.chosen = f.chosen;
+    in.last.arrived = f.cause == enumName(control::FoundCause::Arrived);
+  }
   const std::uint32_t chosen = policy_->choose(in);
   if (!controller_.startMacro(chosen, m)) {
     TOPONAV_LOG_WARN("policy {} chose unknown object {}; exploring instead", policy_->name(),
@@ -139,12 +150,42 @@ void EpisodeRunner::decide() {
     controller_.explore();
     return;
   }
+  logDecision(in, chosen);
   MacroRecord mr;
   mr.startStep = steps_;
   mr.chosen = chosen;
   mr.progressBefore = progress_;
   macros_.push_back(mr);
   ++record_.macros;
+}
+
+void EpisodeRunner::logDecision(const control::DecisionInput& in, std::uint32_t chosen) {
+  DecisionRecord d;
+  d.macro = record_.macros;
+  d.step = steps_;
+  d.targetIndex = progress_;
+  d.chosen = chosen;
+  d.known = static_cast<int>(in.objects.size());
+  const std::uint32_t target = currentTargetId();
+  for (const auto* o : in.objects) d.targetKnown = d.targetKnown || o->id == target;
+  for (std::size_t k = 0; k < spec_.targets.size(); ++k)
+    if (static_cast<std::uint32_t>(spec_.targets[k].id) == chosen)
+      d.chosenTarget = static_cast<int>(k);
+  const control::DecisionTrace* t = policy_->lastTrace();
+  if (!t || t->candidates.empty()) {
+    d.candidates = d.known;
+    d.targetCandidate = d.targetKnown;
+  } else {
+    d.candidates = static_cast<int>(t->candidates.size());
+    for (std::size_t k = 0; k < t->candidates.size(); ++k) {
+      if (t->candidates[k] != target) continue;
+      d.targetCandidate = true;
+      if (t->scores.size() != t->candidates.size()) break;
+      d.targetRank = 1;
+      for (float q : t->scores) d.targetRank += q > t->scores[k];
+    }
+  }
+  record_.decisions.push_back(d);
 }
 
 void EpisodeRunner::onFound(const control::ControlStep& s) {
@@ -159,8 +200,9 @@ void EpisodeRunner::onFound(const control::ControlStep& s) {
   f.targetIndex = progress_;
   f.distanceToTarget = std::hypot(p.x() - target.x, p.z() - target.z);
   f.reached = f.distanceToTarget <= config_.targets.successRadius;
-  f.genuine = f.reached && s.cause == control::FoundCause::Arrived &&
-              f.chosen == static_cast<std::uint32_t>(target.id);
+  for (const auto& t : spec_.targets)
+    f.targetDistances.push_back(std::hypot(p.x() - t.x, p.z() - t.z));
+  scoreFound(f, static_cast<std::uint32_t>(target.id));
   double reward = 0;
   if (f.reached) {
     reward = rewardForReaching(config_.task, progress_);

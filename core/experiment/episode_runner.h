@@ -79,6 +79,10 @@ class EpisodeRunner {
                           const localization::KabschConfig& kabsch,
                           const localization::MapWriteGateConfig& gate);
 
+  /// Elementary actions per episode, from the next begin() on (> 0).
+  void setStepBudget(int steps);
+  int stepBudget() const { return config_.stepBudget; }
+
   /// Places the episode for `seed` and starts it with `policy` (kept by reference until the
   /// episode ends).
   void begin(std::uint64_t seed, control::Policy& policy);
@@ -111,6 +115,7 @@ class EpisodeRunner {
  private:
   void observe(Action commanded);
   void decide();
+  void logDecision(const control::DecisionInput& in, std::uint32_t chosen);
   void onFound(const control::ControlStep& s);
   void finish();
 

@@ -17,11 +17,15 @@ namespace {
 
 constexpr const char* kHeader =
     "episode,seed,success,genuine,reward,actions,macros,temperature,loss,updates,seconds,"
+    "eval_success,eval_genuine,deliberate,eval_deliberate";
+/// Written before the deliberate columns existed; its genuine columns hold the stricter rule.
+constexpr const char* kLegacyHeader =
+    "episode,seed,success,genuine,reward,actions,macros,temperature,loss,updates,seconds,"
     "eval_success,eval_genuine";
-constexpr const char* kColumns[] = {"episode", "seed",         "success",     "genuine", "reward",
-                                    "actions", "macros",       "temperature", "loss",    "updates",
-                                    "seconds", "eval_success", "eval_genuine"};
-constexpr int kNumColumns = 13;
+constexpr const char* kColumns[] = {"episode",      "seed",       "success",        "genuine",
+                                    "reward",       "actions",    "macros",         "temperature",
+                                    "loss",         "updates",    "seconds",        "eval_success",
+                                    "eval_genuine", "deliberate", "eval_deliberate"};
 
 std::vector<std::string> splitCsv(const std::string& line) {
   std::vector<std::string> out;
@@ -39,8 +43,10 @@ const char* learningCurveHeader() { return kHeader; }
 std::vector<TrainRow> readLearningCurve(const std::string& path) {
   std::istringstream in(readTextFile(path, "learning curve"));
   std::string line;
-  if (!std::getline(in, line) || line != kHeader)
+  if (!std::getline(in, line) || (line != kHeader && line != kLegacyHeader))
     throw LoadError(path, "line 1", std::string("expected the header '") + kHeader + "'");
+  const bool legacy = line == kLegacyHeader;
+  const int kNumColumns = legacy ? 13 : 15;
   std::vector<TrainRow> rows;
   for (int lineNo = 2; std::getline(in, line); ++lineNo) {
     if (line.empty()) continue;
@@ -80,6 +86,13 @@ std::vector<TrainRow> readLearningCurve(const std::string& path) {
     r.seconds = required(10);
     r.evalSuccess = optional(11, -1);
     r.evalGenuine = optional(12, -1);
+    if (legacy) {
+      r.deliberate = r.genuine;  // the old column held the stricter rule
+      r.evalDeliberate = r.evalGenuine;
+    } else {
+      r.deliberate = required(13) != 0;
+      r.evalDeliberate = optional(14, -1);
+    }
     rows.push_back(r);
   }
   return rows;

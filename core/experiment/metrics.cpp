@@ -19,18 +19,33 @@ double PoseErrorAccumulator::yawRmseDeg() const {
   return n_ ? rad2deg(std::sqrt(sumYaw2_ / n_)) : 0.0;
 }
 
+void scoreFound(FoundRecord& f, std::uint32_t targetId) {
+  f.genuine = f.reached && f.cause == "arrived";
+  f.deliberate = f.genuine && f.chosen == targetId;
+}
+
 void scoreFounds(EpisodeRecord& r) {
   int reached = 0;
-  bool allGenuine = true;
+  bool allGenuine = true, allDeliberate = true;
   for (const FoundRecord& f : r.founds) {
     if (!f.reached) continue;
     ++reached;
     allGenuine = allGenuine && f.genuine;
+    allDeliberate = allDeliberate && f.deliberate;
   }
   r.targetsReached = reached;
   r.progress = r.numTargets > 0 ? static_cast<double>(reached) / r.numTargets : 0.0;
   r.success = reached >= r.numTargets;
   r.genuine = r.success && allGenuine;
+  r.deliberate = r.success && allDeliberate;
+}
+
+void upgradeLegacyRecord(EpisodeRecord& r) {
+  for (FoundRecord& f : r.founds) {
+    f.deliberate = f.genuine;  // the old rule: reached, arrived, and chosen the target
+    f.genuine = f.reached && f.cause == "arrived";
+  }
+  scoreFounds(r);
 }
 
 double median(std::vector<double> v) {
@@ -45,7 +60,7 @@ Summary summarize(const std::vector<EpisodeRecord>& records) {
   s.episodes = static_cast<int>(records.size());
   if (records.empty()) return s;
   std::vector<double> actions, macros, pos, yaw;
-  int success = 0, genuine = 0;
+  int success = 0, genuine = 0, deliberate = 0;
   double spl = 0, progress = 0;
   for (const EpisodeRecord& r : records) {
     if (r.success) {
@@ -54,6 +69,14 @@ Summary summarize(const std::vector<EpisodeRecord>& records) {
       macros.push_back(r.macros);
     }
     if (r.genuine) ++genuine;
+    if (r.deliberate) ++deliberate;
+    for (const DecisionRecord& d : r.decisions) {
+      ++s.decisions;
+      s.targetOffered += d.targetCandidate;
+      s.targetTop += d.targetCandidate && d.targetRank == 1;
+      s.targetChosen += d.chosenTarget >= 0 && d.chosenTarget == d.targetIndex;
+      s.otherTargetChosen += d.chosenTarget >= 0 && d.chosenTarget != d.targetIndex;
+    }
     pos.push_back(r.posRmse);
     yaw.push_back(r.yawRmseDeg);
     spl += r.spl;
@@ -64,6 +87,7 @@ Summary summarize(const std::vector<EpisodeRecord>& records) {
   const double n = static_cast<double>(records.size());
   s.successRate = success / n;
   s.genuineRate = genuine / n;
+  s.deliberateRate = deliberate / n;
   s.actionsMedian = median(actions);
   s.macrosMedian = median(macros);
   s.posRmseMedian = median(pos);

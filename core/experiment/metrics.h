@@ -1,7 +1,9 @@
 #pragma once
 // Episode records and the metrics of DESIGN.md ("Definitions that the numbers depend on"):
-// success, genuine success, elementary actions over successful episodes, pose RMSE in the
-// start-aligned frame, FOUND causes, and MultiON's progress and SPL.
+// success, genuine success (the paper's Fig. 4: no target reached by a give-up), deliberate
+// success (ours, stricter: every target reached by arriving at that very object), elementary
+// actions over successful episodes, pose RMSE in the start-aligned frame, FOUND causes, MultiON's
+// progress and SPL, and a log of every macro decision.
 
 #include <cstdint>
 #include <string>
@@ -14,15 +16,17 @@ namespace toponav::experiment {
 
 /// One FOUND, as the evaluator saw it.
 struct FoundRecord {
-  int step = 0;                 ///< elementary step of the FOUND (1-based count)
-  int macro = 0;                ///< macro index in the episode
-  std::uint32_t chosen = 0;     ///< the object the macro targeted
-  std::string cause;            ///< "arrived" or "gave_up"
-  std::string reason;           ///< the controller's detail
-  int targetIndex = 0;          ///< progress index when it was declared
-  double distanceToTarget = 0;  ///< metres, true agent position to the current target
-  bool reached = false;         ///< within the success radius: progress advanced
-  bool genuine = false;         ///< reached, arrived, and chosen == the current target
+  int step = 0;                         ///< elementary step of the FOUND (1-based count)
+  int macro = 0;                        ///< macro index in the episode
+  std::uint32_t chosen = 0;             ///< the object the macro targeted
+  std::string cause;                    ///< "arrived" or "gave_up"
+  std::string reason;                   ///< the controller's detail
+  int targetIndex = 0;                  ///< progress index when it was declared
+  double distanceToTarget = 0;          ///< metres, true agent position to the current target
+  bool reached = false;                 ///< within the success radius: progress advanced
+  bool genuine = false;                 ///< reached and arrived (the paper's rule)
+  bool deliberate = false;              ///< genuine, and chosen == the current target (ours)
+  std::vector<double> targetDistances;  ///< metres, true agent position to every target
 };
 template <class V>
 void describe(V& v, FoundRecord& c) {
@@ -35,6 +39,36 @@ void describe(V& v, FoundRecord& c) {
   v("distanceToTarget", c.distanceToTarget);
   v("reached", c.reached);
   v("genuine", c.genuine);
+  v("deliberate", c.deliberate);
+  v("targetDistances", c.targetDistances);
+}
+
+/// One macro decision, as the evaluator saw it: was the current target offered, how did the
+/// policy rank it, and was the chosen object a target of some step.
+struct DecisionRecord {
+  int macro = 0;        ///< macro index in the episode
+  int step = 0;         ///< elementary steps before it
+  int targetIndex = 0;  ///< progress index at the decision
+  std::uint32_t chosen = 0;
+  int known = 0;                 ///< objects in the map
+  int candidates = 0;            ///< objects offered (known, for policies without a trace)
+  bool targetKnown = false;      ///< the current target is in the map
+  bool targetCandidate = false;  ///< ... and was offered
+  int targetRank = 0;            ///< 1 = the policy's top score; 0: not offered or no scores
+  int chosenTarget = -1;         ///< index of the task's target the chosen object is; -1: none
+};
+template <class V>
+void describe(V& v, DecisionRecord& c) {
+  v("macro", c.macro);
+  v("step", c.step);
+  v("targetIndex", c.targetIndex);
+  v("chosen", c.chosen);
+  v("known", c.known);
+  v("candidates", c.candidates);
+  v("targetKnown", c.targetKnown);
+  v("targetCandidate", c.targetCandidate);
+  v("targetRank", c.targetRank);
+  v("chosenTarget", c.chosenTarget);
 }
 
 struct EpisodeRecord {
@@ -44,8 +78,9 @@ struct EpisodeRecord {
   std::string condition;
   std::string policy;
   int numTargets = 1;
-  bool success = false;  ///< all targets reached in order within the budget
-  bool genuine = false;  ///< success, and every target-reaching FOUND genuine
+  bool success = false;     ///< all targets reached in order within the budget
+  bool genuine = false;     ///< success, and no target-reaching FOUND a give-up (paper, Fig. 4)
+  bool deliberate = false;  ///< success, and every target-reaching FOUND deliberate (ours)
   int targetsReached = 0;
   double progress = 0;       ///< targetsReached / numTargets (MultiON)
   double spl = 0;            ///< success × optimal / max(optimal, walked) (MultiON)
@@ -60,6 +95,7 @@ struct EpisodeRecord {
   int backboneNodes = 0;
   double wallSeconds = 0;
   std::vector<FoundRecord> founds;
+  std::vector<DecisionRecord> decisions;
 };
 template <class V>
 void describe(V& v, EpisodeRecord& c) {
@@ -71,6 +107,7 @@ void describe(V& v, EpisodeRecord& c) {
   v("numTargets", c.numTargets);
   v("success", c.success);
   v("genuine", c.genuine);
+  v("deliberate", c.deliberate);
   v("targetsReached", c.targetsReached);
   v("progress", c.progress);
   v("spl", c.spl);
@@ -85,6 +122,7 @@ void describe(V& v, EpisodeRecord& c) {
   v("backboneNodes", c.backboneNodes);
   v("wallSeconds", c.wallSeconds);
   v("founds", c.founds);
+  v("decisions", c.decisions);
 }
 
 /// Per-step pose errors → per-episode RMSE. Both poses in the start-aligned frame.
@@ -100,25 +138,38 @@ class PoseErrorAccumulator {
   int n_ = 0;
 };
 
-/// Fills success, genuine, targetsReached and progress from the FOUND records (a target is
-/// reached by a FOUND with reached == true; genuine needs every such FOUND genuine).
+/// Sets a FOUND's genuine and deliberate flags from its cause, reached and the target's id.
+void scoreFound(FoundRecord& f, std::uint32_t targetId);
+/// Fills success, genuine, deliberate, targetsReached and progress from the FOUND records (a
+/// target is reached by a FOUND with reached == true; genuine / deliberate need every such FOUND
+/// genuine / deliberate).
 void scoreFounds(EpisodeRecord& r);
+/// A record written before deliberate existed (its FOUNDs' `genuine` meant deliberate): moves
+/// that flag to `deliberate`, recomputes `genuine` by the paper's rule and rescores.
+void upgradeLegacyRecord(EpisodeRecord& r);
 
 /// The median (mean of the middle two for even sizes); NaN for an empty set.
 double median(std::vector<double> v);
 
 struct Summary {
   int episodes = 0;
-  double successRate = 0;    ///< fraction
-  double genuineRate = 0;    ///< fraction
-  double actionsMedian = 0;  ///< over successful episodes; NaN if none
-  double macrosMedian = 0;   ///< over successful episodes; NaN if none
-  double posRmseMedian = 0;  ///< metres, over all episodes
-  double yawRmseMedian = 0;  ///< degrees, over all episodes
+  double successRate = 0;     ///< fraction
+  double genuineRate = 0;     ///< fraction (paper's rule)
+  double deliberateRate = 0;  ///< fraction (ours)
+  double actionsMedian = 0;   ///< over successful episodes; NaN if none
+  double macrosMedian = 0;    ///< over successful episodes; NaN if none
+  double posRmseMedian = 0;   ///< metres, over all episodes
+  double yawRmseMedian = 0;   ///< degrees, over all episodes
   double splMean = 0;
   double progressMean = 0;
   int foundsArrived = 0;
   int foundsGaveUp = 0;
+  // Decision log (episodes that have one).
+  int decisions = 0;
+  int targetOffered = 0;      ///< decisions where the current target was a candidate
+  int targetTop = 0;          ///< ... and the policy's top score (rank 1)
+  int targetChosen = 0;       ///< decisions that chose the current target
+  int otherTargetChosen = 0;  ///< decisions that chose a target of another step
 };
 Summary summarize(const std::vector<EpisodeRecord>& records);
 

@@ -35,11 +35,13 @@ std::vector<TableRow> tabulate(const std::vector<CellResult>& cells) {
     for (const EpisodeRecord& r : pooled) {
       row.successes += r.success;
       row.genuines += r.genuine;
+      row.deliberates += r.deliberate;
     }
     row.summary = summarize(pooled);
     const int n = static_cast<int>(pooled.size());
     row.successCi = wilson(row.successes, n);
     row.genuineCi = wilson(row.genuines, n);
+    row.deliberateCi = wilson(row.deliberates, n);
     rows.push_back(row);
   }
   return rows;
@@ -100,7 +102,8 @@ std::string csvNumber(double v) {
 
 void writeResultsCsv(std::ostream& os, const std::vector<CellResult>& cells) {
   os << "cell,condition,task,seed,episode_seed,scene,policy,num_targets,success,genuine,"
-        "targets_reached,progress,spl,optimal_length,path_length,actions,macros,reward,pos_rmse,"
+        "deliberate,targets_reached,progress,spl,optimal_length,path_length,actions,macros,reward,"
+        "pos_rmse,"
         "yaw_rmse_deg,objects_known,backbone_nodes,founds,founds_arrived,founds_gave_up,"
         "wall_seconds\n";
   for (const CellResult& c : cells)
@@ -109,30 +112,33 @@ void writeResultsCsv(std::ostream& os, const std::vector<CellResult>& cells) {
       for (const FoundRecord& f : r.founds) arrived += f.cause == "arrived";
       os << c.cell.name << ',' << enumName(c.cell.condition) << ',' << enumName(c.cell.task) << ','
          << c.cell.seed << ',' << r.seed << ',' << r.scene << ',' << r.policy << ',' << r.numTargets
-         << ',' << r.success << ',' << r.genuine << ',' << r.targetsReached << ','
-         << csvNumber(r.progress) << ',' << csvNumber(r.spl) << ',' << csvNumber(r.optimalLength)
-         << ',' << csvNumber(r.pathLength) << ',' << r.actions << ',' << r.macros << ','
-         << csvNumber(r.reward) << ',' << csvNumber(r.posRmse) << ',' << csvNumber(r.yawRmseDeg)
-         << ',' << r.objectsKnown << ',' << r.backboneNodes << ',' << r.founds.size() << ','
-         << arrived << ',' << r.founds.size() - arrived << ',' << csvNumber(r.wallSeconds) << '\n';
+         << ',' << r.success << ',' << r.genuine << ',' << r.deliberate << ',' << r.targetsReached
+         << ',' << csvNumber(r.progress) << ',' << csvNumber(r.spl) << ','
+         << csvNumber(r.optimalLength) << ',' << csvNumber(r.pathLength) << ',' << r.actions << ','
+         << r.macros << ',' << csvNumber(r.reward) << ',' << csvNumber(r.posRmse) << ','
+         << csvNumber(r.yawRmseDeg) << ',' << r.objectsKnown << ',' << r.backboneNodes << ','
+         << r.founds.size() << ',' << arrived << ',' << r.founds.size() - arrived << ','
+         << csvNumber(r.wallSeconds) << '\n';
     }
 }
 
 void writeTableMarkdown(std::ostream& os, const std::vector<TableRow>& rows) {
   os << "| Condition | Success | Genuine succ. | Elem. actions [median] | Pos. RMSE [m] | "
-        "Yaw RMSE [deg] | n | Success 95 % CI | Genuine 95 % CI | SPL | Progress |\n"
-     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+        "Yaw RMSE [deg] | n | Success 95 % CI | Genuine 95 % CI | Deliberate succ. (ours) | "
+        "Deliberate 95 % CI | SPL | Progress |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   int task = -1;
   for (const TableRow& r : rows) {
     if (static_cast<int>(r.task) != task) {
       task = static_cast<int>(r.task);
-      os << "| *" << taskLabel(r.task) << "* |||||||||||\n";
+      os << "| *" << taskLabel(r.task) << "* |||||||||||||\n";
     }
     const Summary& s = r.summary;
     os << "| " << conditionLabel(r.condition) << " | " << percent(s.successRate) << " | "
        << percent(s.genuineRate) << " | " << fixed(s.actionsMedian, 0) << " | "
        << fixed(s.posRmseMedian, 2) << " | " << fixed(s.yawRmseMedian, 1) << " | " << s.episodes
        << " | " << interval(r.successCi) << " | " << interval(r.genuineCi) << " | "
+       << percent(s.deliberateRate) << " | " << interval(r.deliberateCi) << " | "
        << fixed(s.splMean, 2) << " | " << fixed(s.progressMean, 2) << " |\n";
   }
 }
@@ -143,23 +149,25 @@ void writeTableLatex(std::ostream& os, const std::vector<TableRow>& rows) {
     for (std::size_t i = 0; (i = s.find("–", i)) != std::string::npos;) s.replace(i, 3, "--");
     return s;
   };
-  os << "\\begin{tabular}{lcccccccccc}\n\\hline\n"
+  os << "\\begin{tabular}{lcccccccccccc}\n\\hline\n"
         "Condition & Success & Genuine & Elem.\\ actions & Pos.\\ RMSE & Yaw RMSE & $n$ & "
-        "Success & Genuine & SPL & Progress \\\\\n"
-        " & & succ.\\ & [median] & [m] & [deg] & & 95\\,\\% CI & 95\\,\\% CI & & \\\\\n\\hline\n";
+        "Success & Genuine & Delib.\\ & Delib.\\ & SPL & Progress \\\\\n"
+        " & & succ.\\ & [median] & [m] & [deg] & & 95\\,\\% CI & 95\\,\\% CI & (ours) & "
+        "95\\,\\% CI & & \\\\\n\\hline\n";
   int task = -1;
   for (const TableRow& r : rows) {
     if (static_cast<int>(r.task) != task) {
       if (task >= 0) os << "\\hline\n";
       task = static_cast<int>(r.task);
-      os << "\\multicolumn{11}{l}{\\textit{" << taskLabel(r.task) << "}} \\\\\n";
+      os << "\\multicolumn{13}{l}{\\textit{" << taskLabel(r.task) << "}} \\\\\n";
     }
     const Summary& s = r.summary;
     os << conditionLabel(r.condition) << " & " << tex(percent(s.successRate)) << " & "
        << tex(percent(s.genuineRate)) << " & " << tex(fixed(s.actionsMedian, 0)) << " & "
        << tex(fixed(s.posRmseMedian, 2)) << " & " << tex(fixed(s.yawRmseMedian, 1)) << " & "
        << s.episodes << " & " << tex(interval(r.successCi)) << " & " << tex(interval(r.genuineCi))
-       << " & " << tex(fixed(s.splMean, 2)) << " & " << tex(fixed(s.progressMean, 2)) << " \\\\\n";
+       << " & " << tex(percent(s.deliberateRate)) << " & " << tex(interval(r.deliberateCi)) << " & "
+       << tex(fixed(s.splMean, 2)) << " & " << tex(fixed(s.progressMean, 2)) << " \\\\\n";
   }
   os << "\\hline\n\\end{tabular}\n";
 }
@@ -183,6 +191,7 @@ std::vector<EpisodeRecord> readEpisodes(const std::string& path) {
       throw LoadError(path, where, e.what());
     }
     fromJson(j, r, ctx, where);
+    if (!j.contains("deliberate")) upgradeLegacyRecord(r);
     out.push_back(std::move(r));
   }
   return out;

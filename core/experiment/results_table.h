@@ -1,6 +1,7 @@
 #pragma once
 // Table 1 from finished cells: evaluation episodes pooled over seeds per condition × task type;
-// Success, Genuine succ. (with Wilson 95 % intervals), Elem. actions (median over successful
+// Success, Genuine succ. (the paper's rule) and Deliberate succ. (ours; with Wilson 95 %
+// intervals), Elem. actions (median over successful
 // episodes), Pos./Yaw RMSE (medians over all episodes), n, plus SPL and progress. Writes
 // results.csv (one row per episode), table.md and table.tex.
 
@@ -30,8 +31,8 @@ struct TableRow {
   Condition condition = Condition::Full;
   TaskType task = TaskType::One;
   int seeds = 0;  ///< cells pooled
-  int successes = 0, genuines = 0;
-  Interval successCi, genuineCi;
+  int successes = 0, genuines = 0, deliberates = 0;
+  Interval successCi, genuineCi, deliberateCi;
   Summary summary;  ///< of the pooled episodes (summary.episodes = n)
 };
 
@@ -46,7 +47,8 @@ void writeResultsCsv(std::ostream& os, const std::vector<CellResult>& cells);
 void writeTableMarkdown(std::ostream& os, const std::vector<TableRow>& rows);
 void writeTableLatex(std::ostream& os, const std::vector<TableRow>& rows);
 
-/// Reads a cell's episodes.jsonl (LoadError naming the file and line on a bad line).
+/// Reads a cell's episodes.jsonl (LoadError naming the file and line on a bad line). Records
+/// written before the deliberate column existed are upgraded (upgradeLegacyRecord).
 std::vector<EpisodeRecord> readEpisodes(const std::string& path);
 
 }  // namespace toponav::experiment

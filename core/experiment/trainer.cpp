@@ -48,6 +48,8 @@ Trainer::Trainer(EpisodeRunner& runner, const TrainerConfig& config,
       learner_(std::make_unique<learning::DqnLearner>(config_.dqn)),
       policy_(learner_->online(), true) {
   TOPONAV_ASSERT(config_.episodes >= 0 && config_.updatesPerMacro >= 0);
+  policy_.setExploration(config_.exploration);
+  policy_.setCandidateRule(config_.candidates);
   TOPONAV_ASSERT(config_.temperatureStart > 0 && config_.temperatureEnd > 0);
 }
 
@@ -57,6 +59,12 @@ double Trainer::temperature(int index) const {
   const double span = std::max(1.0, config_.annealFraction * config_.episodes);
   const double f = std::min(1.0, index / span);
   return config_.temperatureStart * std::pow(config_.temperatureEnd / config_.temperatureStart, f);
+}
+
+double Trainer::epsilon(int index) const {
+  const double span = std::max(1.0, config_.annealFraction * config_.episodes);
+  const double f = std::min(1.0, index / span);
+  return config_.epsilonStart + f * (config_.epsilonEnd - config_.epsilonStart);
 }
 
 void Trainer::addTransition(std::size_t i, learning::StatePtr next, bool done) {
@@ -71,13 +79,54 @@ void Trainer::addTransition(std::size_t i, learning::StatePtr next, bool done) {
   const int endStep = next ? next->step : runner_.steps();
   t.duration = std::max(1, endStep - d.state->step);
   t.next = std::move(next);
-  learner_->add(std::move(t));
+  learning::TransitionMeta m;
+  if (dump_) m = meta(i);
+  learner_->add(t);  // a copy (shared states): the dump writes it after the updates
   for (int u = 0; u < config_.updatesPerMacro; ++u) {
     const double loss = learner_->trainStep();
     if (std::isnan(loss)) break;
     lossSum_ += loss;
     ++lossCount_;
+    m.losses.push_back(loss);
   }
+  if (dump_) dump_->add(t, m);
+}
+
+learning::TransitionMeta Trainer::meta(std::size_t i) const {
+  learning::TransitionMeta m;
+  m.episode = episodeIndex_;
+  m.macro = static_cast<int>(i);
+  m.progressIndex = runner_.macros()[i].progressBefore;
+  for (const auto& target : runner_.spec().targets)
+    m.targetIds.push_back(static_cast<std::uint32_t>(target.id));
+  for (const FoundRecord& f : runner_.record().founds)
+    if (f.macro == static_cast<int>(i)) {
+      m.cause = f.cause;
+      m.targetDistances = f.targetDistances;
+    }
+  return m;
+}
+
+Json Trainer::dumpHeader() const {
+  Json h;
+  h["numTargets"] = config_.dqn.network.numTargets;
+  h["patchSize"] = config_.dqn.network.patchSize;
+  h["successRadius"] = runner_.config().targets.successRadius;
+  h["task"] = enumName(runner_.config().task);
+  h["trainer"] = toJson(config_);
+  h["runner"] = toJson(runner_.config());
+  h["provenance"] = toJson(provenance_);
+  return h;
+}
+
+void Trainer::openDump(const std::string& path) {
+  dump_ = std::make_unique<learning::TransitionDumpWriter>(path, dumpHeader());
+}
+
+void Trainer::closeDump() {
+  if (!dump_) return;
+  dump_->close();
+  dump_.reset();
 }
 
 TrainRow Trainer::trainEpisode(int index) {
@@ -86,9 +135,14 @@ TrainRow Trainer::trainEpisode(int index) {
   row.episode = index + 1;
   row.seed = trainEpisodeSeed(provenance_.seed, index);
   row.temperature = temperature(index);
+  row.epsilon = epsilon(index);
+  episodeIndex_ = index;
   policy_.setTemperature(row.temperature);
+  policy_.setEpsilon(row.epsilon);
   lossSum_ = 0;
   lossCount_ = 0;
+  const int evalBudget = runner_.stepBudget();
+  if (config_.trainStepBudget > 0) runner_.setStepBudget(config_.trainStepBudget);
   runner_.begin(row.seed, policy_);
   std::size_t emitted = 0;
   const auto& decisions = policy_.decisions();
@@ -110,9 +164,11 @@ TrainRow Trainer::trainEpisode(int index) {
                              runner_.progressIndex(), runner_.steps());
     addTransition(emitted, std::move(next), terminal);
   }
+  runner_.setStepBudget(evalBudget);
   const EpisodeRecord& r = runner_.record();
   row.success = r.success;
   row.genuine = r.genuine;
+  row.deliberate = r.deliberate;
   row.reward = r.reward;
   row.actions = r.actions;
   row.macros = r.macros;
@@ -127,6 +183,7 @@ TrainRow Trainer::trainEpisode(int index) {
 Summary Trainer::evaluate() {
   learning::DqnPolicy greedy(learner_->online());
   greedy.setTemperature(0);
+  greedy.setCandidateRule(config_.candidates);
   std::vector<EpisodeRecord> records;
   for (int i = 0; i < config_.evalEpisodes; ++i)
     records.push_back(runner_.run(config_.evalSeed + static_cast<std::uint64_t>(i), greedy));
@@ -159,6 +216,7 @@ void Trainer::run(const std::string& outDir,
   std::ofstream csv(csvPath);
   if (!csv) throw LoadError(csvPath.string(), "", "cannot write");
   csv << learningCurveHeader() << "\n";
+  if (config_.dumpTransitions) openDump((fs::path(outDir) / "transitions.bin").string());
 
   const auto start = Clock::now();
   int successes = 0, genuine = 0;
@@ -178,6 +236,7 @@ void Trainer::run(const std::string& outDir,
       haveEval = true;
       row.evalSuccess = lastEval.successRate;
       row.evalGenuine = lastEval.genuineRate;
+      row.evalDeliberate = lastEval.deliberateRate;
       if (lastEval.genuineRate > bestGenuine) {
         bestGenuine = lastEval.genuineRate;
         save((fs::path(outDir) / "best").string(), e + 1, &lastEval);
@@ -187,7 +246,8 @@ void Trainer::run(const std::string& outDir,
         << row.reward << ',' << row.actions << ',' << row.macros << ','
         << csvNumber(row.temperature) << ',' << csvNumber(row.loss) << ',' << row.updates << ','
         << csvNumber(row.seconds) << ',' << csvNumber(row.evalSuccess) << ','
-        << csvNumber(row.evalGenuine) << '\n'
+        << csvNumber(row.evalGenuine) << ',' << row.deliberate << ','
+        << csvNumber(row.evalDeliberate) << '\n'
         << std::flush;
     if (config_.checkpointEvery > 0 && (e + 1) % config_.checkpointEvery == 0)
       save(outDir, e + 1, haveEval ? &lastEval : nullptr);
@@ -201,6 +261,7 @@ void Trainer::run(const std::string& outDir,
     if (onEpisode) onEpisode(p, row);
   }
   save(outDir, config_.episodes, haveEval ? &lastEval : nullptr);
+  closeDump();
 }
 
 }  // namespace toponav::experiment

@@ -1,9 +1,10 @@
 #pragma once
-// Trains the macro-action DQN on EpisodeRunner episodes (paper §3.2, §4): a Boltzmann DqnPolicy
-// with a cooling temperature chooses the macros; each finished macro becomes a semi-MDP
-// transition (decision state, chosen object, the macro's reward, the next decision state, the
-// steps in between) and the learner makes a few updates right away. Periodic greedy evaluation
-// episodes on fixed seeds, a learning-curve CSV and checkpoints (latest and best) in a directory.
+// Trains the macro-action DQN on EpisodeRunner episodes (paper §3.2, §4): a DqnPolicy exploring
+// by Max-Boltzmann (annealed ε, cooling temperature) chooses the macros; each finished macro
+// becomes a semi-MDP transition (decision state, chosen object, the macro's reward, the next
+// decision state, the steps in between) and the learner makes a few updates right away. Periodic
+// greedy evaluation episodes on fixed seeds, a learning-curve CSV and checkpoints (latest and best)
+// in a directory.
 
 #include <cstdint>
 #include <functional>
@@ -16,28 +17,41 @@
 #include "core/learning/checkpoint.h"
 #include "core/learning/dqn_learner.h"
 #include "core/learning/dqn_policy.h"
+#include "core/learning/transition_dump.h"
 
 namespace toponav::experiment {
 
 struct TrainerConfig {
   learning::DqnConfig dqn;
-  int episodes = 300;             ///< training episodes
+  int episodes = 300;  ///< training episodes
+  learning::Exploration exploration = learning::Exploration::MaxBoltzmann;
+  double epsilonStart = 0.5;      ///< fraction of exploring decisions, first episode (Max-B.)
+  double epsilonEnd = 0.05;       ///< fraction, reached after annealFraction (linear)
   double temperatureStart = 0.3;  ///< Q units, Boltzmann temperature of the first episode
   double temperatureEnd = 0.02;   ///< Q units, reached after annealFraction of the episodes
   double annealFraction = 0.6;    ///< of the episodes; geometric cooling, then constant
-  int updatesPerMacro = 1;        ///< learner updates after each finished macro
-  int evalEvery = 50;             ///< training episodes between greedy evaluations (0: none)
-  int evalEpisodes = 10;          ///< greedy episodes per evaluation
-  std::uint64_t evalSeed = 500;   ///< first evaluation seed (then +1, ...)
-  int checkpointEvery = 50;       ///< episodes between checkpoints of the latest weights
+  control::CandidateRule candidates = control::CandidateRule::NotArrived;  ///< training + eval
+  int trainStepBudget = 0;       ///< elementary actions per training episode; 0: the runner's
+  bool dumpTransitions = false;  ///< run() writes outDir/transitions.bin (offline lab)
+  int updatesPerMacro = 1;       ///< learner updates after each finished macro
+  int evalEvery = 50;            ///< training episodes between greedy evaluations (0: none)
+  int evalEpisodes = 10;         ///< greedy episodes per evaluation
+  std::uint64_t evalSeed = 500;  ///< first evaluation seed (then +1, ...)
+  int checkpointEvery = 50;      ///< episodes between checkpoints of the latest weights
 };
 template <class V>
 void describe(V& v, TrainerConfig& c) {
   v("dqn", c.dqn);
   v("episodes", c.episodes);
+  v("exploration", c.exploration);
+  v("epsilonStart", c.epsilonStart);
+  v("epsilonEnd", c.epsilonEnd);
   v("temperatureStart", c.temperatureStart);
   v("temperatureEnd", c.temperatureEnd);
   v("annealFraction", c.annealFraction);
+  v("candidates", c.candidates);
+  v("trainStepBudget", c.trainStepBudget);
+  v("dumpTransitions", c.dumpTransitions);
   v("updatesPerMacro", c.updatesPerMacro);
   v("evalEvery", c.evalEvery);
   v("evalEpisodes", c.evalEpisodes);
@@ -50,16 +64,19 @@ struct TrainRow {
   int episode = 0;  ///< 1-based
   std::uint64_t seed = 0;
   bool success = false;
-  bool genuine = false;
+  bool genuine = false;     ///< paper's rule
+  bool deliberate = false;  ///< ours, stricter
   double reward = 0;
   int actions = 0;
   int macros = 0;
   double temperature = 0;
-  double loss = 0;          ///< mean Huber loss of the episode's updates (NaN: none)
-  int updates = 0;          ///< learner updates in the episode
-  double evalSuccess = -1;  ///< fraction, after this episode's evaluation (-1: none)
-  double evalGenuine = -1;  ///< fraction
-  double seconds = 0;       ///< wall time of the training episode (updates included)
+  double epsilon = 0;          ///< Max-Boltzmann's ε of the episode (not in the CSV)
+  double loss = 0;             ///< mean Huber loss of the episode's updates (NaN: none)
+  int updates = 0;             ///< learner updates in the episode
+  double evalSuccess = -1;     ///< fraction, after this episode's evaluation (-1: none)
+  double evalGenuine = -1;     ///< fraction
+  double evalDeliberate = -1;  ///< fraction
+  double seconds = 0;          ///< wall time of the training episode (updates included)
 };
 
 /// Running totals, reported after every training episode.
@@ -85,8 +102,9 @@ class Trainer {
   const TrainerConfig& config() const { return config_; }
   learning::DqnLearner& learner() { return *learner_; }
 
-  /// Temperature of training episode `index` (0-based).
+  /// Temperature and Max-Boltzmann ε of training episode `index` (0-based).
   double temperature(int index) const;
+  double epsilon(int index) const;
   /// One Boltzmann training episode with its updates.
   TrainRow trainEpisode(int index);
   /// Greedy episodes on the evaluation seeds.
@@ -96,12 +114,20 @@ class Trainer {
   void run(const std::string& outDir,
            const std::function<void(const TrainProgress&, const TrainRow&)>& onEpisode = {});
 
+  /// From now on every transition also goes to a dump at `path` (run() opens
+  /// outDir/transitions.bin itself when config.dumpTransitions); closed by run() or closeDump().
+  void openDump(const std::string& path);
+  void closeDump();
+  /// The dump's header: N_T, patch side, this trainer's config and the runner's.
+  Json dumpHeader() const;
+
   /// Environment steps and seconds spent in training episodes so far.
   long long trainSteps() const { return trainSteps_; }
   double trainSeconds() const { return trainSeconds_; }
 
  private:
   void addTransition(std::size_t i, learning::StatePtr next, bool done);
+  learning::TransitionMeta meta(std::size_t i) const;
   void save(const std::string& dir, int episodes, const Summary* eval);
 
   EpisodeRunner& runner_;
@@ -109,6 +135,8 @@ class Trainer {
   learning::CheckpointInfo provenance_;
   std::unique_ptr<learning::DqnLearner> learner_;
   learning::DqnPolicy policy_;
+  std::unique_ptr<learning::TransitionDumpWriter> dump_;
+  int episodeIndex_ = 0;
   double lossSum_ = 0;
   int lossCount_ = 0;
   long long trainSteps_ = 0;

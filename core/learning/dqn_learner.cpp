@@ -1,5 +1,6 @@
 #include "core/learning/dqn_learner.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
@@ -111,7 +112,13 @@ std::vector<float> DqnLearner::targets(const std::vector<const Transition*>& bat
     double bootstrap = 0;
     if (begin[i + 1] > begin[i]) {
       float best = -std::numeric_limits<float>::infinity();
-      for (std::size_t j = begin[i]; j < begin[i + 1]; ++j) best = std::max(best, q[j]);
+      if (config_.doubleDqn) {
+        const std::vector<float> online = online_->evaluate(*t.next);
+        const auto a = std::max_element(online.begin(), online.end()) - online.begin();
+        best = q[begin[i] + static_cast<std::size_t>(a)];
+      } else {
+        for (std::size_t j = begin[i]; j < begin[i + 1]; ++j) best = std::max(best, q[j]);
+      }
       bootstrap = std::pow(config_.gamma, t.duration) * best;
     }
     y[i] = static_cast<float>(t.reward + bootstrap);

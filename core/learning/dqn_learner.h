@@ -1,6 +1,7 @@
 #pragma once
 // DQN over semi-MDP transitions (paper §3.2): target y = r + γ^k · max_{a'} Q_target(s', a')
-// over the next state's object set (no bootstrap when done), Huber loss on the chosen object's
+// over the next state's object set (no bootstrap when done; Double DQN as an option: a' by the
+// online network, its value from the target network), Huber loss on the chosen object's
 // Q, Adam, global gradient-norm clipping, a target network copied every targetSyncEvery updates.
 // k counts elementary steps, so a long macro (a detour, a give-up after the time-out) is worth
 // less than a short one that reaches the same state; γ is per step and close to 1.
@@ -28,6 +29,7 @@ struct DqnConfig {
   int replayCapacity = 20000;   ///< transitions kept
   int warmupTransitions = 100;  ///< transitions before the first update
   int targetSyncEvery = 500;    ///< updates between copies into the target network
+  bool doubleDqn = false;       ///< the online network picks a', the target network scores it
   int threads = 1;              ///< torch intra-op threads
   std::uint64_t seed = 1;       ///< initial weights and minibatch draws
 };
@@ -42,6 +44,7 @@ void describe(V& v, DqnConfig& c) {
   v("replayCapacity", c.replayCapacity);
   v("warmupTransitions", c.warmupTransitions);
   v("targetSyncEvery", c.targetSyncEvery);
+  v("doubleDqn", c.doubleDqn);
   v("threads", c.threads);
   v("seed", c.seed);
 }

@@ -28,6 +28,11 @@ int boltzmannIndex(const std::vector<float>& q, double temperature, double u) {
   return static_cast<int>(q.size()) - 1;
 }
 
+int maxBoltzmannIndex(const std::vector<float>& q, double epsilon, double temperature,
+                      double explore, double u) {
+  return explore < epsilon ? boltzmannIndex(q, temperature, u) : greedyIndex(q);
+}
+
 DqnPolicy::DqnPolicy(const QNetwork& net, bool record)
     : net_(net), recorder_(net.config().patchSize), record_(record) {}
 
@@ -38,25 +43,8 @@ void DqnPolicy::reset(std::uint64_t episodeSeed) {
   rng_ = RandomStream(episodeSeed, "dqn-policy");
   recorder_.reset();
   decisions_.clear();
-  chosen_.clear();
-  chosenProgress_ = -1;
-}
-
-control::DecisionInput DqnPolicy::candidates(const control::DecisionInput& input) {
-  if (input.progressIndex != chosenProgress_) {
-    chosen_.clear();
-    chosenProgress_ = input.progressIndex;
-  }
-  if (!excludeChosen_) return input;
-  control::DecisionInput out = input;
-  out.objects.clear();
-  for (const auto* o : input.objects)
-    if (!chosen_.count(o->id)) out.objects.push_back(o);
-  if (out.objects.empty()) {  // every known object was chosen: start over
-    chosen_.clear();
-    out.objects = input.objects;
-  }
-  return out;
+  candidates_.reset();
+  trace_ = {};
 }
 
 StatePtr DqnPolicy::capture(const map::TopologicalMap& map, const std::vector<float>& progress,
@@ -67,27 +55,38 @@ StatePtr DqnPolicy::capture(const map::TopologicalMap& map, const std::vector<fl
   in.progressIndex = progressIndex;
   in.step = step;
   if (in.objects.empty()) return recorder_.capture(in);
-  // Same candidate rule as choose(), without touching the chosen set.
-  const auto savedChosen = chosen_;
-  const int savedProgress = chosenProgress_;
-  StatePtr s = recorder_.capture(candidates(in));
-  chosen_ = savedChosen;
-  chosenProgress_ = savedProgress;
-  return s;
+  // Same candidate rule as choose(), on a copy: the episode's exclusions stay as they are. No
+  // new macro outcome: this is the state of a macro cut off by the step budget.
+  control::CandidateSet peek = candidates_;
+  in.objects = peek.filter(in);
+  return recorder_.capture(in);
 }
 
 std::uint32_t DqnPolicy::choose(const control::DecisionInput& input) {
   TOPONAV_ASSERT(!input.objects.empty());
-  StatePtr state = recorder_.capture(candidates(input));
+  control::DecisionInput in = input;
+  in.objects = candidates_.filter(input);
+  StatePtr state = recorder_.capture(in);
   std::vector<float> q = net_.evaluate(*state);
-  const int a = temperature_ > 0 ? boltzmannIndex(q, temperature_, rng_.uniform()) : greedyIndex(q);
+  int a = greedyIndex(q);
+  if (temperature_ > 0 && exploration_ == Exploration::Softmax) {
+    a = boltzmannIndex(q, temperature_, rng_.uniform());
+  } else if (temperature_ > 0) {
+    // Both draws every time, so the stream does not depend on which branch was taken.
+    const double explore = rng_.uniform(), u = rng_.uniform();
+    a = maxBoltzmannIndex(q, epsilon_, temperature_, explore, u);
+  }
   const std::uint32_t id = state->objects[static_cast<std::size_t>(a)].id;
-  chosen_.insert(id);
+  candidates_.chose(id);
+  trace_.candidates.clear();
+  for (const auto& o : state->objects) trace_.candidates.push_back(o.id);
+  trace_.scores = q;
   if (record_) decisions_.push_back({std::move(state), a, std::move(q)});
   return id;
 }
 
-std::unique_ptr<DqnPolicy> loadGreedyPolicy(const std::string& path, int numTargets) {
+std::unique_ptr<DqnPolicy> loadGreedyPolicy(const std::string& path, int numTargets,
+                                            control::CandidateRule rule) {
   Checkpoint c = loadCheckpoint(path);
   if (c.net->config().numTargets != numTargets)
     throw LoadError(c.json, "network.numTargets",
@@ -95,6 +94,7 @@ std::unique_ptr<DqnPolicy> loadGreedyPolicy(const std::string& path, int numTarg
                         " target(s), the task has " + std::to_string(numTargets));
   auto p = std::make_unique<DqnPolicy>(std::unique_ptr<const QNetwork>(std::move(c.net)));
   p->setTemperature(0);
+  p->setCandidateRule(rule);
   return p;
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/common/pose2.h"
+#include "core/control/candidates.h"
 #include "core/control/policy.h"
 #include "core/experiment/episode_runner.h"
 #include "core/session/session.h"
@@ -41,8 +42,9 @@ struct StepRecord {
 std::uint64_t chainHash(std::uint64_t previous, const StepRecord& r);
 
 /// "oracle", "random" or a checkpoint path (already resolved), for `runner`'s task.
-std::unique_ptr<control::Policy> makePolicy(const std::string& policy,
-                                            experiment::EpisodeRunner& runner);
+std::unique_ptr<control::Policy> makePolicy(
+    const std::string& policy, experiment::EpisodeRunner& runner,
+    control::CandidateRule rule = control::CandidateRule::NotArrived);
 
 class SessionRun {
  public:

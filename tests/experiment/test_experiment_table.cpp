@@ -108,8 +108,11 @@ TEST(ResultsTable, MarkdownAndLatexLayout) {
   EXPECT_NE(t.find("Full (ours) & 60.0\\% & 40.0\\% & 200 & 3.00 & 30.0 & 5 & 23.1--88.2"),
             std::string::npos)
       << t;
-  EXPECT_NE(t.find("\\multicolumn{11}{l}{\\textit{2 Targets, immediate reward}}"),
+  EXPECT_NE(t.find("\\multicolumn{13}{l}{\\textit{2 Targets, immediate reward}}"),
             std::string::npos);
+  // The stricter rule is its own column, named as ours, after the paper's.
+  EXPECT_LT(m.find("Genuine succ."), m.find("Deliberate succ. (ours)"));
+  EXPECT_NE(t.find("Delib."), std::string::npos);
   for (std::size_t i = t.find('%'); i != std::string::npos; i = t.find('%', i + 1))
     EXPECT_EQ(t[i - 1], '\\') << "unescaped % at " << i;  // LaTeX would drop the rest
 }

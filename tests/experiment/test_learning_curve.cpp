@@ -43,9 +43,9 @@ TrainRow row(int episode, bool success, bool genuine, int actions, double temper
 TEST(LearningCurve, ReadsEveryFieldAndTheEmptyOnes) {
   const std::string path = writeCsv("read", std::string(learningCurveHeader()) +
                                                 "\n"
-                                                "1,2000000,1,0,2,5442,44,0.3,,0,20.7097,,\n"
+                                                "1,2000000,1,0,2,5442,44,0.3,,0,20.7097,,,1,\n"
                                                 "2,2000001,0,0,0.5,10000,80,0.25,0.0193,50,16.5,1,"
-                                                "0.4\n");
+                                                "0.4,0,0.3\n");
   const auto rows = readLearningCurve(path);
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0].episode, 1);
@@ -61,7 +61,11 @@ TEST(LearningCurve, ReadsEveryFieldAndTheEmptyOnes) {
   EXPECT_DOUBLE_EQ(rows[0].seconds, 20.7097);
   EXPECT_EQ(rows[0].evalSuccess, -1);
   EXPECT_EQ(rows[0].evalGenuine, -1);
+  EXPECT_TRUE(rows[0].deliberate);
+  EXPECT_EQ(rows[0].evalDeliberate, -1);
   EXPECT_FALSE(rows[1].success);
+  EXPECT_FALSE(rows[1].deliberate);
+  EXPECT_DOUBLE_EQ(rows[1].evalDeliberate, 0.3);
   EXPECT_DOUBLE_EQ(rows[1].reward, 0.5);
   EXPECT_DOUBLE_EQ(rows[1].loss, 0.0193);
   EXPECT_EQ(rows[1].updates, 50);
@@ -69,17 +73,29 @@ TEST(LearningCurve, ReadsEveryFieldAndTheEmptyOnes) {
   EXPECT_DOUBLE_EQ(rows[1].evalGenuine, 0.4);
 }
 
+TEST(LearningCurve, ReadsTheLegacyHeaderWhoseGenuineWasTheStricterRule) {
+  const std::string path = writeCsv(
+      "legacy",
+      "episode,seed,success,genuine,reward,actions,macros,temperature,loss,updates,seconds,"
+      "eval_success,eval_genuine\n1,2000000,1,1,2,5442,44,0.3,,0,20.7,0.5,0.25\n");
+  const auto rows = readLearningCurve(path);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_TRUE(rows[0].deliberate);
+  EXPECT_DOUBLE_EQ(rows[0].evalDeliberate, 0.25);
+  EXPECT_DOUBLE_EQ(rows[0].evalGenuine, 0.25);
+}
+
 TEST(LearningCurve, ErrorsNameTheFileLineAndColumn) {
   const std::string head = std::string(learningCurveHeader()) + "\n";
-  const std::string good = "1,2000000,1,0,2,5442,44,0.3,,0,20.7,,\n";
+  const std::string good = "1,2000000,1,0,2,5442,44,0.3,,0,20.7,,,0,\n";
   std::string p = writeCsv("header", "episode,seed\n" + good);
   EXPECT_NE(loadError(p).find(p + ": line 1: expected the header"), std::string::npos)
       << loadError(p);
   p = writeCsv("fields", head + good + "2,2000001,1,0,2,5442,44,0.3,,0,20.7\n");
-  EXPECT_EQ(loadError(p), p + ": line 3: expected 13 fields, got 11");
-  p = writeCsv("number", head + "1,2000000,1,0,2,many,44,0.3,,0,20.7,,\n");
+  EXPECT_EQ(loadError(p), p + ": line 3: expected 15 fields, got 11");
+  p = writeCsv("number", head + "1,2000000,1,0,2,many,44,0.3,,0,20.7,,,0,\n");
   EXPECT_EQ(loadError(p), p + ": line 2, column actions: expected a number, got 'many'");
-  p = writeCsv("missing", head + "1,2000000,,0,2,5442,44,0.3,,0,20.7,,\n");
+  p = writeCsv("missing", head + "1,2000000,,0,2,5442,44,0.3,,0,20.7,,,0,\n");
   EXPECT_EQ(loadError(p), p + ": line 2, column success: missing value");
   EXPECT_NE(loadError(p + ".none").find("cannot open learning curve"), std::string::npos);
 }

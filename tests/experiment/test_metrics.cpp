@@ -13,12 +13,16 @@ using namespace toponav::experiment;
 
 namespace {
 
+/// A FOUND for the current target `target` (whose object id is 100 + target), choosing the
+/// target object itself or another one.
 FoundRecord found(int target, bool reached, bool arrived, bool atTarget) {
   FoundRecord f;
   f.targetIndex = target;
   f.reached = reached;
   f.cause = arrived ? "arrived" : "gave_up";
-  f.genuine = reached && arrived && atTarget;
+  const std::uint32_t targetId = 100u + static_cast<std::uint32_t>(target);
+  f.chosen = atTarget ? targetId : 7u;
+  scoreFound(f, targetId);
   return f;
 }
 
@@ -31,29 +35,94 @@ EpisodeRecord episode(int numTargets, std::vector<FoundRecord> founds, int actio
   return r;
 }
 
-TEST(Metrics, SuccessGenuineAndGiveUp) {
-  // Arrived at the target: genuine success.
+TEST(Metrics, SuccessGenuineDeliberateAndGiveUp) {
+  // Arrived at the target: genuine and deliberate.
   const auto a = episode(1, {found(0, true, true, true)});
   EXPECT_TRUE(a.success);
   EXPECT_TRUE(a.genuine);
-  // A give-up FOUND that happened to land within the radius: success, not genuine.
+  EXPECT_TRUE(a.deliberate);
+  // A give-up FOUND that happened to land within the radius: success, neither genuine nor
+  // deliberate (the paper's "share won by give-ups").
   const auto b = episode(1, {found(0, false, false, false), found(0, true, false, false)});
   EXPECT_TRUE(b.success);
   EXPECT_FALSE(b.genuine);
-  // Arrived at another object near the target: success by the radius, not genuine.
+  EXPECT_FALSE(b.deliberate);
+  // Arrived at another object near the target: genuine by the paper's rule, not deliberate.
   const auto c = episode(1, {found(0, true, true, false)});
   EXPECT_TRUE(c.success);
-  EXPECT_FALSE(c.genuine);
+  EXPECT_TRUE(c.genuine);
+  EXPECT_FALSE(c.deliberate);
   // Two targets, only the first reached: failure with progress 1/2.
   const auto d = episode(2, {found(0, true, true, true), found(1, false, true, false)});
   EXPECT_FALSE(d.success);
   EXPECT_FALSE(d.genuine);
+  EXPECT_FALSE(d.deliberate);
   EXPECT_EQ(d.targetsReached, 1);
   EXPECT_DOUBLE_EQ(d.progress, 0.5);
   // Two targets, the second by a give-up: success, not genuine.
   const auto e = episode(2, {found(0, true, true, true), found(1, true, false, false)});
   EXPECT_TRUE(e.success);
   EXPECT_FALSE(e.genuine);
+  EXPECT_FALSE(e.deliberate);
+  // Three targets: arrived at the first, gave up far away, arrived beside the second, arrived
+  // at the third. Genuine (no target reached by a give-up), not deliberate (the second).
+  const auto f = episode(3, {found(0, true, true, true), found(1, false, false, true),
+                             found(1, true, true, false), found(2, true, true, true)});
+  EXPECT_TRUE(f.genuine);
+  EXPECT_FALSE(f.deliberate);
+  // Give-ups that reach nothing never count against either.
+  const auto g = episode(2, {found(0, false, false, false), found(0, true, true, true),
+                             found(1, false, false, true), found(1, true, true, true)});
+  EXPECT_TRUE(g.genuine);
+  EXPECT_TRUE(g.deliberate);
+  const Summary s = summarize({a, b, c, d, e, f, g});
+  EXPECT_DOUBLE_EQ(s.successRate, 6.0 / 7);
+  EXPECT_DOUBLE_EQ(s.genuineRate, 4.0 / 7);     // a, c, f, g
+  EXPECT_DOUBLE_EQ(s.deliberateRate, 2.0 / 7);  // a, g
+}
+
+TEST(Metrics, LegacyRecordsAreRescoredByThePapersRule) {
+  // Written before the deliberate column: `genuine` held the stricter rule.
+  EpisodeRecord r;
+  r.numTargets = 2;
+  FoundRecord beside;  // arrived beside the first target (chosen another object)
+  beside.reached = true;
+  beside.cause = "arrived";
+  beside.genuine = false;
+  FoundRecord at;  // arrived at the second target
+  at.reached = true;
+  at.cause = "arrived";
+  at.genuine = true;
+  r.founds = {beside, at};
+  scoreFounds(r);
+  EXPECT_FALSE(r.genuine);
+  upgradeLegacyRecord(r);
+  EXPECT_TRUE(r.genuine);
+  EXPECT_FALSE(r.deliberate);
+  EXPECT_TRUE(r.founds[0].genuine);
+  EXPECT_FALSE(r.founds[0].deliberate);
+  EXPECT_TRUE(r.founds[1].deliberate);
+}
+
+TEST(Metrics, DecisionLogCounts) {
+  EpisodeRecord r;
+  DecisionRecord offeredTop;  // the target offered, ranked first, chosen
+  offeredTop.targetIndex = 1;
+  offeredTop.targetCandidate = true;
+  offeredTop.targetRank = 1;
+  offeredTop.chosenTarget = 1;
+  DecisionRecord offeredLow = offeredTop;  // offered, ranked third, chose the first target
+  offeredLow.targetRank = 3;
+  offeredLow.chosenTarget = 0;
+  DecisionRecord absent;  // not offered, chose a non-target
+  absent.targetIndex = 1;
+  r.decisions = {offeredTop, offeredLow, absent};
+  const Summary s = summarize({r});
+  EXPECT_EQ(s.decisions, 3);
+  EXPECT_EQ(s.targetOffered, 2);
+  EXPECT_EQ(s.targetTop, 1);
+  EXPECT_EQ(s.targetChosen, 1);
+  EXPECT_EQ(s.otherTargetChosen, 1);
 }
 
 TEST(Metrics, RewardsOfTheTaskTypes) {

@@ -30,10 +30,27 @@ void expectConsistent(const EpisodeRecord& r, const RunnerConfig& rc) {
   for (const FoundRecord& f : r.founds) {
     EXPECT_EQ(f.reached, f.distanceToTarget <= rc.targets.successRadius);
     EXPECT_EQ(f.targetIndex, reached);  // progress advances only on a reached target
-    if (f.genuine) {
-      EXPECT_EQ(f.cause, "arrived");
+    EXPECT_EQ(f.genuine, f.reached && f.cause == "arrived");
+    if (f.deliberate) {
+      EXPECT_TRUE(f.genuine);
     }
+    ASSERT_EQ(f.targetDistances.size(), static_cast<std::size_t>(r.numTargets));
+    EXPECT_DOUBLE_EQ(f.targetDistances[static_cast<std::size_t>(f.targetIndex)],
+                     f.distanceToTarget);
     reached += f.reached;
+  }
+  // One decision record per macro, in order, with a consistent view of the target.
+  ASSERT_EQ(r.decisions.size(), static_cast<std::size_t>(r.macros));
+  for (std::size_t i = 0; i < r.decisions.size(); ++i) {
+    const DecisionRecord& d = r.decisions[i];
+    EXPECT_EQ(d.macro, static_cast<int>(i));
+    EXPECT_LE(d.candidates, d.known);
+    if (d.targetCandidate) {
+      EXPECT_TRUE(d.targetKnown);
+    }
+    if (d.chosenTarget == d.targetIndex) {
+      EXPECT_TRUE(d.targetCandidate);
+    }
   }
   EXPECT_EQ(r.targetsReached, reached);
   EXPECT_EQ(r.success, reached == r.numTargets);

@@ -107,7 +107,7 @@ TEST(DqnPolicy, RecordsDecisionsAndChoosesTheArgmaxWhenGreedy) {
   EXPECT_TRUE(policy.decisions().empty());
 }
 
-TEST(DqnPolicy, CandidatesAreTheObjectsNotChosenSinceProgressChanged) {
+TEST(DqnPolicy, NotChosenOffersTheObjectsNotChosenSinceProgressChanged) {
   setTorchThreads(1);
   QNetworkConfig nc;
   nc.numTargets = 2;
@@ -122,6 +122,7 @@ TEST(DqnPolicy, CandidatesAreTheObjectsNotChosenSinceProgressChanged) {
   in.progress = {1.0f, 0.0f};
   const std::size_t n = d.objects.size();
   DqnPolicy policy(net, true);
+  policy.setCandidateRule(control::CandidateRule::NotChosen);
   policy.reset(1);
   // Greedy over an unchanging map: every object once, in falling Q order, then again.
   std::set<std::uint32_t> seen;
@@ -144,11 +145,69 @@ TEST(DqnPolicy, CandidatesAreTheObjectsNotChosenSinceProgressChanged) {
   EXPECT_EQ(policy.decisions().back().state->objects.size(), n);
   // The paper's A_t = O_t: the argmax again and again.
   DqnPolicy all(net, true);
-  all.setExcludeChosen(false);
+  all.setCandidateRule(control::CandidateRule::All);
   all.reset(1);
   const std::uint32_t a = all.choose(in);
   EXPECT_EQ(all.choose(in), a);
   EXPECT_EQ(all.decisions().back().state->objects.size(), n);
+}
+
+TEST(DqnPolicy, NotArrivedRetriesAGiveUpAfterOneDecisionButNotAnArrival) {
+  setTorchThreads(1);
+  QNetworkConfig nc;
+  nc.patchSize = 16;
+  nc.convChannels = {8, 16};
+  nc.featureSize = 16;
+  QNetwork net(nc, 5);
+  RandomStream rng(4);
+  std::uint32_t id = 1;
+  const Draw d = draw(rng, id, 0);
+  control::DecisionInput in = input(d, 0);
+  in.progress = {1.0f};
+  const std::size_t n = d.objects.size();
+  DqnPolicy policy(net, true);  // the default rule
+  EXPECT_EQ(policy.candidateRule(), control::CandidateRule::NotArrived);
+  policy.reset(1);
+  const std::uint32_t best = policy.choose(in);  // greedy: the top Q
+  EXPECT_EQ(policy.lastTrace()->candidates.size(), n);
+  // It gave up: the next decision offers everything else, the one after that it again.
+  in.last = {0, best, false};
+  const std::uint32_t second = policy.choose(in);
+  EXPECT_NE(second, best);
+  EXPECT_EQ(policy.lastTrace()->candidates.size(), n - 1);
+  in.last = {1, second, false};
+  EXPECT_EQ(policy.choose(in), best);
+  EXPECT_EQ(policy.lastTrace()->candidates.size(), n - 1);  // `second` sits out now
+  // It arrived at `best`: not offered again while g_t stays.
+  in.last = {2, best, true};
+  EXPECT_EQ(policy.choose(in), second);
+  in.last = {3, second, true};
+  const std::uint32_t third = policy.choose(in);
+  EXPECT_NE(third, best);
+  EXPECT_NE(third, second);
+  EXPECT_EQ(policy.lastTrace()->candidates.size(), n - 2);
+  EXPECT_EQ(policy.lastTrace()->scores.size(), n - 2);
+}
+
+TEST(PolicyChoice, MaxBoltzmannIsGreedyExceptForAnEpsilonShareOfSoftmaxDraws) {
+  // q = {0, ln 3}: softmax {1/4, 3/4}. With ε = 0.2 the non-greedy index 0 comes up with
+  // probability ε · 1/4 = 0.05; index 1 with 0.8 + 0.2 · 3/4 = 0.95.
+  const std::vector<float> q = {0.0f, static_cast<float>(std::log(3.0))};
+  EXPECT_EQ(maxBoltzmannIndex(q, 0.2, 1.0, 0.2, 0.0), 1);   // explore >= ε: greedy
+  EXPECT_EQ(maxBoltzmannIndex(q, 0.2, 1.0, 0.19, 0.1), 0);  // exploring, softmax picks 0
+  EXPECT_EQ(maxBoltzmannIndex(q, 0.2, 1.0, 0.19, 0.3), 1);
+  RandomStream rng(99);
+  const int draws = 200000;
+  int zero = 0;
+  for (int i = 0; i < draws; ++i) {
+    const double e = rng.uniform(), u = rng.uniform();
+    zero += maxBoltzmannIndex(q, 0.2, 1.0, e, u) == 0;
+  }
+  // Binomial sd = sqrt(0.05 · 0.95 / 200000) ≈ 0.0005: five sd either side.
+  EXPECT_NEAR(static_cast<double>(zero) / draws, 0.05, 0.0025);
+  // ε = 0 never explores; ε = 1 is the pure softmax.
+  EXPECT_EQ(maxBoltzmannIndex(q, 0.0, 1.0, 0.0, 0.0), 1);
+  EXPECT_EQ(maxBoltzmannIndex(q, 1.0, 1.0, 0.999, 0.1), boltzmannIndex(q, 1.0, 0.1));
 }
 
 TEST(DqnPolicy, LearnsToPickTheAlwaysRewardedAppearance) {

@@ -7,8 +7,11 @@
 #include <fstream>
 
 #include "core/assets/furniture_catalog.h"
+#include "core/common/files.h"
 #include "core/experiment/learning_curve.h"
 #include "core/experiment/trainer.h"
+#include "core/learning/offline_lab.h"
+#include "tests/temp_dir.h"
 
 using namespace toponav;
 using namespace toponav::experiment;
@@ -59,7 +62,11 @@ TEST(Trainer, TransitionsFollowTheEpisodesMacros) {
   rc.condition = localization::PoseCondition::GtPose;
   rc.stepBudget = 700;
   EpisodeRunner runner(sim, rc);
-  Trainer trainer(runner, smallTrainer(), info());
+  TrainerConfig tc = smallTrainer();
+  // The old rule: the object just chosen is never a candidate of the next decision (checked
+  // below on the last, cut-off macro).
+  tc.candidates = control::CandidateRule::NotChosen;
+  Trainer trainer(runner, tc, info());
   EXPECT_EQ(trainer.config().dqn.network.numTargets, 2);  // N_T from the task
   EXPECT_DOUBLE_EQ(trainer.temperature(0), trainer.config().temperatureStart);
   EXPECT_LT(trainer.temperature(1), trainer.temperature(0));
@@ -148,6 +155,78 @@ TEST(Trainer, RunWritesTheCurveAndLoadableCheckpoints) {
     EXPECT_EQ(c.training["episodes"], 2);
   }
   fs::remove_all(dir);
+}
+
+TEST(Trainer, DumpReloadsBitIdenticallyAndAnOfflineReplayReproducesTheLiveLoss) {
+  if (!haveCatalog()) GTEST_SKIP() << "furniture catalogs missing: run scripts/setup.sh";
+  sim::Simulator sim(smallSim());
+  RunnerConfig rc;
+  rc.task = TaskType::TwoImmediate;
+  rc.condition = localization::PoseCondition::GtPose;
+  rc.stepBudget = 500;
+  EpisodeRunner runner(sim, rc);
+  TrainerConfig tc = smallTrainer();
+  tc.dumpTransitions = true;
+  tc.updatesPerMacro = 2;
+  tc.evalEvery = 0;
+  Trainer trainer(runner, tc, info());
+  const fs::path dir = test::freshTempDir("trainer_dump");
+  trainer.run(dir.string());
+  const std::string path = (dir / "transitions.bin").string();
+  const learning::TransitionDump dump = learning::readTransitionDump(path);
+  ASSERT_EQ(dump.records.size(), trainer.learner().replay().size());
+  EXPECT_EQ(learning::dumpEpisodes(dump), 2);
+  EXPECT_EQ(dump.header["numTargets"], 2);
+  std::vector<double> live;
+  for (std::size_t i = 0; i < dump.records.size(); ++i) {
+    const auto& d = dump.records[i];
+    const auto& t = trainer.learner().replay().at(i);
+    EXPECT_EQ(d.t.action, t.action);
+    EXPECT_EQ(d.t.reward, t.reward);
+    EXPECT_EQ(d.t.duration, t.duration);
+    EXPECT_EQ(d.t.done, t.done);
+    ASSERT_EQ(d.t.state->objects.size(), t.state->objects.size());
+    for (std::size_t k = 0; k < t.state->objects.size(); ++k) {
+      ASSERT_EQ(d.t.state->objects[k].patches.size(), t.state->objects[k].patches.size());
+      for (std::size_t p = 0; p < t.state->objects[k].patches.size(); ++p)
+        EXPECT_EQ(d.t.state->objects[k].patches[p]->rgb, t.state->objects[k].patches[p]->rgb);
+    }
+    EXPECT_EQ(d.meta.targetIds.size(), 2u);
+    if (!d.meta.cause.empty()) {
+      EXPECT_EQ(d.meta.targetDistances.size(), 2u);
+    }
+    live.insert(live.end(), d.meta.losses.begin(), d.meta.losses.end());
+  }
+  EXPECT_EQ(static_cast<std::int64_t>(live.size()), trainer.learner().updates());
+  // Written again from what was read: the same bytes.
+  const std::string again = (dir / "again.bin").string();
+  {
+    learning::TransitionDumpWriter w(again, dump.header);
+    for (const auto& d : dump.records) w.add(d.t, d.meta);
+    w.close();
+  }
+  std::string a, b;
+  ASSERT_TRUE(readFile(path, a));
+  ASSERT_TRUE(readFile(again, b));
+  EXPECT_TRUE(a == b) << a.size() << " vs " << b.size() << " bytes";
+  // A fresh learner with the live config, fed the dump in order, makes the same updates.
+  learning::OfflineVariant v = learning::liveVariant(dump, path);
+  EXPECT_EQ(v.updatesPerMacro, 2);
+  v.dqn.network.numTargets = 2;
+  learning::DqnLearner fresh(v.dqn);
+  const std::vector<double> offline =
+      learning::replayDump(dump, learning::dumpEpisodes(dump), v.updatesPerMacro, fresh);
+  ASSERT_EQ(offline.size(), live.size());
+  ASSERT_FALSE(live.empty());
+  for (std::size_t i = 0; i < live.size(); ++i) EXPECT_DOUBLE_EQ(offline[i], live[i]) << i;
+  // A cut file is refused with the reason.
+  std::ofstream(dir / "cut.bin", std::ios::binary) << a.substr(0, a.size() - 5);
+  try {
+    learning::readTransitionDump((dir / "cut.bin").string());
+    ADD_FAILURE() << "a truncated dump was accepted";
+  } catch (const LoadError& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+  }
 }
 
 TEST(TrainerConfig, JsonRoundTrip) {
