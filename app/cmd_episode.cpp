@@ -49,6 +49,7 @@ namespace {
 
 struct EpisodeOpts : EpisodeSetup {
   std::string condition = "full", policy = "random", candidates = "not-arrived";
+  int giveUpLimit = 2;
   std::string out, session, record;
   bool trace = false;
   std::uint64_t seed = 0;
@@ -126,6 +127,11 @@ Command addEpisode(CLI::App& app) {
                   "or all (A_t = O_t)")
       ->capture_default_str()
       ->check(CLI::IsMember(enumNames<control::CandidateRule>()));
+  sub->add_option("--give-up-limit", o->giveUpLimit,
+                  "not-arrived: give-ups on one object after which it is left out like an "
+                  "arrival (0: never)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
   sub->add_option("--episodes", o->episodes, "number of episodes")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
@@ -136,59 +142,60 @@ Command addEpisode(CLI::App& app) {
                   "with --session: record every step into this new SQLite file");
   sub->add_flag("--trace", o->trace,
                 "also write trace-<seed>.csv per episode: phase, action and poses per step");
-  return {
-      sub, [o, sub] {
-        if (!o->session.empty()) {
-          for (const char* flag : {"--scene", "--task", "--condition", "--policy", "--seed",
-                                   "--size", "--budget", "--episodes", "--trace", "--candidates"})
-            if (sub->count(flag) > 0)
-              throw LoadError(o->session, flag,
-                              "comes from the session file; do not combine it with --session");
-          return runSessionEpisodes(o->session, o->out, o->record);
-        }
-        if (o->out.empty()) throw LoadError("", "--out", "required (or give --session)");
-        if (!o->record.empty()) throw LoadError("", "--record", "needs --session");
-        // Before the (slow) scene load: a policy must be a known name or an existing path.
-        if (o->policy != "random" && o->policy != "oracle" && !fs::exists(o->policy))
-          throw LoadError(o->policy, "--policy",
-                          "expected random, oracle or the path of a trained checkpoint");
-        sim::Simulator s(simConfig(*o));
-        experiment::EpisodeRunner runner(s, runnerConfig(*o, o->condition));
-        auto policy = session::makePolicy(
-            o->policy, runner,
-            enumFromName<control::CandidateRule>(o->candidates, "", "--candidates"));
-        std::error_code ec;
-        fs::create_directories(o->out, ec);
-        if (ec) throw LoadError(o->out, "", "cannot create directory: " + ec.message());
-        const fs::path linesPath = fs::path(o->out) / "episodes.jsonl";
-        std::ofstream lines(linesPath);
-        if (!lines) throw LoadError(linesPath.string(), "", "cannot write");
-        std::vector<experiment::EpisodeRecord> records;
-        for (int i = 0; i < o->episodes; ++i) {
-          const std::uint64_t seed = o->seed + static_cast<std::uint64_t>(i);
-          if (!o->trace) {
-            runner.run(seed, *policy);
-          } else {
-            std::ofstream csv(fs::path(o->out) / ("trace-" + std::to_string(seed) + ".csv"));
-            writeTrace(runner, seed, *policy, csv);
-          }
-          const auto& r = runner.record();
-          lines << toJson(r).dump() << '\n' << std::flush;
-          records.push_back(r);
-          std::cerr << "episode " << (i + 1) << "/" << o->episodes << " seed " << r.seed << ": "
-                    << (r.deliberate ? "deliberate"
-                        : r.genuine  ? "genuine"
-                        : r.success  ? "success"
-                                     : "failure")
-                    << ", " << r.actions << " actions, " << r.macros << " macros, " << std::fixed
-                    << std::setprecision(1) << r.wallSeconds << " s\n";
-        }
-        const auto summary = experiment::summarize(records);
-        printSummary(std::cout, *o, summary);
-        std::ofstream table(fs::path(o->out) / "summary.txt");
-        printSummary(table, *o, summary);
-        return 0;
-      }};
+  return {sub, [o, sub] {
+            if (!o->session.empty()) {
+              for (const char* flag :
+                   {"--scene", "--task", "--condition", "--policy", "--seed", "--size", "--budget",
+                    "--episodes", "--trace", "--candidates", "--give-up-limit"})
+                if (sub->count(flag) > 0)
+                  throw LoadError(o->session, flag,
+                                  "comes from the session file; do not combine it with --session");
+              return runSessionEpisodes(o->session, o->out, o->record);
+            }
+            if (o->out.empty()) throw LoadError("", "--out", "required (or give --session)");
+            if (!o->record.empty()) throw LoadError("", "--record", "needs --session");
+            // Before the (slow) scene load: a policy must be a known name or an existing path.
+            if (o->policy != "random" && o->policy != "oracle" && !fs::exists(o->policy))
+              throw LoadError(o->policy, "--policy",
+                              "expected random, oracle or the path of a trained checkpoint");
+            sim::Simulator s(simConfig(*o));
+            experiment::EpisodeRunner runner(s, runnerConfig(*o, o->condition));
+            control::CandidateConfig cc;
+            cc.rule = enumFromName<control::CandidateRule>(o->candidates, "", "--candidates");
+            cc.giveUpLimit = o->giveUpLimit;
+            auto policy = session::makePolicy(o->policy, runner, cc);
+            std::error_code ec;
+            fs::create_directories(o->out, ec);
+            if (ec) throw LoadError(o->out, "", "cannot create directory: " + ec.message());
+            const fs::path linesPath = fs::path(o->out) / "episodes.jsonl";
+            std::ofstream lines(linesPath);
+            if (!lines) throw LoadError(linesPath.string(), "", "cannot write");
+            std::vector<experiment::EpisodeRecord> records;
+            for (int i = 0; i < o->episodes; ++i) {
+              const std::uint64_t seed = o->seed + static_cast<std::uint64_t>(i);
+              if (!o->trace) {
+                runner.run(seed, *policy);
+              } else {
+                std::ofstream csv(fs::path(o->out) / ("trace-" + std::to_string(seed) + ".csv"));
+                writeTrace(runner, seed, *policy, csv);
+              }
+              const auto& r = runner.record();
+              lines << toJson(r).dump() << '\n' << std::flush;
+              records.push_back(r);
+              std::cerr << "episode " << (i + 1) << "/" << o->episodes << " seed " << r.seed << ": "
+                        << (r.deliberate ? "deliberate"
+                            : r.genuine  ? "genuine"
+                            : r.success  ? "success"
+                                         : "failure")
+                        << ", " << r.actions << " actions, " << r.macros << " macros, "
+                        << std::fixed << std::setprecision(1) << r.wallSeconds << " s\n";
+            }
+            const auto summary = experiment::summarize(records);
+            printSummary(std::cout, *o, summary);
+            std::ofstream table(fs::path(o->out) / "summary.txt");
+            printSummary(table, *o, summary);
+            return 0;
+          }};
 }
 
 Command addBenchEpisode(CLI::App& bench) {

@@ -21,6 +21,7 @@ namespace {
 struct RelearnOpts {
   std::string dump, variants, out;
   double heldOut = 0.2;
+  bool partial = false;
 };
 
 /// The variants file: {"variants": [{"name": …, "dqn": {…}, "updatesPerMacro": …}, …]}; each
@@ -74,9 +75,11 @@ Command addRelearn(CLI::App& app) {
   sub->add_option("--held-out", o->heldOut, "fraction of the episodes scored but not trained on")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.9));
+  sub->add_flag("--partial", o->partial,
+                "read a dump still being written: its complete records (else: truncated)");
   sub->add_option("--out", o->out, "directory for relearn.md and relearn.json");
   return {sub, [o] {
-            const learning::TransitionDump dump = learning::readTransitionDump(o->dump);
+            const learning::TransitionDump dump = learning::readTransitionDump(o->dump, o->partial);
             const auto variants = readVariants(o->variants, learning::liveVariant(dump, o->dump));
             std::cerr << "relearn: " << dump.records.size() << " transitions in "
                       << learning::dumpEpisodes(dump) << " episodes, " << variants.size()
@@ -85,7 +88,7 @@ Command addRelearn(CLI::App& app) {
             Json all = Json::array();
             for (const auto& v : variants) {
               std::cerr << "relearn: " << v.name << " ..." << std::flush;
-              results.push_back(learning::runVariant(dump, v, o->heldOut));
+              results.push_back(learning::runVariant(dump, v, o->heldOut, o->dump));
               const auto& r = results.back();
               std::cerr << " " << std::fixed << std::setprecision(0) << r.seconds << " s\n";
               Json j;

@@ -5,6 +5,7 @@ namespace toponav::control {
 void CandidateSet::reset() {
   progress_ = -1;
   excluded_.clear();
+  giveUps_.clear();
   held_.reset();
   lastSeenMacro_ = -1;
 }
@@ -18,22 +19,26 @@ std::vector<const map::ObjectNode*> CandidateSet::filter(const DecisionInput& in
     // A new g_t: the previous macro (if it reached the target) belongs to the old one.
     progress_ = input.progressIndex;
     excluded_.clear();
+    giveUps_.clear();
     held_.reset();
-  } else if (rule_ == CandidateRule::NotArrived && input.last.macro > lastSeenMacro_) {
+  } else if (config_.rule == CandidateRule::NotArrived && input.last.macro > lastSeenMacro_) {
     held_.reset();
-    if (input.last.arrived)
-      excluded_.insert(input.last.chosen);
+    const std::uint32_t id = input.last.chosen;
+    const int limit = config_.giveUpLimit;
+    if (input.last.arrived || (limit > 0 && ++giveUps_[id] >= limit))
+      excluded_.insert(id);
     else
-      held_ = input.last.chosen;
+      held_ = id;
   }
   lastSeenMacro_ = std::max(lastSeenMacro_, input.last.macro);
-  if (rule_ == CandidateRule::All) return input.objects;
+  if (config_.rule == CandidateRule::All) return input.objects;
   std::vector<const map::ObjectNode*> out;
   for (const auto* o : input.objects)
     if (!excluded(o->id)) out.push_back(o);
   if (out.empty()) {
     // Everything is excluded: offer all again (NotChosen starts its cycle over).
     excluded_.clear();
+    giveUps_.clear();
     held_.reset();
     out = input.objects;
   }
@@ -41,7 +46,7 @@ std::vector<const map::ObjectNode*> CandidateSet::filter(const DecisionInput& in
 }
 
 void CandidateSet::chose(std::uint32_t id) {
-  if (rule_ == CandidateRule::NotChosen) excluded_.insert(id);
+  if (config_.rule == CandidateRule::NotChosen) excluded_.insert(id);
 }
 
 }  // namespace toponav::control

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <set>
 #include <utility>
@@ -33,13 +34,26 @@ struct toponav::EnumNames<toponav::control::CandidateRule> {
 
 namespace toponav::control {
 
+struct CandidateConfig {
+  CandidateRule rule = CandidateRule::NotArrived;
+  /// NotArrived: give-ups on one object (since g_t changed) after which it is left out like an
+  /// arrival; 0: never (each give-up sits out one decision only).
+  int giveUpLimit = 2;
+};
+template <class V>
+void describe(V& v, CandidateConfig& c) {
+  v("rule", c.rule);
+  v("giveUpLimit", c.giveUpLimit);
+}
+
 /// Tracks one episode's exclusions. Copyable, so a caller can ask "what would the candidates
 /// be" on a copy without changing the episode's state.
 class CandidateSet {
  public:
-  explicit CandidateSet(CandidateRule rule = CandidateRule::NotArrived) : rule_(rule) {}
-  CandidateRule rule() const { return rule_; }
-  void setRule(CandidateRule r) { rule_ = r; }
+  explicit CandidateSet(CandidateConfig config = {}) : config_(config) {}
+  explicit CandidateSet(CandidateRule rule) : config_{rule} {}
+  const CandidateConfig& config() const { return config_; }
+  void setConfig(const CandidateConfig& c) { config_ = c; }
   /// A new episode.
   void reset();
   /// Takes in the previous macro's outcome (input.last) and returns the candidates among
@@ -52,11 +66,12 @@ class CandidateSet {
  private:
   bool excluded(std::uint32_t id) const;
 
-  CandidateRule rule_;
-  int progress_ = -1;                  ///< g_t index the sets belong to
-  std::set<std::uint32_t> excluded_;   ///< arrived at (NotArrived) or chosen (NotChosen)
-  std::optional<std::uint32_t> held_;  ///< gave up on, left out of this decision (NotArrived)
-  int lastSeenMacro_ = -1;             ///< input.last.macro already taken in
+  CandidateConfig config_;
+  std::map<std::uint32_t, int> giveUps_;  ///< per object, since g_t changed (NotArrived)
+  int progress_ = -1;                     ///< g_t index the sets belong to
+  std::set<std::uint32_t> excluded_;      ///< arrived at (NotArrived) or chosen (NotChosen)
+  std::optional<std::uint32_t> held_;     ///< gave up on, left out of this decision (NotArrived)
+  int lastSeenMacro_ = -1;                ///< input.last.macro already taken in
 };
 
 }  // namespace toponav::control

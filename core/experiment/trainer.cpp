@@ -49,7 +49,7 @@ Trainer::Trainer(EpisodeRunner& runner, const TrainerConfig& config,
       policy_(learner_->online(), true) {
   TOPONAV_ASSERT(config_.episodes >= 0 && config_.updatesPerMacro >= 0);
   policy_.setExploration(config_.exploration);
-  policy_.setCandidateRule(config_.candidates);
+  policy_.setCandidates(config_.candidates);
   TOPONAV_ASSERT(config_.temperatureStart > 0 && config_.temperatureEnd > 0);
 }
 
@@ -80,8 +80,11 @@ void Trainer::addTransition(std::size_t i, learning::StatePtr next, bool done) {
   t.duration = std::max(1, endStep - d.state->step);
   t.next = std::move(next);
   learning::TransitionMeta m;
-  if (dump_) m = meta(i);
-  learner_->add(t);  // a copy (shared states): the dump writes it after the updates
+  if (dump_ || config_.relabel) m = meta(i);
+  episodeSlots_.push_back(learner_->add(t));  // a copy (shared states): the dump needs it later
+  if (config_.relabel)
+    for (learning::Transition& c : learning::relabelled(t, m, relabelSpec()))
+      learner_->add(std::move(c));
   for (int u = 0; u < config_.updatesPerMacro; ++u) {
     const double loss = learner_->trainStep();
     if (std::isnan(loss)) break;
@@ -107,8 +110,17 @@ learning::TransitionMeta Trainer::meta(std::size_t i) const {
   return m;
 }
 
+learning::RelabelSpec Trainer::relabelSpec() const {
+  learning::RelabelSpec s;
+  for (int k = 0; k < config_.dqn.network.numTargets; ++k)
+    s.rewards.push_back(rewardForReaching(runner_.config().task, k));
+  s.successRadius = runner_.config().targets.successRadius;
+  return s;
+}
+
 Json Trainer::dumpHeader() const {
   Json h;
+  h["rewards"] = relabelSpec().rewards;
   h["numTargets"] = config_.dqn.network.numTargets;
   h["patchSize"] = config_.dqn.network.patchSize;
   h["successRadius"] = runner_.config().targets.successRadius;
@@ -137,6 +149,7 @@ TrainRow Trainer::trainEpisode(int index) {
   row.temperature = temperature(index);
   row.epsilon = epsilon(index);
   episodeIndex_ = index;
+  episodeSlots_.clear();
   policy_.setTemperature(row.temperature);
   policy_.setEpsilon(row.epsilon);
   lossSum_ = 0;
@@ -163,6 +176,8 @@ TrainRow Trainer::trainEpisode(int index) {
       next = policy_.capture(runner_.map(), control::progressOneHot(runner_.progressIndex(), nt),
                              runner_.progressIndex(), runner_.steps());
     addTransition(emitted, std::move(next), terminal);
+    // A completed episode's Monte-Carlo returns (used by dqn.mcMix > 0).
+    if (terminal) learning::assignReturns(learner_->replay(), episodeSlots_, config_.dqn.gamma);
   }
   runner_.setStepBudget(evalBudget);
   const EpisodeRecord& r = runner_.record();
@@ -183,7 +198,7 @@ TrainRow Trainer::trainEpisode(int index) {
 Summary Trainer::evaluate() {
   learning::DqnPolicy greedy(learner_->online());
   greedy.setTemperature(0);
-  greedy.setCandidateRule(config_.candidates);
+  greedy.setCandidates(config_.candidates);
   std::vector<EpisodeRecord> records;
   for (int i = 0; i < config_.evalEpisodes; ++i)
     records.push_back(runner_.run(config_.evalSeed + static_cast<std::uint64_t>(i), greedy));

@@ -17,6 +17,7 @@
 #include "core/learning/checkpoint.h"
 #include "core/learning/dqn_learner.h"
 #include "core/learning/dqn_policy.h"
+#include "core/learning/relabel.h"
 #include "core/learning/transition_dump.h"
 
 namespace toponav::experiment {
@@ -25,14 +26,15 @@ struct TrainerConfig {
   learning::DqnConfig dqn;
   int episodes = 300;  ///< training episodes
   learning::Exploration exploration = learning::Exploration::MaxBoltzmann;
-  double epsilonStart = 0.5;      ///< fraction of exploring decisions, first episode (Max-B.)
-  double epsilonEnd = 0.05;       ///< fraction, reached after annealFraction (linear)
-  double temperatureStart = 0.3;  ///< Q units, Boltzmann temperature of the first episode
-  double temperatureEnd = 0.02;   ///< Q units, reached after annealFraction of the episodes
-  double annealFraction = 0.6;    ///< of the episodes; geometric cooling, then constant
-  control::CandidateRule candidates = control::CandidateRule::NotArrived;  ///< training + eval
+  double epsilonStart = 0.5;            ///< fraction of exploring decisions, first episode (Max-B.)
+  double epsilonEnd = 0.05;             ///< fraction, reached after annealFraction (linear)
+  double temperatureStart = 0.3;        ///< Q units, Boltzmann temperature of the first episode
+  double temperatureEnd = 0.02;         ///< Q units, reached after annealFraction of the episodes
+  double annealFraction = 0.6;          ///< of the episodes; geometric cooling, then constant
+  control::CandidateConfig candidates;  ///< the action set, in training and evaluation
   int trainStepBudget = 0;       ///< elementary actions per training episode; 0: the runner's
   bool dumpTransitions = false;  ///< run() writes outDir/transitions.bin (offline lab)
+  bool relabel = false;  ///< ours, beyond the paper: each macro also for every other g (relabel.h)
   int updatesPerMacro = 1;       ///< learner updates after each finished macro
   int evalEvery = 50;            ///< training episodes between greedy evaluations (0: none)
   int evalEpisodes = 10;         ///< greedy episodes per evaluation
@@ -52,6 +54,7 @@ void describe(V& v, TrainerConfig& c) {
   v("candidates", c.candidates);
   v("trainStepBudget", c.trainStepBudget);
   v("dumpTransitions", c.dumpTransitions);
+  v("relabel", c.relabel);
   v("updatesPerMacro", c.updatesPerMacro);
   v("evalEvery", c.evalEvery);
   v("evalEpisodes", c.evalEpisodes);
@@ -118,7 +121,9 @@ class Trainer {
   /// outDir/transitions.bin itself when config.dumpTransitions); closed by run() or closeDump().
   void openDump(const std::string& path);
   void closeDump();
-  /// The dump's header: N_T, patch side, this trainer's config and the runner's.
+  /// The reward for reaching each target of the runner's task, and the success radius.
+  learning::RelabelSpec relabelSpec() const;
+  /// The dump's header: N_T, patch side, rewards, this trainer's config and the runner's.
   Json dumpHeader() const;
 
   /// Environment steps and seconds spent in training episodes so far.
@@ -136,6 +141,7 @@ class Trainer {
   std::unique_ptr<learning::DqnLearner> learner_;
   learning::DqnPolicy policy_;
   std::unique_ptr<learning::TransitionDumpWriter> dump_;
+  std::vector<std::size_t> episodeSlots_;  ///< replay slots of this episode's transitions
   int episodeIndex_ = 0;
   double lossSum_ = 0;
   int lossCount_ = 0;

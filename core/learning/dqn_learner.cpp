@@ -121,7 +121,10 @@ std::vector<float> DqnLearner::targets(const std::vector<const Transition*>& bat
       }
       bootstrap = std::pow(config_.gamma, t.duration) * best;
     }
-    y[i] = static_cast<float>(t.reward + bootstrap);
+    double yi = t.reward + bootstrap;
+    if (config_.mcMix > 0 && std::isfinite(t.mcReturn))
+      yi = (1.0 - config_.mcMix) * yi + config_.mcMix * t.mcReturn;
+    y[i] = static_cast<float>(yi);
   }
   return y;
 }

@@ -2,7 +2,8 @@
 // DQN over semi-MDP transitions (paper §3.2): target y = r + γ^k · max_{a'} Q_target(s', a')
 // over the next state's object set (no bootstrap when done; Double DQN as an option: a' by the
 // online network, its value from the target network), Huber loss on the chosen object's
-// Q, Adam, global gradient-norm clipping, a target network copied every targetSyncEvery updates.
+// Q (optionally mixed with the Monte-Carlo return of completed episodes, Ostrovski et al. 2017),
+// Adam, global gradient-norm clipping, a target network copied every targetSyncEvery updates.
 // k counts elementary steps, so a long macro (a detour, a give-up after the time-out) is worth
 // less than a short one that reaches the same state; γ is per step and close to 1.
 // The target network is fixed between syncs, so its per-patch CNN features are cached by patch
@@ -30,6 +31,7 @@ struct DqnConfig {
   int warmupTransitions = 100;  ///< transitions before the first update
   int targetSyncEvery = 500;    ///< updates between copies into the target network
   bool doubleDqn = false;       ///< the online network picks a', the target network scores it
+  double mcMix = 0;             ///< β: y = (1 − β) y_TD + β G where G is known (0: the paper)
   int threads = 1;              ///< torch intra-op threads
   std::uint64_t seed = 1;       ///< initial weights and minibatch draws
 };
@@ -45,6 +47,7 @@ void describe(V& v, DqnConfig& c) {
   v("warmupTransitions", c.warmupTransitions);
   v("targetSyncEvery", c.targetSyncEvery);
   v("doubleDqn", c.doubleDqn);
+  v("mcMix", c.mcMix);
   v("threads", c.threads);
   v("seed", c.seed);
 }
@@ -61,7 +64,8 @@ class DqnLearner {
   const QNetwork& target() const { return *target_; }
 
   ReplayBuffer& replay() { return replay_; }
-  void add(Transition t) { replay_.push(std::move(t)); }
+  /// Adds to the replay; returns the slot (for assignReturns).
+  std::size_t add(Transition t) { return replay_.push(std::move(t)); }
   /// Whether the replay holds enough transitions for trainStep().
   bool ready() const;
   /// Samples a minibatch and makes one update; returns its loss (NaN if not ready).

@@ -86,7 +86,7 @@ std::uint32_t DqnPolicy::choose(const control::DecisionInput& input) {
 }
 
 std::unique_ptr<DqnPolicy> loadGreedyPolicy(const std::string& path, int numTargets,
-                                            control::CandidateRule rule) {
+                                            const control::CandidateConfig& candidates) {
   Checkpoint c = loadCheckpoint(path);
   if (c.net->config().numTargets != numTargets)
     throw LoadError(c.json, "network.numTargets",
@@ -94,7 +94,7 @@ std::unique_ptr<DqnPolicy> loadGreedyPolicy(const std::string& path, int numTarg
                         " target(s), the task has " + std::to_string(numTargets));
   auto p = std::make_unique<DqnPolicy>(std::unique_ptr<const QNetwork>(std::move(c.net)));
   p->setTemperature(0);
-  p->setCandidateRule(rule);
+  p->setCandidates(candidates);
   return p;
 }
 

@@ -62,8 +62,8 @@ class DqnPolicy : public control::Policy {
   /// Max-Boltzmann's ε (fraction of exploring decisions; unused by Softmax).
   void setEpsilon(double e) { epsilon_ = e; }
   void setExploration(Exploration e) { exploration_ = e; }
-  void setCandidateRule(control::CandidateRule r) { candidates_.setRule(r); }
-  control::CandidateRule candidateRule() const { return candidates_.rule(); }
+  void setCandidates(const control::CandidateConfig& c) { candidates_.setConfig(c); }
+  const control::CandidateConfig& candidates() const { return candidates_.config(); }
   const control::DecisionTrace* lastTrace() const override { return &trace_; }
 
   /// Decisions of the current episode (only when recording).
@@ -89,9 +89,8 @@ class DqnPolicy : public control::Policy {
 
 /// A greedy policy from a checkpoint (DIR, DIR/policy.json or DIR/policy.pt) for a task of
 /// `numTargets` targets; LoadError if the file is bad or was trained for another N_T.
-std::unique_ptr<DqnPolicy> loadGreedyPolicy(
-    const std::string& path, int numTargets,
-    control::CandidateRule rule = control::CandidateRule::NotArrived);
+std::unique_ptr<DqnPolicy> loadGreedyPolicy(const std::string& path, int numTargets,
+                                            const control::CandidateConfig& candidates = {});
 
 }  // namespace toponav::learning
 

@@ -28,6 +28,8 @@ OfflineVariant liveVariant(const TransitionDump& dump, const std::string& file) 
   if (h["trainer"].contains("updatesPerMacro"))
     fromJson(h["trainer"]["updatesPerMacro"], v.updatesPerMacro, ctx,
              "header.trainer.updatesPerMacro");
+  if (h["trainer"].contains("relabel"))
+    fromJson(h["trainer"]["relabel"], v.relabel, ctx, "header.trainer.relabel");
   return v;
 }
 
@@ -37,17 +39,35 @@ int dumpEpisodes(const TransitionDump& dump) {
   return n;
 }
 
+RelabelSpec dumpRelabelSpec(const TransitionDump& dump, const std::string& file) {
+  const Json& h = dump.header;
+  if (!h.contains("rewards") || !h["rewards"].is_array())
+    throw LoadError(file, "header.rewards", "missing (the dump predates relabelling)");
+  RelabelSpec s;
+  JsonReadContext ctx{file, {}};
+  fromJson(h["rewards"], s.rewards, ctx, "header.rewards");
+  if (h.contains("successRadius"))
+    fromJson(h["successRadius"], s.successRadius, ctx, "header.successRadius");
+  return s;
+}
+
 std::vector<double> replayDump(const TransitionDump& dump, int episodes, int updatesPerMacro,
-                               DqnLearner& learner) {
+                               DqnLearner& learner, const RelabelSpec* relabel) {
   std::vector<double> losses;
-  for (const DumpedTransition& r : dump.records) {
+  std::vector<std::size_t> slots;
+  for (std::size_t i = 0; i < dump.records.size(); ++i) {
+    const DumpedTransition& r = dump.records[i];
     if (r.meta.episode >= episodes) continue;
-    learner.add(r.t);
+    if (r.meta.macro == 0) slots.clear();
+    slots.push_back(learner.add(r.t));
+    if (relabel)
+      for (Transition& c : relabelled(r.t, r.meta, *relabel)) learner.add(std::move(c));
     for (int u = 0; u < updatesPerMacro; ++u) {
       const double loss = learner.trainStep();
       if (std::isnan(loss)) break;  // not warm yet, as live
       losses.push_back(loss);
     }
+    if (r.t.done) assignReturns(learner.replay(), slots, learner.config().gamma);
   }
   return losses;
 }
@@ -74,7 +94,8 @@ DecisionScore scoreDecisions(const QNetwork& net, const TransitionDump& dump, in
   return s;
 }
 
-OfflineResult runVariant(const TransitionDump& dump, OfflineVariant v, double heldOutFraction) {
+OfflineResult runVariant(const TransitionDump& dump, OfflineVariant v, double heldOutFraction,
+                         const std::string& file) {
   TOPONAV_ASSERT(heldOutFraction >= 0 && heldOutFraction < 1);
   const auto t0 = std::chrono::steady_clock::now();
   const int episodes = dumpEpisodes(dump);
@@ -86,7 +107,10 @@ OfflineResult runVariant(const TransitionDump& dump, OfflineVariant v, double he
   if (dump.header.contains("numTargets") && dump.header["numTargets"].is_number_integer())
     v.dqn.network.numTargets = dump.header["numTargets"].get<int>();
   DqnLearner learner(v.dqn);
-  const std::vector<double> losses = replayDump(dump, r.trainEpisodes, v.updatesPerMacro, learner);
+  RelabelSpec spec;
+  if (v.relabel) spec = dumpRelabelSpec(dump, file);
+  const std::vector<double> losses =
+      replayDump(dump, r.trainEpisodes, v.updatesPerMacro, learner, v.relabel ? &spec : nullptr);
   for (const auto& d : dump.records) r.transitions += d.meta.episode < r.trainEpisodes;
   r.updates = static_cast<int>(losses.size());
   r.meanLoss = meanOf(losses, 0);

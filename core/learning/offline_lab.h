@@ -11,6 +11,7 @@
 
 #include "core/common/json_util.h"
 #include "core/learning/dqn_learner.h"
+#include "core/learning/relabel.h"
 #include "core/learning/transition_dump.h"
 
 namespace toponav::learning {
@@ -19,12 +20,14 @@ struct OfflineVariant {
   std::string name = "live";  ///< label in the table
   DqnConfig dqn;              ///< network.numTargets comes from the dump
   int updatesPerMacro = 1;    ///< learner updates after each replayed transition
+  bool relabel = false;       ///< also learn every macro for the other progress steps (ours)
 };
 template <class V>
 void describe(V& v, OfflineVariant& c) {
   v("name", c.name);
   v("dqn", c.dqn);
   v("updatesPerMacro", c.updatesPerMacro);
+  v("relabel", c.relabel);
 }
 
 /// Greedy choices on decision states.
@@ -51,13 +54,18 @@ struct OfflineResult {
 OfflineVariant liveVariant(const TransitionDump& dump, const std::string& file);
 /// Episodes in the dump (1 + the largest episode index; 0 when empty).
 int dumpEpisodes(const TransitionDump& dump);
+/// The reward per target and success radius the dump's header records (LoadError if missing).
+RelabelSpec dumpRelabelSpec(const TransitionDump& dump, const std::string& file);
 /// Replays the transitions of episodes < `episodes` in order through `learner` (a fresh one
-/// for a faithful replay), `updatesPerMacro` updates after each; the loss of every update.
+/// for a faithful replay), `updatesPerMacro` updates after each, as the live trainer did:
+/// relabelled copies when `relabel` is given, Monte-Carlo returns when a completed episode
+/// ends. Returns the loss of every update.
 std::vector<double> replayDump(const TransitionDump& dump, int episodes, int updatesPerMacro,
-                               DqnLearner& learner);
+                               DqnLearner& learner, const RelabelSpec* relabel = nullptr);
 /// Greedy choices of `net` on the decision states of episodes [from, to).
 DecisionScore scoreDecisions(const QNetwork& net, const TransitionDump& dump, int from, int to);
 /// One variant: trains on the first (1 - heldOutFraction) of the episodes, scores both parts.
-OfflineResult runVariant(const TransitionDump& dump, OfflineVariant v, double heldOutFraction);
+OfflineResult runVariant(const TransitionDump& dump, OfflineVariant v, double heldOutFraction,
+                         const std::string& file = "dump");
 
 }  // namespace toponav::learning

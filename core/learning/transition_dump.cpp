@@ -173,7 +173,7 @@ void TransitionDumpWriter::close() {
   if (!out_) throw LoadError(path_, "", "write failed");
 }
 
-TransitionDump readTransitionDump(const std::string& path) {
+TransitionDump readTransitionDump(const std::string& path, bool partial) {
   std::string bytes;
   if (!readFile(path, bytes)) throw LoadError(path, "", "cannot open transition dump");
   Cursor c(path, bytes);
@@ -188,8 +188,7 @@ TransitionDump readTransitionDump(const std::string& path) {
   }
   std::map<std::uint64_t, PatchPtr> patches;
   bool ended = false;
-  while (!c.atEnd()) {
-    c.setWhere("record " + std::to_string(d.records.size()));
+  auto readOne = [&]() {
     const char kind = *c.take(1);
     if (kind == 'P') {
       const auto key = c.le<std::uint64_t>();
@@ -231,8 +230,21 @@ TransitionDump readTransitionDump(const std::string& path) {
     } else {
       c.fail(std::string("unknown record type '") + kind + "'");
     }
+  };
+  while (!c.atEnd()) {
+    c.setWhere("record " + std::to_string(d.records.size()));
+    if (!partial) {
+      readOne();
+      continue;
+    }
+    try {  // a record adds to the dump only once it was read whole
+      readOne();
+    } catch (const LoadError& e) {
+      if (std::string(e.what()).find("truncated") == std::string::npos) throw;
+      return d;
+    }
   }
-  if (!ended) {
+  if (!ended && !partial) {
     c.setWhere("");
     c.fail("no end record: the run that wrote it did not finish (truncated)");
   }

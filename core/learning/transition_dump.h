@@ -62,6 +62,8 @@ class TransitionDumpWriter {
 
 /// Reads a whole dump. LoadError naming the file, the record and the byte offset for a bad
 /// magic, a truncated file, sizes out of bounds or a patch used before it was defined.
-TransitionDump readTransitionDump(const std::string& path);
+/// `partial`: a dump still being written (or cut) gives its complete records instead of a
+/// "truncated" error (other damage is still an error).
+TransitionDump readTransitionDump(const std::string& path, bool partial = false);
 
 }  // namespace toponav::learning

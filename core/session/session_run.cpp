@@ -50,7 +50,7 @@ std::uint64_t chainHash(std::uint64_t previous, const StepRecord& r) {
 
 std::unique_ptr<control::Policy> makePolicy(const std::string& policy,
                                             experiment::EpisodeRunner& runner,
-                                            control::CandidateRule rule) {
+                                            const control::CandidateConfig& candidates) {
   if (policy == "random") return std::make_unique<control::RandomPolicy>();
   if (policy == "oracle") {
     experiment::EpisodeRunner* r = &runner;
@@ -58,7 +58,8 @@ std::unique_ptr<control::Policy> makePolicy(const std::string& policy,
   }
   if (policy.empty() || !std::filesystem::exists(policy))
     throw LoadError(policy, "policy", "expected oracle, random or an existing checkpoint");
-  return learning::loadGreedyPolicy(policy, experiment::numTargets(runner.config().task), rule);
+  return learning::loadGreedyPolicy(policy, experiment::numTargets(runner.config().task),
+                                    candidates);
 }
 
 SessionRun::SessionRun(const LoadedSession& s) : session_(s.session), file_(s.file) {

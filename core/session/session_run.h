@@ -42,9 +42,9 @@ struct StepRecord {
 std::uint64_t chainHash(std::uint64_t previous, const StepRecord& r);
 
 /// "oracle", "random" or a checkpoint path (already resolved), for `runner`'s task.
-std::unique_ptr<control::Policy> makePolicy(
-    const std::string& policy, experiment::EpisodeRunner& runner,
-    control::CandidateRule rule = control::CandidateRule::NotArrived);
+std::unique_ptr<control::Policy> makePolicy(const std::string& policy,
+                                            experiment::EpisodeRunner& runner,
+                                            const control::CandidateConfig& candidates = {});
 
 class SessionRun {
  public:

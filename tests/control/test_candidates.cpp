@@ -41,8 +41,8 @@ using Ids = std::vector<std::uint32_t>;
 }  // namespace
 
 TEST(CandidateSet, AGiveUpSitsOutOneDecisionAnArrivalStaysOutUntilProgress) {
-  const Map m(4);  // ids 10..13
-  CandidateSet c;  // NotArrived
+  const Map m(4);                                  // ids 10..13
+  CandidateSet c({CandidateRule::NotArrived, 0});  // no give-up limit
   EXPECT_EQ(ids(c.filter(m.at(0))), (Ids{10, 11, 12, 13}));
   // Macro 0 went for 12 and gave up: 12 sits out the next decision only.
   EXPECT_EQ(ids(c.filter(m.at(0, {0, 12, false}))), (Ids{10, 11, 13}));
@@ -59,6 +59,22 @@ TEST(CandidateSet, AGiveUpSitsOutOneDecisionAnArrivalStaysOutUntilProgress) {
   EXPECT_EQ(ids(c.filter(m.at(1, {5, 13, true}))), (Ids{10, 11, 12, 13}));
   c.reset();
   EXPECT_EQ(ids(c.filter(m.at(1, {0, 10, true}))), (Ids{10, 11, 12, 13}));  // new episode
+}
+
+TEST(CandidateSet, TheSecondGiveUpOnAnObjectRulesItOutUntilProgress) {
+  const Map m(3);
+  CandidateSet c;  // the default: NotArrived, giveUpLimit 2
+  EXPECT_EQ(c.config().giveUpLimit, 2);
+  c.filter(m.at(0));
+  EXPECT_EQ(ids(c.filter(m.at(0, {0, 11, false}))), (Ids{10, 12}));  // first: one decision
+  EXPECT_EQ(ids(c.filter(m.at(0, {1, 12, false}))), (Ids{10, 11}));
+  // The second give-up on 11: out like an arrival (the two-object give-up loop is broken).
+  EXPECT_EQ(ids(c.filter(m.at(0, {2, 11, false}))), (Ids{10, 12}));
+  EXPECT_EQ(ids(c.filter(m.at(0, {3, 10, true}))), (Ids{12}));
+  // A new g_t forgets the count.
+  EXPECT_EQ(ids(c.filter(m.at(1, {4, 12, true}))), (Ids{10, 11, 12}));
+  EXPECT_EQ(ids(c.filter(m.at(1, {5, 11, false}))), (Ids{10, 12}));
+  EXPECT_EQ(ids(c.filter(m.at(1, {6, 10, true}))), (Ids{11, 12}));
 }
 
 TEST(CandidateSet, NeverEmptyWhenEverythingIsExcluded) {

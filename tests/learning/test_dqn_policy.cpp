@@ -122,7 +122,7 @@ TEST(DqnPolicy, NotChosenOffersTheObjectsNotChosenSinceProgressChanged) {
   in.progress = {1.0f, 0.0f};
   const std::size_t n = d.objects.size();
   DqnPolicy policy(net, true);
-  policy.setCandidateRule(control::CandidateRule::NotChosen);
+  policy.setCandidates({control::CandidateRule::NotChosen});
   policy.reset(1);
   // Greedy over an unchanging map: every object once, in falling Q order, then again.
   std::set<std::uint32_t> seen;
@@ -145,7 +145,7 @@ TEST(DqnPolicy, NotChosenOffersTheObjectsNotChosenSinceProgressChanged) {
   EXPECT_EQ(policy.decisions().back().state->objects.size(), n);
   // The paper's A_t = O_t: the argmax again and again.
   DqnPolicy all(net, true);
-  all.setCandidateRule(control::CandidateRule::All);
+  all.setCandidates({control::CandidateRule::All});
   all.reset(1);
   const std::uint32_t a = all.choose(in);
   EXPECT_EQ(all.choose(in), a);
@@ -165,8 +165,9 @@ TEST(DqnPolicy, NotArrivedRetriesAGiveUpAfterOneDecisionButNotAnArrival) {
   control::DecisionInput in = input(d, 0);
   in.progress = {1.0f};
   const std::size_t n = d.objects.size();
-  DqnPolicy policy(net, true);  // the default rule
-  EXPECT_EQ(policy.candidateRule(), control::CandidateRule::NotArrived);
+  DqnPolicy policy(net, true);
+  policy.setCandidates({control::CandidateRule::NotArrived, 0});  // every give-up retried
+  EXPECT_EQ(DqnPolicy(net).candidates().rule, control::CandidateRule::NotArrived);  // default
   policy.reset(1);
   const std::uint32_t best = policy.choose(in);  // greedy: the top Q
   EXPECT_EQ(policy.lastTrace()->candidates.size(), n);

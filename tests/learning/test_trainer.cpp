@@ -65,7 +65,7 @@ TEST(Trainer, TransitionsFollowTheEpisodesMacros) {
   TrainerConfig tc = smallTrainer();
   // The old rule: the object just chosen is never a candidate of the next decision (checked
   // below on the last, cut-off macro).
-  tc.candidates = control::CandidateRule::NotChosen;
+  tc.candidates.rule = control::CandidateRule::NotChosen;
   Trainer trainer(runner, tc, info());
   EXPECT_EQ(trainer.config().dqn.network.numTargets, 2);  // N_T from the task
   EXPECT_DOUBLE_EQ(trainer.temperature(0), trainer.config().temperatureStart);
@@ -227,6 +227,14 @@ TEST(Trainer, DumpReloadsBitIdenticallyAndAnOfflineReplayReproducesTheLiveLoss) 
   } catch (const LoadError& e) {
     EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
   }
+  // ... unless a partial dump is asked for: then its whole records.
+  EXPECT_EQ(learning::readTransitionDump((dir / "cut.bin").string(), true).records.size(),
+            dump.records.size());
+  std::ofstream(dir / "half.bin", std::ios::binary) << a.substr(0, a.size() / 2);
+  const auto half = learning::readTransitionDump((dir / "half.bin").string(), true);
+  EXPECT_LT(half.records.size(), dump.records.size());
+  for (std::size_t i = 0; i < half.records.size(); ++i)
+    EXPECT_EQ(half.records[i].meta.losses, dump.records[i].meta.losses);
 }
 
 TEST(TrainerConfig, JsonRoundTrip) {
