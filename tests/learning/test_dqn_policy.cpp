@@ -107,14 +107,19 @@ TEST(DqnPolicy, RecordsDecisionsAndChoosesTheArgmaxWhenGreedy) {
   EXPECT_TRUE(policy.decisions().empty());
 }
 
-TEST(DqnPolicy, NotChosenOffersTheObjectsNotChosenSinceProgressChanged) {
+/// A small untrained network (fixed weights) for the candidate-rule tests.
+QNetworkConfig smallNet(int numTargets) {
   setTorchThreads(1);
   QNetworkConfig nc;
-  nc.numTargets = 2;
+  nc.numTargets = numTargets;
   nc.patchSize = 16;
   nc.convChannels = {8, 16};
   nc.featureSize = 16;
-  QNetwork net(nc, 5);
+  return nc;
+}
+
+TEST(DqnPolicy, NotChosenOffersTheObjectsNotChosenSinceProgressChanged) {
+  QNetwork net(smallNet(2), 5);
   RandomStream rng(3);
   std::uint32_t id = 1;
   const Draw d = draw(rng, id, 0);
@@ -153,12 +158,7 @@ TEST(DqnPolicy, NotChosenOffersTheObjectsNotChosenSinceProgressChanged) {
 }
 
 TEST(DqnPolicy, NotArrivedRetriesAGiveUpAfterOneDecisionButNotAnArrival) {
-  setTorchThreads(1);
-  QNetworkConfig nc;
-  nc.patchSize = 16;
-  nc.convChannels = {8, 16};
-  nc.featureSize = 16;
-  QNetwork net(nc, 5);
+  QNetwork net(smallNet(1), 5);
   RandomStream rng(4);
   std::uint32_t id = 1;
   const Draw d = draw(rng, id, 0);
