@@ -10,7 +10,6 @@
 #include "app/commands.h"
 #include "core/common/check.h"
 #include "core/common/json_util.h"
-#include "core/experiment/task.h"
 #include "core/learning/offline_lab.h"
 
 namespace toponav::app {
@@ -43,18 +42,6 @@ std::vector<learning::OfflineVariant> readVariants(const std::string& path,
   }
   for (const auto& w : ctx.warnings) std::cerr << "relearn: warning: " << w << "\n";
   return out;
-}
-
-/// Dumps written before the header named the rewards: derive them from its task type.
-void addRewardsFromTask(learning::TransitionDump& dump, const std::string& file) {
-  Json& h = dump.header;
-  if (h.contains("rewards") || !h.contains("task") || !h["task"].is_string()) return;
-  const auto task =
-      enumFromName<experiment::TaskType>(h["task"].get<std::string>(), file, "header.task");
-  Json rewards = Json::array();
-  for (int k = 0; k < experiment::numTargets(task); ++k)
-    rewards.push_back(experiment::rewardForReaching(task, k));
-  h["rewards"] = rewards;
 }
 
 std::string pct(double f) {
@@ -92,8 +79,7 @@ Command addRelearn(CLI::App& app) {
                 "read a dump still being written: its complete records (else: truncated)");
   sub->add_option("--out", o->out, "directory for relearn.md and relearn.json");
   return {sub, [o] {
-            learning::TransitionDump dump = learning::readTransitionDump(o->dump, o->partial);
-            addRewardsFromTask(dump, o->dump);
+            const learning::TransitionDump dump = learning::readTransitionDump(o->dump, o->partial);
             const auto variants = readVariants(o->variants, learning::liveVariant(dump, o->dump));
             std::cerr << "relearn: " << dump.records.size() << " transitions in "
                       << learning::dumpEpisodes(dump) << " episodes, " << variants.size()

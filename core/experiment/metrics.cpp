@@ -19,8 +19,13 @@ double PoseErrorAccumulator::yawRmseDeg() const {
   return n_ ? rad2deg(std::sqrt(sumYaw2_ / n_)) : 0.0;
 }
 
+namespace {
+/// The paper's rule: the target was reached by arriving, not won by a give-up.
+bool genuineFound(const FoundRecord& f) { return f.reached && f.cause == "arrived"; }
+}  // namespace
+
 void scoreFound(FoundRecord& f, std::uint32_t targetId) {
-  f.genuine = f.reached && f.cause == "arrived";
+  f.genuine = genuineFound(f);
   f.deliberate = f.genuine && f.chosen == targetId;
 }
 
@@ -43,7 +48,7 @@ void scoreFounds(EpisodeRecord& r) {
 void upgradeLegacyRecord(EpisodeRecord& r) {
   for (FoundRecord& f : r.founds) {
     f.deliberate = f.genuine;  // the old rule: reached, arrived, and chosen the target
-    f.genuine = f.reached && f.cause == "arrived";
+    f.genuine = genuineFound(f);
   }
   scoreFounds(r);
 }

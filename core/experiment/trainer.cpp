@@ -11,6 +11,7 @@
 #include "core/common/check.h"
 #include "core/common/log.h"
 #include "core/experiment/learning_curve.h"
+#include "core/learning/offline_lab.h"
 
 namespace toponav::experiment {
 
@@ -49,6 +50,7 @@ Trainer::Trainer(EpisodeRunner& runner, const TrainerConfig& config,
       policy_(learner_->online(), true) {
   TOPONAV_ASSERT(config_.episodes >= 0 && config_.updatesPerMacro >= 0);
   policy_.setExploration(config_.exploration);
+  relabel_ = relabelSpec();
   policy_.setCandidates(config_.candidates);
   TOPONAV_ASSERT(config_.temperatureStart > 0 && config_.temperatureEnd > 0);
 }
@@ -81,17 +83,12 @@ void Trainer::addTransition(std::size_t i, learning::StatePtr next, bool done) {
   t.next = std::move(next);
   learning::TransitionMeta m;
   if (dump_ || config_.relabel) m = meta(i);
-  episodeSlots_.push_back(learner_->add(t));  // a copy (shared states): the dump needs it later
-  if (config_.relabel)
-    for (learning::Transition& c : learning::relabelled(t, m, relabelSpec()))
-      learner_->add(std::move(c));
-  for (int u = 0; u < config_.updatesPerMacro; ++u) {
-    const double loss = learner_->trainStep();
-    if (std::isnan(loss)) break;
-    lossSum_ += loss;
-    ++lossCount_;
-    m.losses.push_back(loss);
-  }
+  std::size_t slot = 0;
+  m.losses = learning::learnMacro(*learner_, t, m, config_.relabel ? &relabel_ : nullptr,
+                                  config_.updatesPerMacro, slot);
+  episodeSlots_.push_back(slot);
+  for (double loss : m.losses) lossSum_ += loss;
+  lossCount_ += static_cast<int>(m.losses.size());
   if (dump_) dump_->add(t, m);
 }
 

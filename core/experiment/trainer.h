@@ -142,6 +142,7 @@ class Trainer {
   learning::DqnPolicy policy_;
   std::unique_ptr<learning::TransitionDumpWriter> dump_;
   std::vector<std::size_t> episodeSlots_;  ///< replay slots of this episode's transitions
+  learning::RelabelSpec relabel_;          ///< the task's rewards, for relabelling
   int episodeIndex_ = 0;
   double lossSum_ = 0;
   int lossCount_ = 0;

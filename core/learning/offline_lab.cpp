@@ -51,6 +51,20 @@ RelabelSpec dumpRelabelSpec(const TransitionDump& dump, const std::string& file)
   return s;
 }
 
+std::vector<double> learnMacro(DqnLearner& learner, const Transition& t, const TransitionMeta& meta,
+                               const RelabelSpec* relabel, int updates, std::size_t& slot) {
+  slot = learner.add(t);
+  if (relabel)
+    for (Transition& c : relabelled(t, meta, *relabel)) learner.add(std::move(c));
+  std::vector<double> losses;
+  for (int u = 0; u < updates; ++u) {
+    const double loss = learner.trainStep();
+    if (std::isnan(loss)) break;  // not warm yet
+    losses.push_back(loss);
+  }
+  return losses;
+}
+
 std::vector<double> replayDump(const TransitionDump& dump, int episodes, int updatesPerMacro,
                                DqnLearner& learner, const RelabelSpec* relabel) {
   std::vector<double> losses;
@@ -59,14 +73,10 @@ std::vector<double> replayDump(const TransitionDump& dump, int episodes, int upd
     const DumpedTransition& r = dump.records[i];
     if (r.meta.episode >= episodes) continue;
     if (r.meta.macro == 0) slots.clear();
-    slots.push_back(learner.add(r.t));
-    if (relabel)
-      for (Transition& c : relabelled(r.t, r.meta, *relabel)) learner.add(std::move(c));
-    for (int u = 0; u < updatesPerMacro; ++u) {
-      const double loss = learner.trainStep();
-      if (std::isnan(loss)) break;  // not warm yet, as live
-      losses.push_back(loss);
-    }
+    std::size_t slot = 0;
+    const std::vector<double> l = learnMacro(learner, r.t, r.meta, relabel, updatesPerMacro, slot);
+    losses.insert(losses.end(), l.begin(), l.end());
+    slots.push_back(slot);
     if (r.t.done) assignReturns(learner.replay(), slots, learner.config().gamma);
   }
   return losses;

@@ -56,6 +56,11 @@ OfflineVariant liveVariant(const TransitionDump& dump, const std::string& file);
 int dumpEpisodes(const TransitionDump& dump);
 /// The reward per target and success radius the dump's header records (LoadError if missing).
 RelabelSpec dumpRelabelSpec(const TransitionDump& dump, const std::string& file);
+/// What the live trainer does with one finished macro, and the replay of a dump too: adds `t`
+/// (and its relabelled copies when `relabel` is given), makes up to `updates` updates (none
+/// before the warm-up) and returns their losses; `slot` gets the real transition's replay slot.
+std::vector<double> learnMacro(DqnLearner& learner, const Transition& t, const TransitionMeta& meta,
+                               const RelabelSpec* relabel, int updates, std::size_t& slot);
 /// Replays the transitions of episodes < `episodes` in order through `learner` (a fresh one
 /// for a faithful replay), `updatesPerMacro` updates after each, as the live trainer did:
 /// relabelled copies when `relabel` is given, Monte-Carlo returns when a completed episode
