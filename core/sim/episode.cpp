@@ -42,6 +42,18 @@ bool approachable(const NavGrid& grid, const Vec2& p, double inner, double outer
   return false;
 }
 
+/// Navigable area of `before`'s main component that `after` no longer connects to its own.
+double cutOffArea(const NavGrid& before, const NavGrid& after) {
+  int cells = 0;
+  for (int j = 0; j < before.height(); ++j)
+    for (int i = 0; i < before.width(); ++i) {
+      const Vec2 c = before.cellCentre({i, j});
+      if (before.componentOf(c) == 0 && after.componentOf(c) > 0) ++cells;
+    }
+  const double cs = before.config().cellSize;
+  return cells * cs * cs;
+}
+
 }  // namespace
 
 EpisodeFactory::EpisodeFactory(const TaskConfig& task, const assets::FurnitureCatalog& catalog)
@@ -50,6 +62,9 @@ EpisodeFactory::EpisodeFactory(const TaskConfig& task, const assets::FurnitureCa
     throw LoadError("", "task.numTargets",
                     "expected 1.." + std::to_string(task.targetModels.size()) + ", got " +
                         std::to_string(task.numTargets));
+  if (!(task.maxCutOffArea >= 0.0))
+    throw LoadError("", "task.maxCutOffArea",
+                    "expected >= 0 m², got " + std::to_string(task.maxCutOffArea));
   for (int k = 0; k < task.numTargets; ++k)
     models_.push_back(catalog.loadCatalogObject(task.targetModels[k], k + 1, modelScene_));
 }
@@ -70,6 +85,9 @@ EpisodeSpec EpisodeFactory::sample(Simulator& sim, std::uint64_t seed) const {
   spec.noiseSeed = deriveSeed(seed, "actuation");
   const int component = 0;  // the largest connected navigable region
   int nextId = sim.firstFreeId();
+  std::vector<assets::SceneObject> objects;  // the targets so far, in the world frame
+  std::vector<double> innerRadius;           // per placed target: footprint + agent + margin
+  NavGrid left = grid;                       // the grid the placed targets leave
 
   for (std::size_t k = 0; k < models_.size(); ++k) {
     const double r = footprintRadius(models_[k]);
@@ -85,6 +103,24 @@ EpisodeSpec EpisodeFactory::sample(Simulator& sim, std::uint64_t seed) const {
       if (!apart) continue;
       const double inner = r + sim.config().agent.radius + 0.05;
       if (!approachable(grid, p, inner, task_.successRadius, component)) continue;
+      if (task_.keepPassages) {
+        assets::SceneObject o = models_[k];
+        assets::placeObject(o, p.x, p.z, yaw);
+        objects.push_back(std::move(o));
+        innerRadius.push_back(inner);
+        NavGrid after = grid.withObstacles(objects);
+        bool ok = cutOffArea(grid, after) <= task_.maxCutOffArea;
+        for (std::size_t q = 0; q < spec.targets.size() + 1 && ok; ++q) {
+          const Vec2 c = q < spec.targets.size() ? Vec2{spec.targets[q].x, spec.targets[q].z} : p;
+          ok = approachable(after, c, innerRadius[q], task_.successRadius, component);
+        }
+        if (!ok) {
+          objects.pop_back();
+          innerRadius.pop_back();
+          continue;
+        }
+        left = std::move(after);
+      }
       spec.targets.push_back({task_.targetModels[k], nextId++, p.x, p.z, yaw});
       placed = true;
     }
@@ -100,6 +136,7 @@ EpisodeSpec EpisodeFactory::sample(Simulator& sim, std::uint64_t seed) const {
     for (const auto& o : spec.targets)
       far = far && std::hypot(o.x - p.x, o.z - p.z) >= task_.minStartDistance;
     if (!far) continue;
+    if (task_.keepPassages && left.componentOf(p) != component) continue;
     spec.startX = p.x;
     spec.startZ = p.z;
     spec.startYaw = yaw;

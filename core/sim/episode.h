@@ -25,6 +25,11 @@ struct TaskConfig {
   double successRadius = 1.0;        ///< metres; a target needs navigable space this close
   double minStartDistance = 1.5;     ///< metres from the start to every target
   int maxPlacementTries = 5000;      ///< per target, before the episode is rejected
+  /// Reject a spot whose target would cut the navigable space (for the agent's radius): apart
+  /// from pockets of at most maxCutOffArea, every place stays reachable and every target
+  /// approachable. Off reproduces the episodes of runs made before 2026-12-18.
+  bool keepPassages = true;
+  double maxCutOffArea = 0.25;  ///< m², navigable space a placement may cut off
 };
 template <class V>
 void describe(V& v, TaskConfig& c) {
@@ -34,6 +39,8 @@ void describe(V& v, TaskConfig& c) {
   v("successRadius", c.successRadius);
   v("minStartDistance", c.minStartDistance);
   v("maxPlacementTries", c.maxPlacementTries);
+  v("keepPassages", c.keepPassages);
+  v("maxCutOffArea", c.maxCutOffArea);
 }
 
 struct PlacedTarget {

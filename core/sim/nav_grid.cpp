@@ -72,8 +72,15 @@ NavGrid::NavGrid(const assets::Scene& scene, const NavGridConfig& config) : conf
   indoors_.assign(static_cast<std::size_t>(width_) * height_, 0);
   blocked_.assign(indoors_.size(), 0);
   rasteriseRooms(scene);
-  rasteriseObstacles(scene);
+  rasteriseObstacles(scene.objects);
   labelComponents();
+}
+
+NavGrid NavGrid::withObstacles(const std::vector<assets::SceneObject>& objects) const {
+  NavGrid g = *this;
+  g.rasteriseObstacles(objects);
+  g.labelComponents();
+  return g;
 }
 
 void NavGrid::rasteriseRooms(const assets::Scene& scene) {
@@ -98,9 +105,9 @@ void NavGrid::rasteriseRooms(const assets::Scene& scene) {
   }
 }
 
-void NavGrid::rasteriseObstacles(const assets::Scene& scene) {
+void NavGrid::rasteriseObstacles(const std::vector<assets::SceneObject>& objects) {
   const double r = config_.agentRadius, r2 = r * r;
-  for (const auto& obj : scene.objects)
+  for (const auto& obj : objects)
     for (const auto& f : obj.collision) {
       // Same vertical rule as CollisionWorld: real overlap with the agent's [0, height].
       if (!(std::min(f.yMin, f.yMax) < config_.agentHeight && std::max(f.yMin, f.yMax) > 0.0))

@@ -90,12 +90,16 @@ class NavGrid {
   /// walls (terraces, open sides of houses); it has no mesh. `id` must be unused in the scene.
   assets::SceneObject fenceObject(int id, double height = 2.5) const;
 
+  /// A copy with the footprints of `objects` added as obstacles and the components numbered
+  /// anew: the grid an episode's placed objects leave (the simulator's own grid stays static).
+  NavGrid withObstacles(const std::vector<assets::SceneObject>& objects) const;
+
   /// Grey image, row 0 = the lowest z: 255 navigable, 110 indoors but blocked, 0 outdoors.
   std::vector<std::uint8_t> occupancyImage(int& w, int& h) const;
 
  private:
   void rasteriseRooms(const assets::Scene& scene);
-  void rasteriseObstacles(const assets::Scene& scene);
+  void rasteriseObstacles(const std::vector<assets::SceneObject>& objects);
   void labelComponents();
   /// Metres from the nearest source to every cell; stops once stopAt (if >= 0) is settled.
   std::vector<double> dijkstra(const std::vector<int>& sources, int stopAt) const;

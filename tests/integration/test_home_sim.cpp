@@ -152,3 +152,61 @@ TEST_F(HomeSim, SameSeedSameEpisodeByteForByte) {
     EXPECT_TRUE(s.navGrid().reachable(Vec2{spec.startX, spec.startZ}, Vec2{t.x, t.z}));
   }
 }
+
+// Targets never cut the home: in the two-room home a target in the door would leave one room
+// unreachable. Without the check some seeds do that; with it none, every target stays
+// approachable and every start lies in the main component of the grid the targets leave.
+TEST_F(HomeSim, PlacedTargetsKeepEveryRoomReachable) {
+  auto s = makeSim(false);
+  const assets::FurnitureCatalog catalog;
+  if (catalog.entries().empty()) GTEST_SKIP() << "furniture catalogs not available";
+  const sim::NavGrid& grid = s.navGrid();
+  // Navigable area of the home's main component that the targets' grid no longer connects
+  // to its own main component, and whether that component still spans both rooms.
+  auto cutOff = [&](const sim::EpisodeFactory& f, const sim::EpisodeSpec& spec, bool& rooms) {
+    const sim::NavGrid left = grid.withObstacles(f.targets(spec));
+    int cells = 0;
+    bool inA = false, inB = false;
+    for (int j = 0; j < grid.height(); ++j)
+      for (int i = 0; i < grid.width(); ++i) {
+        const Vec2 c = grid.cellCentre({i, j});
+        cells += grid.componentOf(c) == 0 && left.navigable(c) && left.componentOf(c) != 0;
+        inA = inA || (left.componentOf(c) == 0 && c.x < 3.9);
+        inB = inB || (left.componentOf(c) == 0 && c.x > 4.2);
+      }
+    rooms = inA && inB;
+    const double cs = grid.config().cellSize;
+    return cells * cs * cs;
+  };
+  sim::TaskConfig task;
+  task.numTargets = 3;
+  task.minTargetSeparation = 1.0;
+  task.keepPassages = false;
+  const sim::EpisodeFactory loose(task, catalog);
+  task.keepPassages = true;
+  const sim::EpisodeFactory kept(task, catalog);
+  int blockedLoose = 0, same = 0;
+  const int n = 150;
+  for (std::uint64_t seed = 0; seed < static_cast<std::uint64_t>(n); ++seed) {
+    bool rooms = false;
+    const auto a = loose.sample(s, seed);
+    blockedLoose += cutOff(loose, a, rooms) > task.maxCutOffArea;
+    const auto b = kept.sample(s, seed);
+    EXPECT_LE(cutOff(kept, b, rooms), task.maxCutOffArea) << seed;
+    EXPECT_TRUE(rooms) << seed;
+    const sim::NavGrid left = grid.withObstacles(kept.targets(b));
+    EXPECT_EQ(left.componentOf(Vec2{b.startX, b.startZ}), 0) << seed;
+    for (const auto& t : b.targets) {
+      // A navigable cell within the success radius of the target, reachable from the start.
+      const auto field = left.distanceFieldToRegion(Vec2{t.x, t.z}, task.successRadius);
+      EXPECT_LT(left.distanceAt(field, Vec2{b.startX, b.startZ}), 1e9) << seed;
+    }
+    same += toJson(a).dump() == toJson(b).dump();
+  }
+  std::printf("blocking placements without the check: %d of %d; unchanged: %d\n", blockedLoose, n,
+              same);
+  EXPECT_GT(blockedLoose, 0) << "no seed put a target in the door; the test shows nothing";
+  // The check only rejects spots: episodes that did not block stay the same.
+  // The check only rejects spots: the episodes it accepts as they were stay the same.
+  EXPECT_GE(same, n - blockedLoose);
+}

@@ -166,6 +166,29 @@ TEST(NavGrid, ClosedRoomIsUnreachable) {
   EXPECT_NEAR(g.componentArea(1), freeA - inflatedBox, 0.01 * freeA);
 }
 
+TEST(NavGrid, AddedObstaclesGiveTheGridOfTheSceneWithThem) {
+  // A pillar in the door: the copy equals the grid of the closed-door scene cell for cell,
+  // and the original keeps its door.
+  const NavGrid open(twoRooms());
+  const NavGrid closed(twoRooms(/*doorClosed=*/true));
+  const NavGrid blocked = open.withObstacles({object(9, {rect(4.0, 4.1, 1.55, 2.45, 0.0, 2.1)})});
+  ASSERT_EQ(blocked.width(), closed.width());
+  ASSERT_EQ(blocked.height(), closed.height());
+  for (int j = 0; j < closed.height(); ++j)
+    for (int i = 0; i < closed.width(); ++i) {
+      const Vec2 c = closed.cellCentre({i, j});
+      ASSERT_EQ(blocked.navigable(GridCell{i, j}), closed.navigable(GridCell{i, j}))
+          << i << "," << j;
+      ASSERT_EQ(blocked.componentOf(c), closed.componentOf(c)) << i << "," << j;
+    }
+  EXPECT_EQ(blocked.componentCount(), 2);
+  EXPECT_TRUE(open.reachable({2.0, 2.0}, {6.0, 3.0}));
+  EXPECT_FALSE(blocked.reachable({2.0, 2.0}, {6.0, 3.0}));
+  // A footprint above the agent changes nothing.
+  const NavGrid high = open.withObstacles({object(9, {rect(1.0, 2.0, 1.0, 2.0, 1.6, 2.0)})});
+  EXPECT_NEAR(high.navigableArea(), open.navigableArea(), 1e-9);
+}
+
 TEST(NavGrid, NavigableAreaMatchesTheHandComputedFreeArea) {
   const NavGrid g(twoRooms());
   // Each room loses a radius-wide band along its walls; the doorway strip x in [3.9, 4.2],
