@@ -14,6 +14,11 @@ void Ekf::reset(const Pose2& pose) {
   P_ = Eigen::Vector3d(v, v, v).asDiagonal();
 }
 
+void Ekf::reset(const Pose2& pose, const Eigen::Matrix3d& covariance) {
+  s_ = Eigen::Vector3d(pose.x(), pose.z(), pose.yaw());
+  P_ = 0.5 * (covariance + covariance.transpose());
+}
+
 Eigen::Vector3d Ekf::motionModel(const Eigen::Vector3d& s, const Motion& m) {
   // Forward first along the current heading, then the turn (an action is one or the other).
   return {s(kX) - m.forward * std::sin(s(kYaw)), s(kZ) - m.forward * std::cos(s(kYaw)),

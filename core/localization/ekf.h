@@ -54,6 +54,8 @@ class Ekf {
   explicit Ekf(const EkfConfig& config = {});
 
   void reset(const Pose2& pose);
+  /// Re-initialises at a pose with its covariance (Full-Plus recovery).
+  void reset(const Pose2& pose, const Eigen::Matrix3d& covariance);
   void setConfig(const EkfConfig& c) { config_ = c; }
   const EkfConfig& config() const { return config_; }
 

@@ -28,12 +28,23 @@ Motion commandedMotion(Action a, const LocalizerConfig& c) {
 /// (x right, z backward).
 Vec2 groundLocal(const double cam[3]) { return {cam[0], -cam[2]}; }
 
-bool usesVision(PoseCondition c) { return c == PoseCondition::Full || c == PoseCondition::NoEkf; }
+bool usesVision(PoseCondition c) { return usesFilterUpdate(c) || c == PoseCondition::NoEkf; }
+
+EkfConfig effectiveEkf(const LocalizerConfig& c) {
+  EkfConfig e = c.ekf;
+  if (c.condition == PoseCondition::FullPlus) e.bumpSensor = true;
+  return e;
+}
 
 }  // namespace
 
 Localizer::Localizer(const LocalizerConfig& config)
-    : config_(config), ekf_(config.ekf), orb_(config.orb), bank_(config.orb), gate_(config.gate) {
+    : config_(config),
+      ekf_(effectiveEkf(config)),
+      orb_(config.orb),
+      bank_(config.orb),
+      gate_(config.gate),
+      recovery_(config.recovery) {
   setConfig(config);
   reset();
 }
@@ -42,7 +53,8 @@ Localizer::~Localizer() = default;
 
 void Localizer::setConfig(const LocalizerConfig& c) {
   config_ = c;
-  ekf_.setConfig(c.ekf);
+  ekf_.setConfig(effectiveEkf(c));
+  recovery_.setConfig(c.recovery);
   MapWriteGateConfig g = c.gate;
   g.alwaysOpen = g.alwaysOpen || !usesVision(c.condition);
   gate_.setConfig(g);
@@ -52,6 +64,7 @@ void Localizer::reset() {
   ekf_.reset(Pose2());
   bank_.clear();
   gate_.reset();
+  recovery_.reset();
   held_ = Pose2();
   frame_ = 0;
   kps_.clear();
@@ -76,6 +89,7 @@ const LocalizationStep& Localizer::step(Action commanded, const Observation& obs
       break;
     case PoseCondition::MotionOnly:
     case PoseCondition::Full:
+    case PoseCondition::FullPlus:
       if (commanded != Action::Found) ekf_.predict(m, obs.collided);
       s.estimate = ekf_.pose();
       s.covariance = ekf_.covariance();
@@ -87,7 +101,7 @@ const LocalizationStep& Localizer::step(Action commanded, const Observation& obs
   }
   last_ = s;
   if (usesVision(config_.condition)) measure(obs);
-  gate_.update(last_.accepted, last_.covariance);
+  gate_.update(last_.accepted || last_.recovered, last_.covariance);
   last_.trustworthy = gate_.open();
   // Extend the banks only while the pose is trustworthy (anchors are never moved later).
   if (usesVision(config_.condition) && gate_.open()) extendBanks();
@@ -132,10 +146,21 @@ void Localizer::measure(const Observation& obs) {
     last_.measured = true;
     last_.measurement = k.pose;
     last_.rmsResidual = k.rmsResidual;
-    if (config_.condition == PoseCondition::Full) {
+    if (usesFilterUpdate(config_.condition)) {
+      const Pose2 before = ekf_.pose();
+      const Eigen::Matrix3d beforeCov = ekf_.covariance();
       const UpdateResult u = ekf_.update(k.pose, k.covariance);
       last_.accepted = u.accepted;
       last_.mahalanobis2 = u.mahalanobis2;
+      if (config_.condition == PoseCondition::FullPlus) {
+        if (u.accepted) {
+          recovery_.accepted();
+        } else if (recovery_.rejected({frame_, before, beforeCov, k.pose, k.covariance, k.matches,
+                                       last_.objectsMatched})) {
+          ekf_.reset(k.pose, k.covariance);
+          last_.recovered = true;
+        }
+      }
       last_.estimate = ekf_.pose();
       last_.covariance = ekf_.covariance();
     } else {  // No-EKF: the raw measurement is the pose, no gate

@@ -5,6 +5,7 @@
 //   No-EKF      pose = the latest raw Kabsch measurement, held between measurements
 //   Motion-Only EKF prediction only (dead reckoning)
 //   GT-Pose     the true pose (the caller passes it; only this condition reads it)
+//   Full-Plus   (ours, beyond the paper) Full + bump-aware prediction + recovery from divergence
 // The map frame is the start pose: every estimate starts at the identity.
 
 #include <Eigen/Core>
@@ -20,10 +21,16 @@
 #include "core/localization/kabsch.h"
 #include "core/localization/landmark_bank.h"
 #include "core/localization/map_write_gate.h"
+#include "core/localization/recovery.h"
 
 namespace toponav::localization {
 
-enum class PoseCondition { Full, NoEkf, MotionOnly, GtPose };
+enum class PoseCondition { Full, NoEkf, MotionOnly, GtPose, FullPlus };
+
+/// Full and Full-Plus: the EKF with a gated Kabsch update.
+inline bool usesFilterUpdate(PoseCondition c) {
+  return c == PoseCondition::Full || c == PoseCondition::FullPlus;
+}
 
 struct LocalizerConfig {
   PoseCondition condition = PoseCondition::Full;
@@ -32,8 +39,9 @@ struct LocalizerConfig {
   double cameraHeight = 1.25;  ///< metres, for the anchors' height
   OrbConfig orb;
   KabschConfig kabsch;
-  EkfConfig ekf;
+  EkfConfig ekf;  ///< Full-Plus turns bumpSensor on
   MapWriteGateConfig gate;
+  RecoveryConfig recovery;  ///< Full-Plus only
 };
 template <class V>
 void describe(V& v, LocalizerConfig& c) {
@@ -45,6 +53,7 @@ void describe(V& v, LocalizerConfig& c) {
   v("kabsch", c.kabsch);
   v("ekf", c.ekf);
   v("gate", c.gate);
+  v("recovery", c.recovery);
 }
 
 /// What one step of the localizer did, for recordings, plots and the map-write gate.
@@ -55,10 +64,11 @@ struct LocalizationStep {
   int matches = 0;                                       ///< re-found anchors used by Kabsch
   int objectsMatched = 0;                                ///< objects contributing matches
   bool measured = false;                                 ///< Kabsch produced a measurement
-  bool accepted = false;  ///< ... and it passed the gate (No-EKF: always)
-  double mahalanobis2 = 0.0;
-  double rmsResidual = 0.0;  ///< metres
-  Pose2 measurement;         ///< the Kabsch pose, when measured
+  bool accepted = false;      ///< ... and it passed the gate (No-EKF: always)
+  bool recovered = false;     ///< Full-Plus: the filter was re-initialised at this measurement
+  double mahalanobis2 = 0.0;  ///< the measurement's NIS against the prediction (also rejected)
+  double rmsResidual = 0.0;   ///< metres
+  Pose2 measurement;          ///< the Kabsch pose, when measured
   int anchorsAdded = 0;
   bool trustworthy = false;  ///< the map-write gate's verdict after this step
 };
@@ -100,6 +110,7 @@ class Localizer {
   OrbExtractor orb_;
   LandmarkBank bank_;
   MapWriteGate gate_;
+  Recovery recovery_;
   Pose2 held_;  ///< No-EKF: the latest measurement
   int frame_ = 0;
   LocalizationStep last_;
@@ -111,9 +122,10 @@ class Localizer {
 
 template <>
 struct toponav::EnumNames<toponav::localization::PoseCondition> {
-  static constexpr std::array<std::pair<toponav::localization::PoseCondition, const char*>, 4>
+  static constexpr std::array<std::pair<toponav::localization::PoseCondition, const char*>, 5>
       table{{{toponav::localization::PoseCondition::Full, "full"},
              {toponav::localization::PoseCondition::NoEkf, "no-ekf"},
              {toponav::localization::PoseCondition::MotionOnly, "motion-only"},
-             {toponav::localization::PoseCondition::GtPose, "gt-pose"}}};
+             {toponav::localization::PoseCondition::GtPose, "gt-pose"},
+             {toponav::localization::PoseCondition::FullPlus, "full-plus"}}};
 };

@@ -1,10 +1,12 @@
 // The localizer in a small home the test builds: a room with four boxes along the walls. After a
 // loop of 200 noisy steps, Full's pose error is below Motion-Only's on the same seed.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "core/localization/localizer.h"
 #include "core/sim/simulator.h"
@@ -72,14 +74,78 @@ Errors run(localization::PoseCondition condition, const fs::path& home) {
   return e;
 }
 
-}  // namespace
+// The loop again, but after `kidnapAt` steps the agent is carried 0.8 m sideways and turned by
+// 25° without the localizer being told. Returns the first step after the kidnap at which the
+// filter re-initialised (-1: never), and the position error at the end.
+struct Kidnap {
+  int recoveredAt = -1;
+  int recoveries = 0;
+  double final = 0;
+};
 
-TEST(Localization, FullBeatsMotionOnlyOnALoop) {
-  const fs::path dir = fs::temp_directory_path() / "toponav_loc_room";
+Kidnap kidnapped(localization::PoseCondition condition, const fs::path& home, int kidnapAt) {
+  sim::SimConfig sc;
+  sc.scene = home.string();
+  sc.render.width = sc.render.height = 128;
+  sim::Simulator s(sc);
+  const Pose2 start(3.0, 4.2, 0.0);
+  s.reset(start, 4242);
+  localization::LocalizerConfig lc;
+  lc.condition = condition;
+  localization::Localizer loc(lc);
+  loc.observeStart(s.observation());
+  std::string pattern;
+  for (int side = 0; side < 4; ++side) pattern += "FFFFFFLLLLLLLLL";
+  Kidnap out;
+  for (int k = 0; k < 300; ++k) {
+    if (k == kidnapAt) s.reset(s.truePose().compose(Pose2(0.0, -1.5, deg2rad(90))), 99);
+    Action a;
+    EXPECT_TRUE(actionFromChar(pattern[k % pattern.size()], a));
+    s.step(a);
+    const auto& st = loc.step(a, s.observation());
+    if (st.recovered) {
+      ++out.recoveries;
+      if (k >= kidnapAt && out.recoveredAt < 0) out.recoveredAt = k - kidnapAt;
+    }
+    const Pose2 truth = start.between(s.truePose());
+    out.final = std::hypot(loc.pose().x() - truth.x(), loc.pose().z() - truth.z());
+  }
+  return out;
+}
+
+fs::path writeHome() {
+  const fs::path dir =
+      fs::temp_directory_path() / ("toponav_loc_room_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::ofstream(dir / "Home.xml") << kHome;
   std::ofstream(dir / "box.obj") << kBoxObj;
   std::ofstream(dir / "box.mtl") << "newmtl m\nKd 0.7 0.7 0.7\n";
+  return dir;
+}
+
+}  // namespace
+
+TEST(Localization, FullPlusRecoversFromAKidnapAndFullDoesNot) {
+  const fs::path dir = writeHome();
+  const Kidnap full = kidnapped(localization::PoseCondition::Full, dir / "Home.xml", 120);
+  const Kidnap plus = kidnapped(localization::PoseCondition::FullPlus, dir / "Home.xml", 120);
+  // Without the kidnap Full-Plus never re-initialises.
+  const Kidnap calm = kidnapped(localization::PoseCondition::FullPlus, dir / "Home.xml", 100000);
+  std::printf(
+      "kidnap: full final error %.2f m; full-plus recovered after %d steps (%d times), "
+      "final %.2f m; no kidnap: %d recoveries\n",
+      full.final, plus.recoveredAt, plus.recoveries, plus.final, calm.recoveries);
+  EXPECT_EQ(full.recoveries, 0);
+  EXPECT_GT(full.final, 0.5);
+  ASSERT_GE(plus.recoveredAt, 0);
+  EXPECT_LE(plus.recoveredAt, 90);
+  EXPECT_LT(plus.final, 0.3);
+  EXPECT_EQ(calm.recoveries, 0);
+  fs::remove_all(dir);
+}
+
+TEST(Localization, FullBeatsMotionOnlyOnALoop) {
+  const fs::path dir = writeHome();
   const Errors full = run(localization::PoseCondition::Full, dir / "Home.xml");
   const Errors dead = run(localization::PoseCondition::MotionOnly, dir / "Home.xml");
   std::printf("position RMSE: full %.3f m, motion-only %.3f m; final %.3f vs %.3f m\n", full.rmse,
