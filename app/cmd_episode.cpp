@@ -82,6 +82,12 @@ void printSummary(std::ostream& os, const EpisodeOpts& o, const experiment::Summ
      << std::setw(13) << s.posRmseMedian << std::setw(14) << s.yawRmseMedian << std::setw(8)
      << s.splMean << std::setw(10) << s.progressMean << s.foundsArrived << "/" << s.foundsGaveUp
      << "\n";
+  if (s.neesInBandMedian >= 0 || s.nisInBandMedian >= 0) {
+    auto band = [](double v) { return v >= 0 ? pct(v) : std::string("-"); };
+    os << "consistency (median share inside the chi2 95 % band): NEES " << band(s.neesInBandMedian)
+       << " of steps, NIS " << band(s.nisInBandMedian) << " of measurements; recoveries "
+       << s.recoveries << "\n";
+  }
   if (s.decisions > 0) {
     auto share = [&](int k, int n) { return n > 0 ? pct(double(k) / n) : std::string("-"); };
     os << "decisions " << s.decisions << ": current target offered "
@@ -115,9 +121,9 @@ Command addEpisode(CLI::App& app) {
   auto* sub = app.add_subcommand("episode", "Run episodes of a task; JSON lines + summary");
   auto o = std::make_shared<EpisodeOpts>();
   addCommonOptions(sub, *o);
-  sub->add_option("--condition", o->condition, "full, no-ekf, motion-only or gt-pose")
+  sub->add_option("--condition", o->condition, choiceText(enumNames<localization::PoseCondition>()))
       ->capture_default_str()
-      ->check(CLI::IsMember({"full", "no-ekf", "motion-only", "gt-pose"}));
+      ->check(CLI::IsMember(enumNames<localization::PoseCondition>()));
   sub->add_option("--policy", o->policy,
                   "random, oracle, or a trained checkpoint (DIR or DIR/policy.json), greedy")
       ->capture_default_str();
@@ -209,11 +215,11 @@ Command addBenchEpisode(CLI::App& bench) {
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
   auto conditions = std::make_shared<std::vector<std::string>>(
-      std::vector<std::string>{"gt-pose", "full", "no-ekf", "motion-only"});
+      std::vector<std::string>{"gt-pose", "full", "no-ekf", "motion-only", "full-plus"});
   sub->add_option("--conditions", *conditions, "conditions to run")
       ->delimiter(',')
       ->capture_default_str()
-      ->check(CLI::IsMember({"gt-pose", "full", "no-ekf", "motion-only"}));
+      ->check(CLI::IsMember(enumNames<localization::PoseCondition>()));
   auto renderFile = std::make_shared<std::string>();
   sub->add_option("--render-config", *renderFile,
                   "JSON file with RenderConfig fields to change (width and height come from "

@@ -61,9 +61,9 @@ Command addLocalize(CLI::App& app) {
   sub->add_option("--steps", o->steps, "elementary actions")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
-  sub->add_option("--condition", o->condition, "full, no-ekf, motion-only or gt-pose")
+  sub->add_option("--condition", o->condition, choiceText(enumNames<localization::PoseCondition>()))
       ->capture_default_str()
-      ->check(CLI::IsMember({"full", "no-ekf", "motion-only", "gt-pose"}));
+      ->check(CLI::IsMember(enumNames<localization::PoseCondition>()));
   sub->add_option("--size", o->size, "image size, pixels")
       ->capture_default_str()
       ->check(CLI::Range(32, 1024));

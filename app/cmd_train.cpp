@@ -31,9 +31,9 @@ struct TrainOpts : EpisodeSetup {
 
 void addOptions(CLI::App* sub, TrainOpts& o) {
   addEpisodeSetupOptions(sub, o);
-  sub->add_option("--condition", o.condition, "full, no-ekf, motion-only or gt-pose")
+  sub->add_option("--condition", o.condition, choiceText(enumNames<localization::PoseCondition>()))
       ->capture_default_str()
-      ->check(CLI::IsMember({"full", "no-ekf", "motion-only", "gt-pose"}));
+      ->check(CLI::IsMember(enumNames<localization::PoseCondition>()));
   sub->add_option("--seed", o.seed, "training seed (weights, exploration, episodes)")
       ->capture_default_str();
   sub->add_option("--threads", o.threads, "torch threads")

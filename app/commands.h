@@ -52,6 +52,14 @@ Command addBenchExperiment(CLI::App& bench);
 /// `bench workbench`, registered under the bench subcommand.
 Command addBenchWorkbench(CLI::App& bench);
 
+/// "a, b or c" from a list of names (a choice list's help text).
+inline std::string choiceText(const std::vector<std::string>& names) {
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    out += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  return out;
+}
+
 /// A wall time for progress lines: "42s", "3m07s", "1h05m"; "?" if negative or not finite.
 std::string duration(double seconds);
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/common/version.h"
+#include "core/localization/localizer.h"
 #include "widgets/main_window.h"
 #include "widgets/tuning_panel.h"
 
@@ -58,7 +59,10 @@ int main(int argc, char** argv) {
   QCommandLineOption size("size", "Camera image size, pixels.", "px", "256");
   QCommandLineOption steps("steps", "With --screenshot: run this many episode steps first.", "n",
                            "0");
-  QCommandLineOption condition("condition", "full, no-ekf, motion-only or gt-pose.", "name",
+  QStringList conditionNames;
+  for (const std::string& n : toponav::enumNames<toponav::localization::PoseCondition>())
+    conditionNames << QString::fromStdString(n);
+  QCommandLineOption condition("condition", "One of: " + conditionNames.join(", ") + ".", "name",
                                "full");
   QCommandLineOption task("task", "1, 2-immediate, 2-terminal, 3-immediate or 3-terminal.", "name",
                           "1");

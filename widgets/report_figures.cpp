@@ -22,8 +22,7 @@ namespace {
 
 const std::vector<TaskType> kTasks = {TaskType::One, TaskType::TwoImmediate, TaskType::TwoTerminal,
                                       TaskType::ThreeImmediate, TaskType::ThreeTerminal};
-const std::vector<Condition> kConditions = {Condition::GtPose, Condition::Full, Condition::NoEkf,
-                                            Condition::MotionOnly, Condition::RandomMacro};
+const std::vector<Condition>& kConditions = experiment::allConditions();
 
 QColor colour(Condition c) {
   switch (c) {
@@ -37,6 +36,8 @@ QColor colour(Condition c) {
       return QColor(255, 127, 14);
     case Condition::RandomMacro:
       return QColor(44, 160, 44);
+    case Condition::FullPlus:
+      return QColor(148, 103, 189);
   }
   return Qt::black;
 }

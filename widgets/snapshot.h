@@ -22,7 +22,7 @@ namespace toponav::widgets {
 
 /// What the worker runs: one episode setting, applied at the next load or reset.
 struct EpisodeSettings {
-  std::string condition = "full";  ///< full, no-ekf, motion-only or gt-pose
+  std::string condition = "full";  ///< a PoseCondition name (enumNames)
   std::string task = "1";          ///< 1, 2-immediate, 2-terminal, 3-immediate or 3-terminal
   std::string policy = "oracle";   ///< oracle, random or a checkpoint (DIR or DIR/policy.json)
   int stepBudget = 10000;          ///< elementary actions per episode

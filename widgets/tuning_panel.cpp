@@ -174,7 +174,10 @@ QWidget* TuningPanel::buildEpisode() {
   size_->setSuffix(tr(" px"));
   size_->setFocusPolicy(Qt::ClickFocus);
   form->addRow(tr("image size"), size_);
-  condition_ = combo(group, {"full", "no-ekf", "motion-only", "gt-pose"});
+  QStringList conditions;
+  for (const std::string& n : enumNames<localization::PoseCondition>())
+    conditions << QString::fromStdString(n);
+  condition_ = combo(group, conditions);
   condition_->setObjectName("condition");
   form->addRow(tr("condition"), condition_);
   task_ = combo(group, {"1", "2-immediate", "2-terminal", "3-immediate", "3-terminal"});

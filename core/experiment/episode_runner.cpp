@@ -93,6 +93,7 @@ void EpisodeRunner::begin(std::uint64_t seed, control::Policy& policy) {
   record_.numTargets = numTargets(config_.task);
   macros_.clear();
   errors_ = PoseErrorAccumulator{};
+  consistency_ = localization::ConsistencyCounter{};
   times_ = StageTimes{};
   steps_ = 0;
   progress_ = 0;
@@ -109,7 +110,19 @@ void EpisodeRunner::begin(std::uint64_t seed, control::Policy& policy) {
   t = Clock::now();
   mapBuilder_.update(0, Action::Found, ls.estimate, ls.trustworthy, sim_.observation(), objects_);
   times_.map += since(t);
+  account(ls, truth);
+}
+
+void EpisodeRunner::account(const localization::LocalizationStep& ls, const Pose2& truth) {
   errors_.add(ls.estimate, truth);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const bool gt = config_.condition == localization::PoseCondition::GtPose;
+  lastNees_ = gt ? nan : localization::nees(truth, ls.estimate, ls.covariance);
+  lastNis_ =
+      ls.measured && localization::usesFilterUpdate(config_.condition) ? ls.mahalanobis2 : nan;
+  consistency_.addNees(lastNees_);
+  consistency_.addNis(lastNis_);
+  record_.recoveries += ls.recovered;
 }
 
 void EpisodeRunner::observe(Action commanded) {
@@ -123,7 +136,7 @@ void EpisodeRunner::observe(Action commanded) {
   t = Clock::now();
   mapBuilder_.update(steps_, commanded, ls.estimate, ls.trustworthy, sim_.observation(), objects_);
   times_.map += since(t);
-  errors_.add(ls.estimate, truth);
+  account(ls, truth);
 }
 
 void EpisodeRunner::decide() {
@@ -255,6 +268,8 @@ void EpisodeRunner::finish() {
   record_.actions = steps_;
   record_.posRmse = errors_.positionRmse();
   record_.yawRmseDeg = errors_.yawRmseDeg();
+  record_.neesInBand = consistency_.neesShare();
+  record_.nisInBand = consistency_.nisShare();
   record_.objectsKnown = static_cast<int>(mapBuilder_.map().objects().size());
   record_.backboneNodes = mapBuilder_.map().nodeCount();
   scoreFounds(record_);

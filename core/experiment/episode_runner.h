@@ -15,6 +15,7 @@
 #include "core/control/policy.h"
 #include "core/experiment/metrics.h"
 #include "core/experiment/task.h"
+#include "core/localization/consistency.h"
 #include "core/localization/localizer.h"
 #include "core/map/map_builder.h"
 #include "core/perception/perception.h"
@@ -108,12 +109,18 @@ class EpisodeRunner {
   const std::vector<perception::ObjectObservation>& objects() const { return objects_; }
   Pose2 trueInStartFrame() const;
   int steps() const { return steps_; }
+  /// The latest step's NEES (true error against the filter's covariance, start-aligned frame)
+  /// and NIS (the measurement's innovation, accepted or not); NaN where undefined.
+  double lastNees() const { return lastNees_; }
+  double lastNis() const { return lastNis_; }
   /// The controller's latest command.
   const control::ControlStep& lastControl() const { return lastControl_; }
   bool collidedLast() const { return sim_.observation().collided; }
 
  private:
   void observe(Action commanded);
+  /// Pose error, NEES / NIS and recoveries of one localizer step.
+  void account(const localization::LocalizationStep& ls, const Pose2& truth);
   void decide();
   void logDecision(const control::DecisionInput& in, std::uint32_t chosen);
   void onFound(const control::ControlStep& s);
@@ -133,6 +140,8 @@ class EpisodeRunner {
   std::vector<MacroRecord> macros_;
   std::vector<perception::ObjectObservation> objects_;
   PoseErrorAccumulator errors_;
+  localization::ConsistencyCounter consistency_;
+  double lastNees_ = 0, lastNis_ = 0;
   StageTimes times_;
   std::chrono::steady_clock::time_point started_;
   control::ControlStep lastControl_;

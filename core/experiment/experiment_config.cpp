@@ -17,6 +17,8 @@ localization::PoseCondition poseCondition(Condition c) {
       return localization::PoseCondition::NoEkf;
     case Condition::MotionOnly:
       return localization::PoseCondition::MotionOnly;
+    case Condition::FullPlus:
+      return localization::PoseCondition::FullPlus;
     case Condition::Full:
     case Condition::RandomMacro:
       break;
@@ -24,12 +26,25 @@ localization::PoseCondition poseCondition(Condition c) {
   return localization::PoseCondition::Full;
 }
 
+const std::vector<Condition>& allConditions() {
+  static const std::vector<Condition> all = [] {
+    std::vector<Condition> v;
+    for (const auto& [c, name] : EnumNames<Condition>::table) v.push_back(c);
+    return v;
+  }();
+  return all;
+}
+
+const std::vector<Condition>& paperConditions() {
+  static const std::vector<Condition> five = {Condition::GtPose, Condition::Full, Condition::NoEkf,
+                                              Condition::MotionOnly, Condition::RandomMacro};
+  return five;
+}
+
 namespace {
 
 const std::vector<TaskType> kTasks = {TaskType::One, TaskType::TwoImmediate, TaskType::TwoTerminal,
                                       TaskType::ThreeImmediate, TaskType::ThreeTerminal};
-const std::vector<Condition> kConditions = {Condition::GtPose, Condition::Full, Condition::NoEkf,
-                                            Condition::MotionOnly, Condition::RandomMacro};
 
 // Table 1's n (evaluation episodes pooled over five seeds), rows = task, columns = condition.
 constexpr int kTable1N[5][5] = {{426, 314, 300, 184, 170},
@@ -79,7 +94,7 @@ ExperimentConfig presetConfig(const std::string& name, const std::string& where)
       for (int k = 0; k < 5; ++k) {
         EvalOverride o;
         o.task = kTasks[t];
-        o.condition = kConditions[k];
+        o.condition = paperConditions()[k];
         o.evalEpisodes = (kTable1N[t][k] + 4) / 5;
         c.evalOverrides.push_back(o);
       }
@@ -132,7 +147,7 @@ std::vector<Cell> cells(const ExperimentConfig& c) {
   std::vector<Cell> out;
   for (const std::string& scene : c.scenes)
     for (const TaskPlan& t : c.tasks)
-      for (Condition k : kConditions) {
+      for (Condition k : allConditions()) {
         if (std::find(c.conditions.begin(), c.conditions.end(), k) == c.conditions.end()) continue;
         int eval = t.evalEpisodes;
         for (const EvalOverride& o : c.evalOverrides)

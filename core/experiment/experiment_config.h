@@ -18,24 +18,30 @@
 namespace toponav::experiment {
 
 /// The paper's five conditions: four pose sources with a trained DQN, and Random-Macro (the Full
-/// localizer with a uniformly random macro among the known objects).
-enum class Condition { GtPose, Full, NoEkf, MotionOnly, RandomMacro };
+/// localizer with a uniformly random macro among the known objects); then ours beyond the paper,
+/// Full-Plus (Full + bump-aware prediction + recovery), an added row that replaces none.
+enum class Condition { GtPose, Full, NoEkf, MotionOnly, RandomMacro, FullPlus };
 
 /// Random-Macro has no policy to train.
 bool needsTraining(Condition c);
 /// The localizer of a condition (Random-Macro: Full).
 localization::PoseCondition poseCondition(Condition c);
+/// Every condition in table order (the paper's five first), from the name table.
+const std::vector<Condition>& allConditions();
+/// Table 1's five, in the paper's order.
+const std::vector<Condition>& paperConditions();
 
 }  // namespace toponav::experiment
 
 template <>
 struct toponav::EnumNames<toponav::experiment::Condition> {
-  static constexpr std::array<std::pair<toponav::experiment::Condition, const char*>, 5> table{
+  static constexpr std::array<std::pair<toponav::experiment::Condition, const char*>, 6> table{
       {{toponav::experiment::Condition::GtPose, "gt-pose"},
        {toponav::experiment::Condition::Full, "full"},
        {toponav::experiment::Condition::NoEkf, "no-ekf"},
        {toponav::experiment::Condition::MotionOnly, "motion-only"},
-       {toponav::experiment::Condition::RandomMacro, "random-macro"}}};
+       {toponav::experiment::Condition::RandomMacro, "random-macro"},
+       {toponav::experiment::Condition::FullPlus, "full-plus"}}};
 };
 
 namespace toponav::experiment {

@@ -64,7 +64,7 @@ Summary summarize(const std::vector<EpisodeRecord>& records) {
   Summary s;
   s.episodes = static_cast<int>(records.size());
   if (records.empty()) return s;
-  std::vector<double> actions, macros, pos, yaw;
+  std::vector<double> actions, macros, pos, yaw, nees, nis;
   int success = 0, genuine = 0, deliberate = 0;
   double spl = 0, progress = 0;
   for (const EpisodeRecord& r : records) {
@@ -84,6 +84,9 @@ Summary summarize(const std::vector<EpisodeRecord>& records) {
     }
     pos.push_back(r.posRmse);
     yaw.push_back(r.yawRmseDeg);
+    if (r.neesInBand >= 0) nees.push_back(r.neesInBand);
+    if (r.nisInBand >= 0) nis.push_back(r.nisInBand);
+    s.recoveries += r.recoveries;
     spl += r.spl;
     progress += r.progress;
     for (const FoundRecord& f : r.founds)
@@ -97,6 +100,8 @@ Summary summarize(const std::vector<EpisodeRecord>& records) {
   s.macrosMedian = median(macros);
   s.posRmseMedian = median(pos);
   s.yawRmseMedian = median(yaw);
+  if (!nees.empty()) s.neesInBandMedian = median(nees);
+  if (!nis.empty()) s.nisInBandMedian = median(nis);
   s.splMean = spl / n;
   s.progressMean = progress / n;
   return s;

@@ -91,7 +91,12 @@ struct EpisodeRecord {
   double reward = 0;      ///< sum of rewards of the task type
   double posRmse = 0;     ///< metres, estimate vs truth in the start-aligned frame
   double yawRmseDeg = 0;  ///< degrees, wrapped
-  int objectsKnown = 0;   ///< object nodes at the end
+  /// Filter consistency: shares of steps (NEES) and of measurements (NIS) inside the χ²(3) 95 %
+  /// band; -1 where the condition has no covariance or no measurement.
+  double neesInBand = -1;
+  double nisInBand = -1;
+  int recoveries = 0;    ///< Full-Plus re-initialisations
+  int objectsKnown = 0;  ///< object nodes at the end
   int backboneNodes = 0;
   double wallSeconds = 0;
   std::vector<FoundRecord> founds;
@@ -118,6 +123,9 @@ void describe(V& v, EpisodeRecord& c) {
   v("reward", c.reward);
   v("posRmse", c.posRmse);
   v("yawRmseDeg", c.yawRmseDeg);
+  v("neesInBand", c.neesInBand);
+  v("nisInBand", c.nisInBand);
+  v("recoveries", c.recoveries);
   v("objectsKnown", c.objectsKnown);
   v("backboneNodes", c.backboneNodes);
   v("wallSeconds", c.wallSeconds);
@@ -164,6 +172,9 @@ struct Summary {
   double progressMean = 0;
   int foundsArrived = 0;
   int foundsGaveUp = 0;
+  double neesInBandMedian = -1;  ///< over episodes that have NEES; -1 if none
+  double nisInBandMedian = -1;   ///< over episodes that have NIS; -1 if none
+  int recoveries = 0;            ///< Full-Plus re-initialisations, all episodes
   // Decision log (episodes that have one).
   int decisions = 0;
   int targetOffered = 0;      ///< decisions where the current target was a candidate

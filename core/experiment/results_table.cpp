@@ -59,6 +59,8 @@ std::string conditionLabel(Condition c) {
       return "Motion-Only";
     case Condition::RandomMacro:
       return "Random-Macro";
+    case Condition::FullPlus:
+      return "Full-Plus (ours, beyond the paper)";
   }
   return "?";
 }

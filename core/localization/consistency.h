@@ -26,4 +26,24 @@ inline double nees(const Pose2& truth, const Pose2& estimate, const Eigen::Matri
 /// Inside the 95 % band (false for NaN).
 inline bool inChi2Band3(double value) { return value >= kChi2Band3Lo && value <= kChi2Band3Hi; }
 
+/// Shares of an episode's NEES and NIS values inside the band; NaN values are not counted.
+class ConsistencyCounter {
+ public:
+  void addNees(double v) { count(v, nees_, neesIn_); }
+  void addNis(double v) { count(v, nis_, nisIn_); }
+  /// Share inside the band; -1 when nothing was counted (GT-Pose, or no measurement).
+  double neesShare() const { return nees_ ? double(neesIn_) / nees_ : -1.0; }
+  double nisShare() const { return nis_ ? double(nisIn_) / nis_ : -1.0; }
+  int neesCount() const { return nees_; }
+  int nisCount() const { return nis_; }
+
+ private:
+  static void count(double v, int& n, int& in) {
+    if (v != v) return;  // NaN
+    ++n;
+    in += inChi2Band3(v);
+  }
+  int nees_ = 0, neesIn_ = 0, nis_ = 0, nisIn_ = 0;
+};
+
 }  // namespace toponav::localization

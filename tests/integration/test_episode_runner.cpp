@@ -3,6 +3,7 @@
 // error, the oracle beats nothing-at-all, and an episode replays bit for bit.
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <cmath>
 
 #include "core/assets/furniture_catalog.h"
@@ -80,6 +81,10 @@ TEST(EpisodeRunner, OracleUnderGtPoseReachesTheTargetsWithoutPoseError) {
     expectConsistent(r, rc);
     EXPECT_EQ(r.posRmse, 0.0);
     EXPECT_EQ(r.yawRmseDeg, 0.0);
+    // No covariance, no filter update: consistency is undefined, recovery never runs.
+    EXPECT_EQ(r.neesInBand, -1.0);
+    EXPECT_EQ(r.nisInBand, -1.0);
+    EXPECT_EQ(r.recoveries, 0);
     EXPECT_DOUBLE_EQ(r.reward, r.targetsReached);  // immediate: +1 per target
     // Every step draws something, and never more than the whole scene (targets included).
     const double perFrame = runner.times().triangles / r.actions;
@@ -104,6 +109,48 @@ TEST(EpisodeRunner, FullConditionRecordsPoseErrorAndTerminalReward) {
   EXPECT_DOUBLE_EQ(r.reward, r.success ? 1.0 : 0.0);
   EXPECT_GT(r.backboneNodes, 1);
   EXPECT_GT(r.objectsKnown, 0);
+  EXPECT_GE(r.neesInBand, 0.0);
+  EXPECT_LE(r.neesInBand, 1.0);
+  EXPECT_EQ(r.recoveries, 0);  // the paper's Full never re-initialises
+}
+
+TEST(EpisodeRunner, PerStepNeesAndNisAreTheFiltersOwn) {
+  if (!haveCatalog()) GTEST_SKIP() << "furniture catalogs missing: run scripts/setup.sh";
+  sim::Simulator sim(smallSim());
+  RunnerConfig rc;
+  rc.stepBudget = 300;
+  EpisodeRunner runner(sim, rc);
+  control::RandomPolicy random;
+  runner.begin(5, random);
+  int inBand = 0, steps = 0, measured = 0;
+  while (runner.step()) {
+    const auto& ls = runner.localizer().last();
+    const Pose2 t = runner.trueInStartFrame();
+    // e = truth − estimate with the yaw wrapped, against the filter's covariance.
+    const Eigen::Vector3d e(t.x() - ls.estimate.x(), t.z() - ls.estimate.z(),
+                            wrapAngle(t.yaw() - ls.estimate.yaw()));
+    const Eigen::Vector3d var = ls.covariance.diagonal();
+    if (var.minCoeff() > 1e-8) {
+      const double expected = e.dot(ls.covariance.inverse() * e);
+      ASSERT_NEAR(runner.lastNees(), expected, 1e-6 * std::max(1.0, expected)) << steps;
+    } else if (var.minCoeff() == 0.0) {
+      EXPECT_TRUE(std::isnan(runner.lastNees())) << steps;  // before the first forward step
+    }
+    if (ls.measured) {
+      ++measured;
+      EXPECT_DOUBLE_EQ(runner.lastNis(), ls.mahalanobis2);
+    } else {
+      EXPECT_TRUE(std::isnan(runner.lastNis()));
+    }
+    if (!std::isnan(runner.lastNees())) {
+      inBand += runner.lastNees() >= 0.2158 && runner.lastNees() <= 9.3484;
+      ++steps;
+    }
+  }
+  const EpisodeRecord& r = runner.record();
+  ASSERT_GT(steps, 100);
+  EXPECT_NEAR(r.neesInBand, double(inBand) / steps, 0.01);  // the record also counts the start
+  EXPECT_GT(measured, 0);
 }
 
 TEST(EpisodeRunner, AnEpisodeReplaysIdentically) {
