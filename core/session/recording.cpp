@@ -2,8 +2,10 @@
 
 #include <sqlite3.h>
 
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
 #include <ostream>
 
 #include "core/common/check.h"
@@ -14,7 +16,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int kRecordingSchema = 1;
+// 2: nees, nis, recovered (schema 1 recordings read with NaN / false there).
+constexpr int kRecordingSchema = 2;
 
 const char* kCreate = R"(
 CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
@@ -23,7 +26,8 @@ CREATE TABLE steps(episode INTEGER, step INTEGER, action TEXT,
   c00 REAL, c01 REAL, c02 REAL, c10 REAL, c11 REAL, c12 REAL, c20 REAL, c21 REAL, c22 REAL,
   measured INTEGER, accepted INTEGER, matches INTEGER, found TEXT, macro_target INTEGER,
   progress INTEGER, map_nodes INTEGER, map_objects INTEGER, new_objects TEXT,
-  collided INTEGER, hash TEXT, PRIMARY KEY(episode, step));
+  collided INTEGER, hash TEXT, nees REAL, nis REAL, recovered INTEGER,
+  PRIMARY KEY(episode, step));
 CREATE TABLE tuning(episode INTEGER, step INTEGER, tuning TEXT NOT NULL);
 CREATE TABLE episodes(episode INTEGER PRIMARY KEY, record TEXT NOT NULL);
 )";
@@ -38,6 +42,14 @@ class Statement {
   ~Statement() { sqlite3_finalize(st_); }
   sqlite3_stmt* get() { return st_; }
   void bind(int i, double v) { sqlite3_bind_double(st_, i, v); }
+  /// NULL for NaN (SQLite stores NaN as NULL anyway; this says so).
+  void bindReal(int i, double v) {
+    if (std::isnan(v))
+      sqlite3_bind_null(st_, i);
+    else
+      sqlite3_bind_double(st_, i, v);
+  }
+  bool isNull(int c) { return sqlite3_column_type(st_, c) == SQLITE_NULL; }
   void bind(int i, long long v) { sqlite3_bind_int64(st_, i, v); }
   void bind(int i, const std::string& v) {
     sqlite3_bind_text(st_, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
@@ -65,6 +77,14 @@ class Statement {
   std::string file_;
   sqlite3_stmt* st_ = nullptr;
 };
+
+/// Empty for NaN (pandas and Matlab read an empty field as missing).
+std::string csvReal(double v) {
+  if (std::isnan(v)) return "";
+  std::ostringstream s;
+  s << std::setprecision(9) << v;
+  return s.str();
+}
 
 std::string hex(std::uint64_t h) {
   std::ostringstream s;
@@ -129,7 +149,8 @@ void RecordingWriter::exec(const char* sql) {
 
 void RecordingWriter::append(const StepRecord& r) {
   Statement st(
-      db_, "INSERT INTO steps VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?);",
+      db_,
+      "INSERT INTO steps VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?);",
       path_);
   int i = 1;
   st.bind(i++, static_cast<long long>(r.episode));
@@ -152,6 +173,9 @@ void RecordingWriter::append(const StepRecord& r) {
   st.bind(i++, r.newObjects);
   st.bind(i++, static_cast<long long>(r.collided));
   st.bind(i++, hex(r.hash));
+  st.bindReal(i++, r.nees);
+  st.bindReal(i++, r.nis);
+  st.bind(i++, static_cast<long long>(r.recovered));
   st.run();  // autocommit: one transaction per step
 }
 
@@ -241,6 +265,14 @@ Recording readRecording(const std::string& path) {
       r.newObjects = st.text(c++);
       r.collided = st.integer(c++) != 0;
       r.hash = unhex(st.text(c++), path);
+      if (schema >= 2) {
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        r.nees = st.isNull(c) ? nan : st.real(c);
+        ++c;
+        r.nis = st.isNull(c) ? nan : st.real(c);
+        ++c;
+        r.recovered = st.integer(c++) != 0;
+      }
       rec.steps.push_back(std::move(r));
     }
   }
@@ -254,7 +286,7 @@ Recording readRecording(const std::string& path) {
 void exportCsv(const Recording& rec, std::ostream& out) {
   out << "episode,step,action,true_x,true_z,true_yaw_deg,est_x,est_z,est_yaw_deg,var_x,var_z,"
          "var_yaw,measured,accepted,matches,found,macro_target,progress,map_nodes,map_objects,"
-         "new_objects,collided\n"
+         "new_objects,collided,nees,nis,recovered\n"
       << std::setprecision(9);
   for (const StepRecord& r : rec.steps) {
     out << r.episode << ',' << r.step << ',' << r.action << ',' << r.truth.x() << ',' << r.truth.z()
@@ -262,7 +294,8 @@ void exportCsv(const Recording& rec, std::ostream& out) {
         << rad2deg(r.estimate.yaw()) << ',' << r.covariance[0] << ',' << r.covariance[4] << ','
         << r.covariance[8] << ',' << r.measured << ',' << r.accepted << ',' << r.matches << ','
         << r.found << ',' << r.macroTarget << ',' << r.progress << ',' << r.mapNodes << ','
-        << r.mapObjects << ",\"" << r.newObjects << "\"," << r.collided << '\n';
+        << r.mapObjects << ",\"" << r.newObjects << "\"," << r.collided << ',' << csvReal(r.nees)
+        << ',' << csvReal(r.nis) << ',' << r.recovered << '\n';
   }
 }
 

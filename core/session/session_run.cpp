@@ -131,6 +131,9 @@ void SessionRun::describeStep() {
   s.measured = ls.measured;
   s.accepted = ls.accepted;
   s.matches = ls.matches;
+  s.nees = r.lastNees();
+  s.nis = r.lastNis();
+  s.recovered = ls.recovered;
   if (s.step > 0 && r.lastControl().action == Action::Found)
     s.found = r.lastControl().cause == control::FoundCause::Arrived ? "arrived" : "gave_up";
   s.macroTarget = r.controller().idle() ? 0 : r.controller().macroTarget();

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -35,6 +36,10 @@ struct StepRecord {
   int mapObjects = 0;                  ///< object nodes
   std::string newObjects;              ///< ids of objects the map gained this step, "12 40"
   bool collided = false;
+  // Derived from the fields above and the measurement (not hashed): NaN where undefined.
+  double nees = std::numeric_limits<double>::quiet_NaN();  ///< true error vs covariance
+  double nis = std::numeric_limits<double>::quiet_NaN();   ///< the measurement's innovation
+  bool recovered = false;                                  ///< Full-Plus re-initialised here
   std::uint64_t hash = 0;  ///< running hash of the episode up to and including this step
 };
 

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -82,6 +83,12 @@ TEST(Recording, ARecordedRunReplaysWithEqualHashes) {
     EXPECT_EQ(rec.steps[i].truth.x(), ran[i].truth.x());  // REAL keeps every bit
     EXPECT_EQ(rec.steps[i].covariance, ran[i].covariance);
     EXPECT_EQ(rec.steps[i].newObjects, ran[i].newObjects);
+    // NEES / NIS round-trip bit for bit, NaN (undefined) as NaN.
+    EXPECT_EQ(std::isnan(rec.steps[i].nees), std::isnan(ran[i].nees)) << i;
+    if (!std::isnan(ran[i].nees)) EXPECT_EQ(rec.steps[i].nees, ran[i].nees) << i;
+    EXPECT_EQ(std::isnan(rec.steps[i].nis), std::isnan(ran[i].nis)) << i;
+    if (!std::isnan(ran[i].nis)) EXPECT_EQ(rec.steps[i].nis, ran[i].nis) << i;
+    EXPECT_EQ(rec.steps[i].nis == rec.steps[i].nis, rec.steps[i].measured) << i;
     if (i > 0 && rec.steps[i].step > 0) {  // the chain is recomputable from the stored fields
       EXPECT_EQ(chainHash(rec.steps[i - 1].hash, rec.steps[i]), rec.steps[i].hash);
     }
@@ -105,6 +112,22 @@ TEST(Recording, ARecordedRunReplaysWithEqualHashes) {
   const std::string text = csv.str();
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 303);  // header + one row per step
   EXPECT_EQ(text.rfind("episode,step,action,true_x", 0), 0u);
+  EXPECT_NE(text.find(",collided,nees,nis,recovered\n"), std::string::npos);
+  int withNees = 0;
+  for (const StepRecord& r : rec.steps) withNees += !std::isnan(r.nees);
+  EXPECT_GT(withNees, 100);  // the Full filter has a covariance once it has moved
+
+  // A schema-1 recording (before NEES / NIS) still reads, with those undefined.
+  execSql(path,
+          "ALTER TABLE steps DROP COLUMN recovered; ALTER TABLE steps DROP COLUMN nis; "
+          "ALTER TABLE steps DROP COLUMN nees; UPDATE meta SET value = '1' WHERE key = 'schema';");
+  const Recording old = readRecording(path);
+  ASSERT_EQ(old.steps.size(), ran.size());
+  for (const StepRecord& r : old.steps) {
+    EXPECT_TRUE(std::isnan(r.nees));
+    EXPECT_TRUE(std::isnan(r.nis));
+    EXPECT_FALSE(r.recovered);
+  }
   fs::remove_all(d);
 }
 
