@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/localization/consistency.h"
+
 namespace toponav::widgets {
 
 namespace {
@@ -35,8 +37,9 @@ DriftPlots::DriftPlots(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->setSpacing(0);
-  const QString yLabels[3] = {tr("position (m)"), tr("heading (°)"), tr("matches")};
-  for (int r = 0; r < 3; ++r) {
+  const QString yLabels[kRows] = {tr("position (m)"), tr("heading (°)"), tr("matches"),
+                                  tr("NEES / NIS")};
+  for (int r = 0; r < kRows; ++r) {
     auto* p = new QCustomPlot(this);
     p->setMinimumHeight(90);
     // Replotted with every snapshot while running: fast polylines keep the GUI thread free.
@@ -48,14 +51,14 @@ DriftPlots::DriftPlots(QWidget* parent) : QWidget(parent) {
     p->legend->setFont(QFont(font().family(), 8));
     p->legend->setRowSpacing(-3);
     p->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignLeft);
-    if (r == MatchesRow) p->xAxis->setLabel(tr("elementary step"));
+    if (r == ConsistencyRow) p->xAxis->setLabel(tr("elementary step"));
     // Tuning labels sit above the legend (an early change would hide under it otherwise).
     if (r == PositionRow)
       p->addLayer(QStringLiteral("marks"), p->layer("legend"), QCustomPlot::limAbove);
     auto* c = new QCPItemStraightLine(p);
     c->setPen(QPen(QColor(90, 90, 90), 1, Qt::DotLine));
-    c->point1->setCoords(0, 0);
-    c->point2->setCoords(0, 1);
+    c->point1->setCoords(0, 1);
+    c->point2->setCoords(0, 2);
     cursors_[r] = c;
     connect(p, &QCustomPlot::mousePress, this, [this, p](QMouseEvent* e) {
       if (e->button() == Qt::RightButton) {
@@ -79,8 +82,22 @@ DriftPlots::DriftPlots(QWidget* parent) : QWidget(parent) {
   m->setLineStyle(QCPGraph::lsStepCenter);
   addMarks(plots_[MatchesRow], tr("accepted"), QColor(30, 160, 60), QCPScatterStyle::ssDisc);
   addMarks(plots_[MatchesRow], tr("rejected"), QColor(220, 30, 30), QCPScatterStyle::ssCross);
+  QCustomPlot* cons = plots_[ConsistencyRow];
+  addLine(cons, tr("NEES"), QColor(200, 40, 40), Qt::SolidLine);
+  addMarks(cons, tr("NIS accepted"), QColor(30, 160, 60), QCPScatterStyle::ssDisc);
+  addMarks(cons, tr("NIS rejected"), QColor(220, 30, 30), QCPScatterStyle::ssCross);
+  addMarks(cons, tr("recovery"), QColor(148, 103, 189), QCPScatterStyle::ssDiamond);
+  // NEES spans 10⁻² (overcautious) to 10⁵ (lost): log scale, the band as two grey lines.
+  cons->yAxis->setScaleType(QCPAxis::stLogarithmic);
+  cons->yAxis->setTicker(QSharedPointer<QCPAxisTickerLog>(new QCPAxisTickerLog));
+  for (double b : {localization::kChi2Band3Lo, localization::kChi2Band3Hi}) {
+    auto* line = new QCPItemStraightLine(cons);
+    line->setPen(QPen(QColor(120, 120, 120), 1, Qt::DashLine));
+    line->point1->setCoords(0, b);
+    line->point2->setCoords(1, b);
+  }
   for (QCustomPlot* p : plots_) p->xAxis->setRange(0, 10);
-  setMinimumSize(360, 300);
+  setMinimumSize(360, 380);
 }
 
 int DriftPlots::pointCount(Row r) const { return plots_[r]->graph(0)->dataCount(); }
@@ -98,11 +115,11 @@ void DriftPlots::clear() {
 
 void DriftPlots::addMark(const TuningMark& m) {
   const QColor orange(235, 130, 0);
-  for (int r = 0; r < 3; ++r) {
+  for (int r = 0; r < kRows; ++r) {
     auto* line = new QCPItemStraightLine(plots_[r]);
     line->setPen(QPen(orange, 1.5, Qt::DashLine));
-    line->point1->setCoords(m.step, 0);
-    line->point2->setCoords(m.step, 1);
+    line->point1->setCoords(m.step, 1);
+    line->point2->setCoords(m.step, 2);
     markItems_.push_back(line);
   }
   QString what = m.what.section(QLatin1Char(' '), 0, 0).section(QLatin1Char('.'), -1);
@@ -168,6 +185,7 @@ void DriftPlots::show(SnapshotPtr s) {
   QCustomPlot* pos = plots_[PositionRow];
   QCustomPlot* head = plots_[HeadingRow];
   QCustomPlot* mat = plots_[MatchesRow];
+  QCustomPlot* cons = plots_[ConsistencyRow];
   for (const StepSample& m : s->samples) {
     const double x = m.step;
     pos->graph(0)->addData(x, m.posError);
@@ -176,11 +194,26 @@ void DriftPlots::show(SnapshotPtr s) {
     head->graph(1)->addData(x, m.sigmaYawDeg);
     mat->graph(0)->addData(x, m.matches);
     if (m.measured) mat->graph(m.accepted ? 1 : 2)->addData(x, m.matches);
+    // NaN leaves a gap; values are clamped into the log axis' range.
+    auto logSafe = [](double v) { return std::isnan(v) ? v : std::clamp(v, 1e-3, 1e7); };
+    cons->graph(0)->addData(x, logSafe(m.nees));
+    if (!std::isnan(m.nis)) cons->graph(m.accepted ? 1 : 2)->addData(x, logSafe(m.nis));
+    if (m.recovered) cons->graph(3)->addData(x, logSafe(m.nis));
     lastStep_ = m.step;
   }
   for (std::size_t i = markSteps_.size(); i < s->marks.size(); ++i) addMark(s->marks[i]);
   for (QCustomPlot* p : plots_) {
     p->xAxis->setRange(0, std::max(10, lastStep_));
+    if (p == cons) {
+      bool found = false;
+      QCPRange y(0.1, 20.0);  // the band is always in view
+      for (int g = 0; g < p->graphCount(); ++g) {
+        const QCPRange r = p->graph(g)->getValueRange(found, QCP::sdBoth);
+        if (found) y.expand(r);
+      }
+      p->yAxis->setRange(y.lower / 1.5, y.upper * 1.5);
+      continue;
+    }
     bool found = false;
     QCPRange y(0, 0.1);
     for (int g = 0; g < p->graphCount(); ++g) {
@@ -197,9 +230,9 @@ void DriftPlots::show(SnapshotPtr s) {
 
 void DriftPlots::setCursorStep(int step) {
   cursor_ = step;
-  for (int r = 0; r < 3; ++r) {
-    cursors_[r]->point1->setCoords(step, 0);
-    cursors_[r]->point2->setCoords(step, 1);
+  for (int r = 0; r < kRows; ++r) {
+    cursors_[r]->point1->setCoords(step, 1);
+    cursors_[r]->point2->setCoords(step, 2);
     plots_[r]->replot(QCustomPlot::rpQueuedReplot);
   }
   emit cursorMoved(step);
@@ -216,8 +249,8 @@ bool DriftPlots::savePng(const QString& path, int width, int height) const {
   QImage img(width, height, QImage::Format_RGB32);
   img.fill(Qt::white);
   QPainter painter(&img);
-  const int h = height / 3;
-  for (int r = 0; r < 3; ++r) painter.drawPixmap(0, r * h, plots_[r]->toPixmap(width, h));
+  const int h = height / kRows;
+  for (int r = 0; r < kRows; ++r) painter.drawPixmap(0, r * h, plots_[r]->toPixmap(width, h));
   painter.end();
   return img.save(path, "PNG");
 }

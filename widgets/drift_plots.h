@@ -1,7 +1,9 @@
 #pragma once
 // Drift plots (QCustomPlot), one row each over the elementary step: position error with the
-// EKF's position σ, heading error with the yaw σ, and Kabsch matches per step with accepted
-// (green) and gated-out (red) measurements. A vertical time cursor is shared by all rows: it
+// EKF's position σ, heading error with the yaw σ, Kabsch matches per step with accepted
+// (green) and gated-out (red) measurements, and filter consistency: NEES per step and the NIS
+// of each measurement (accepted or not) on a log axis between the χ²(3) 95 % band lines, with
+// Full-Plus recoveries as purple diamonds. A vertical time cursor is shared by all rows: it
 // follows the newest step, or the mouse while a button is held; cursorMoved() reports it.
 // Live tuning changes show as orange vertical markers at the first step that ran with them.
 
@@ -23,7 +25,8 @@ class DriftPlots : public QWidget {
   Q_OBJECT
  public:
   explicit DriftPlots(QWidget* parent = nullptr);
-  enum Row { PositionRow, HeadingRow, MatchesRow };
+  enum Row { PositionRow, HeadingRow, MatchesRow, ConsistencyRow };
+  static constexpr int kRows = 4;
   QCustomPlot* plot(Row r) const { return plots_[r]; }
   /// Data points of the first graph of every row (all rows have one per step).
   int pointCount(Row r) const;
@@ -32,7 +35,7 @@ class DriftPlots : public QWidget {
   const std::vector<int>& markSteps() const { return markSteps_; }
   /// The tuning labels' boxes in the position row, widget pixels, in step order.
   std::vector<QRectF> markLabelRects() const;
-  /// Writes the three rows as one PNG; false if it cannot.
+  /// Writes the rows as one PNG; false if it cannot.
   bool savePng(const QString& path, int width, int height) const;
 
  public slots:
@@ -49,8 +52,8 @@ class DriftPlots : public QWidget {
   /// Stacks labels downwards where they would overlap a label to their left.
   void layoutLabels();
 
-  std::array<QCustomPlot*, 3> plots_{};
-  std::array<QCPItemStraightLine*, 3> cursors_{};
+  std::array<QCustomPlot*, kRows> plots_{};
+  std::array<QCPItemStraightLine*, kRows> cursors_{};
   std::vector<QCPAbstractItem*> markItems_;
   std::vector<int> markSteps_;
   std::vector<QCPItemText*> labels_;  // one per distinct mark step, ascending

@@ -431,6 +431,9 @@ void SimWorker::sample() {
   s.matches = ls.matches;
   s.measured = ls.measured;
   s.accepted = ls.accepted;
+  s.recovered = ls.recovered;
+  s.nees = r.lastNees();
+  s.nis = r.lastNis();
   s.action = r.steps() == 0 ? '-' : actionChar(r.lastControl().action);
   sumPos2_ += s.posError * s.posError;
   sumYaw2_ += s.yawErrorDeg * s.yawErrorDeg;

@@ -46,6 +46,9 @@ struct StepSample {
   int matches = 0;            ///< re-found anchors used by Kabsch
   bool measured = false;      ///< Kabsch produced a measurement
   bool accepted = false;      ///< ... and the gate let it in
+  bool recovered = false;     ///< Full-Plus re-initialised the filter here
+  double nees = 0;            ///< NaN where undefined (no covariance)
+  double nis = 0;             ///< the measurement's; NaN without one
   char action = '-';          ///< commanded action ('-' at the start)
 };
 

@@ -107,7 +107,8 @@ TEST(MainWindow, SteppingAddsOnePointPerStepToMapAndPlots) {
   EXPECT_NEAR(first->estWorld.z(), first->trueWorld.z(), 1e-9);
   EXPECT_EQ(w.mapView()->truePathSize(), 1);
   EXPECT_EQ(w.mapView()->estimatedPathSize(), 1);
-  for (auto row : {DriftPlots::PositionRow, DriftPlots::HeadingRow, DriftPlots::MatchesRow})
+  for (auto row : {DriftPlots::PositionRow, DriftPlots::HeadingRow, DriftPlots::MatchesRow,
+                   DriftPlots::ConsistencyRow})
     EXPECT_EQ(w.driftPlots()->pointCount(row), 1);
 
   const int n = 7;
@@ -116,7 +117,8 @@ TEST(MainWindow, SteppingAddsOnePointPerStepToMapAndPlots) {
       w, [&](const auto& s) { return s.step == n; }, 60000));
   EXPECT_EQ(w.mapView()->truePathSize(), n + 1);
   EXPECT_EQ(w.mapView()->estimatedPathSize(), n + 1);
-  for (auto row : {DriftPlots::PositionRow, DriftPlots::HeadingRow, DriftPlots::MatchesRow})
+  for (auto row : {DriftPlots::PositionRow, DriftPlots::HeadingRow, DriftPlots::MatchesRow,
+                   DriftPlots::ConsistencyRow})
     EXPECT_EQ(w.driftPlots()->pointCount(row), n + 1);
   // The first snapshot is unchanged (immutable) and the newest holds the current step.
   EXPECT_EQ(first->step, 0);
