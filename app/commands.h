@@ -36,6 +36,7 @@ Command addEpisode(CLI::App& app);
 Command addBenchEpisode(CLI::App& bench);
 Command addTrain(CLI::App& app);
 Command addRelearn(CLI::App& app);
+Command addTune(CLI::App& app);
 Command addFigure(CLI::App& app);
 /// Draws `csv` (learning_curve.csv) into BASE.png and BASE.pdf; `window` < 1 picks one. 0 or 1.
 int learningCurveFigure(const std::string& csv, int window, const std::string& title,

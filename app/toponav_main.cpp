@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
                                          addBenchEpisode(*app.get_subcommand("bench")),
                                          addTrain(app),
                                          addRelearn(app),
+                                         addTune(app),
                                          addFigure(app),
                                          addBenchTrain(*app.get_subcommand("bench")),
                                          addExperiment(app),

@@ -290,3 +290,42 @@ TEST(Cli, BenchEpisodeCountsTrianglesAndNamesABadRenderField) {
   const std::string line = r.out.substr(row + 1, r.out.find('\n', row + 1) - row - 1);
   EXPECT_GT(std::stod(line.substr(line.find_last_of(' ') + 1)), 0.0) << line;
 }
+
+TEST(Cli, TuneWritesTrialsAndASessionWithTheBestValues) {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / ("toponav_tune_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const Result r = run(kCli +
+                       " tune --condition full --seeds 1000..1000 --params ekf.forwardSd,ekf.turnSd"
+                       " --evaluations 3 --size 64 --budget 300 --out " +
+                       out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("tune 3/3"), std::string::npos) << r.out;
+  std::ifstream csv(out / "trials.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "trial,ekf.forwardSd,ekf.turnSd,pos_rmse,nees_in_band,feasible,objective");
+  int rows = 0;
+  double firstObjective = 0, bestObjective = 1e300;
+  while (std::getline(csv, line)) {
+    const double objective = std::stod(line.substr(line.rfind(',') + 1));
+    if (rows++ == 0) {
+      firstObjective = objective;
+      // The search starts at the defaults.
+      EXPECT_EQ(line.rfind("1,0.01,0.01745", 0), 0u) << line;
+    }
+    bestObjective = std::min(bestObjective, objective);
+  }
+  EXPECT_EQ(rows, 3);
+  EXPECT_LE(bestObjective, firstObjective);
+  EXPECT_TRUE(fs::exists(out / "trials.md"));
+  ASSERT_TRUE(fs::exists(out / "tuned_session.json"));
+  // The session runs (it is a valid session file).
+  const Result again = run(kCli + " episode --session " + (out / "tuned_session.json").string());
+  EXPECT_EQ(again.code, 0) << again.out;
+  // Bad parameters are named.
+  const Result bad = run(kCli + " tune --params ekf.nope --out " + out.string());
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.out.find("not a tunable number"), std::string::npos) << bad.out;
+  fs::remove_all(out);
+}

@@ -1,0 +1,234 @@
+// toponav tune: searches the estimator's noise and gate parameters for the lowest median position
+// RMSE subject to filter consistency, on seeded or session runs (core/experiment/noise_search.h).
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "app/commands.h"
+#include "core/common/check.h"
+#include "core/common/json_util.h"
+#include "core/experiment/episode_runner.h"
+#include "core/experiment/metrics.h"
+#include "core/experiment/noise_search.h"
+#include "core/session/session.h"
+#include "core/session/session_run.h"
+
+namespace toponav::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct TuneOpts : EpisodeSetup {
+  std::string condition = "full", session, seeds = "1000..1004", params, out;
+  int evaluations = 30;
+  double minNeesShare = 0.7;
+};
+
+/// "A..B" (inclusive) → the seeds; LoadError naming --seeds.
+std::vector<std::uint64_t> parseSeeds(const std::string& s) {
+  const auto dots = s.find("..");
+  try {
+    if (dots == std::string::npos) throw std::invalid_argument("no ..");
+    std::size_t a = 0, b = 0;
+    const unsigned long long lo = std::stoull(s.substr(0, dots), &a);
+    const unsigned long long hi = std::stoull(s.substr(dots + 2), &b);
+    if (a != dots || b != s.size() - dots - 2 || hi < lo || hi - lo >= 10000)
+      throw std::invalid_argument("range");
+    std::vector<std::uint64_t> out;
+    for (unsigned long long k = lo; k <= hi; ++k) out.push_back(k);
+    return out;
+  } catch (const std::exception&) {
+    throw LoadError("", "--seeds",
+                    "expected A..B with A <= B (at most 10000 seeds), got '" + s + "'");
+  }
+}
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string part; std::getline(in, part, ',');)
+    if (!part.empty()) out.push_back(part);
+  return out;
+}
+
+/// The estimator settings of a runner config, as the live-tunable struct.
+experiment::LiveTuning estimatorOf(const experiment::RunnerConfig& rc) {
+  experiment::LiveTuning t;
+  t.ekf = rc.localizer.ekf;
+  t.kabsch = rc.localizer.kabsch;
+  t.gate = rc.localizer.gate;
+  return t;
+}
+
+void setEstimator(experiment::RunnerConfig& rc, const experiment::LiveTuning& t) {
+  rc.localizer.ekf = t.ekf;
+  rc.localizer.kabsch = t.kabsch;
+  rc.localizer.gate = t.gate;
+}
+
+int runTune(const TuneOpts& o, CLI::App* sub) {
+  session::LoadedSession ls;
+  std::vector<std::uint64_t> seeds;
+  if (!o.session.empty()) {
+    for (const char* flag : {"--scene", "--task", "--condition", "--size", "--budget", "--seeds"})
+      if (sub->count(flag) > 0)
+        throw LoadError(o.session, flag,
+                        "comes from the session file; do not combine it with --session");
+    ls = session::loadSession(o.session);
+    for (int i = 0; i < ls.session.episodes; ++i)
+      seeds.push_back(ls.session.seed + static_cast<std::uint64_t>(i));
+  } else {
+    ls.session.sim = simConfig(o);
+    ls.session.runner = runnerConfig(o, o.condition);
+    ls.session.policy = "oracle";
+    seeds = parseSeeds(o.seeds);
+    ls.session.seed = seeds.front();
+    ls.session.episodes = static_cast<int>(seeds.size());
+  }
+  if (ls.session.runner.condition == localization::PoseCondition::GtPose)
+    throw LoadError(o.session, "--condition", "gt-pose has no estimator to tune");
+  const experiment::LiveTuning start = estimatorOf(ls.session.runner);
+  std::vector<experiment::TuneParam> params;
+  std::vector<double> x0;
+  for (const std::string& spec : split(o.params)) {
+    params.push_back(experiment::parseTuneParam(spec, start, "--params"));
+    x0.push_back(experiment::tuningValue(start, params.back().path));
+  }
+  if (params.empty()) throw LoadError("", "--params", "name at least one parameter");
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  if (ec) throw LoadError(o.out, "", "cannot create directory: " + ec.message());
+
+  // One simulator for every trial: the scene loads once.
+  sim::SimConfig simc = ls.session.sim;
+  if (session::isScenePath(simc.scene))
+    simc.scene = session::resolveSessionPath(ls.file, simc.scene);
+  const std::string policyPath = session::isCheckpoint(ls.session.policy)
+                                     ? session::resolveSessionPath(ls.file, ls.session.policy)
+                                     : ls.session.policy;
+  sim::Simulator sim(simc);
+  const auto t0 = Clock::now();
+  auto evaluate = [&](const std::vector<double>& v) {
+    experiment::LiveTuning t = start;
+    for (std::size_t i = 0; i < params.size(); ++i)
+      t = experiment::withTuningValue(t, params[i].path, v[i]);
+    experiment::RunnerConfig rc = ls.session.runner;
+    setEstimator(rc, t);
+    experiment::EpisodeRunner runner(sim, rc);
+    auto policy = session::makePolicy(policyPath, runner);
+    std::vector<double> rmse, share;
+    for (std::uint64_t seed : seeds) {
+      const experiment::EpisodeRecord r = runner.run(seed, *policy);
+      rmse.push_back(r.posRmse);
+      share.push_back(std::max(0.0, r.neesInBand));
+    }
+    return experiment::Measured{median(rmse), median(share)};
+  };
+  experiment::SearchConfig sc;
+  sc.maxEvaluations = o.evaluations;
+  sc.minNeesShare = o.minNeesShare;
+  const auto result =
+      experiment::searchNoise(params, x0, evaluate, sc, [&](const experiment::Trial& t, int k) {
+        const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+        std::cerr << "tune " << (k + 1) << "/" << o.evaluations << std::fixed
+                  << std::setprecision(3) << "  pos RMSE " << t.measured.posRmse
+                  << " m  NEES in band " << std::setprecision(0) << 100 * t.measured.neesShare
+                  << " %" << (t.feasible ? "" : " (below the floor)") << "  ETA "
+                  << duration(s / (k + 1) * (o.evaluations - k - 1)) << "\n";
+      });
+  const experiment::Trial& best = result.trials[result.best];
+
+  std::ofstream csv(fs::path(o.out) / "trials.csv");
+  std::ofstream md(fs::path(o.out) / "trials.md");
+  csv << "trial";
+  md << "| trial |";
+  for (const auto& p : params) {
+    csv << ',' << p.path;
+    md << ' ' << p.path << " |";
+  }
+  csv << ",pos_rmse,nees_in_band,feasible,objective\n" << std::setprecision(9);
+  md << " pos RMSE [m] | NEES in band | objective |\n|---:|";
+  for (std::size_t i = 0; i < params.size() + 3; ++i) md << "---:|";
+  md << '\n';
+  for (std::size_t k = 0; k < result.trials.size(); ++k) {
+    const auto& t = result.trials[k];
+    csv << k + 1;
+    md << "| "
+       << (int(k) == result.best ? "**" + std::to_string(k + 1) + "**" : std::to_string(k + 1))
+       << " |";
+    for (double v : t.values) {
+      csv << ',' << v;
+      md << ' ' << std::setprecision(4) << v << " |";
+    }
+    csv << ',' << t.measured.posRmse << ',' << t.measured.neesShare << ',' << t.feasible << ','
+        << t.objective << '\n';
+    md << std::fixed << std::setprecision(3) << ' ' << t.measured.posRmse << " | "
+       << std::setprecision(0) << 100 * t.measured.neesShare << " %" << (t.feasible ? "" : " ✗")
+       << " | " << std::setprecision(3) << t.objective << " |\n"
+       << std::defaultfloat;
+  }
+  // The best values as a session: the input session (or one made from the options) with them.
+  session::Session tuned = ls.session;
+  experiment::LiveTuning t = start;
+  for (std::size_t i = 0; i < params.size(); ++i)
+    t = experiment::withTuningValue(t, params[i].path, best.values[i]);
+  setEstimator(tuned.runner, t);
+  tuned.name = (tuned.name.empty() ? std::string("tuned") : tuned.name + " (tuned)");
+  tuned.recording.clear();
+  const std::string tunedFile = (fs::path(o.out) / "tuned_session.json").string();
+  if (!ls.file.empty()) tuned = session::rebaseSession(tuned, ls.file, tunedFile);
+  session::saveSession(tuned, tunedFile);
+  std::cout << "best of " << result.trials.size() << " trials: trial " << (result.best + 1)
+            << ", pos RMSE " << best.measured.posRmse << " m, NEES in band "
+            << 100 * best.measured.neesShare
+            << " % (start: " << result.trials.front().measured.posRmse << " m, "
+            << 100 * result.trials.front().measured.neesShare << " %)\n";
+  for (std::size_t i = 0; i < params.size(); ++i)
+    std::cout << "  " << params[i].path << " = " << best.values[i] << " (was " << x0[i] << ")\n";
+  std::cout << "wrote " << o.out << "/trials.csv, trials.md, tuned_session.json\n";
+  return 0;
+}
+
+}  // namespace
+
+Command addTune(CLI::App& app) {
+  auto* sub = app.add_subcommand(
+      "tune", "Search EKF / Kabsch / gate noise for the lowest pose RMSE with a consistent filter");
+  auto o = std::make_shared<TuneOpts>();
+  addEpisodeSetupOptions(sub, *o);
+  sub->add_option("--condition", o->condition, choiceText(enumNames<localization::PoseCondition>()))
+      ->capture_default_str()
+      ->check(CLI::IsMember(enumNames<localization::PoseCondition>()));
+  sub->add_option("--session", o->session,
+                  "tune on this session's episodes (configs, seeds, policy)");
+  sub->add_option("--seeds", o->seeds, "without --session: episode seeds A..B (oracle policy)")
+      ->capture_default_str();
+  sub->add_option(
+         "--params", o->params,
+         "comma-separated fields, PATH (bounds value/10..value*10) or PATH=LO:HI; "
+         "tunable: " +
+             [] {
+               std::string s;
+               for (const auto& p : experiment::tunablePaths()) s += (s.empty() ? "" : ", ") + p;
+               return s;
+             }())
+      ->required();
+  sub->add_option("--evaluations", o->evaluations, "trials (each runs every seed)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
+  sub->add_option("--min-nees-share", o->minNeesShare,
+                  "consistency floor: median share of steps with NEES in the chi2 95 % band")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--out", o->out, "output directory")->required();
+  return {sub, [o, sub] { return runTune(*o, sub); }};
+}
+
+}  // namespace toponav::app

@@ -1,0 +1,68 @@
+#pragma once
+// Noise tuning from runs (issue: localizer): a bounded derivative-free search (NLopt's Subplex,
+// Rowan 1990, on the logarithm of each parameter) over named LiveTuning fields for the lowest
+// median position RMSE subject to filter consistency (median share of steps with NEES inside the
+// χ²(3) 95 % band ≥ a floor). The runs are deterministic for fixed seeds, so the objective is a
+// fixed (if rough) function of the parameters; Subplex copes with that, a gradient method would
+// not. A shortfall in consistency costs `penalty` metres per unit share, so a consistent point
+// always beats an inconsistent one of similar RMSE.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/experiment/live_tuning.h"
+
+namespace toponav::experiment {
+
+struct TuneParam {
+  std::string path;       ///< a LiveTuning field, e.g. "ekf.forwardSd"
+  double lo = 0, hi = 0;  ///< bounds, > 0 (the search runs on log values)
+};
+
+struct SearchConfig {
+  int maxEvaluations = 30;
+  double minNeesShare = 0.7;  ///< the consistency floor
+  double penalty = 100.0;     ///< metres of objective per unit share below the floor
+  double xtolRel = 0.02;      ///< stop when a step changes every log value by less than this
+};
+
+/// What one evaluation measured.
+struct Measured {
+  double posRmse = 0;    ///< metres (median over the runs)
+  double neesShare = 0;  ///< median share of steps inside the band, 0..1
+};
+
+struct Trial {
+  std::vector<double> values;  ///< in TuneParam order
+  Measured measured;
+  double objective = 0;
+  bool feasible = false;
+};
+
+struct SearchResult {
+  std::vector<Trial> trials;  ///< in evaluation order
+  int best = -1;              ///< index of the lowest objective
+};
+
+/// A number field of LiveTuning by its dotted path; LoadError(where, path) naming the tunable
+/// fields if it is not one.
+double tuningValue(const LiveTuning& t, const std::string& path, const std::string& where = {});
+LiveTuning withTuningValue(const LiveTuning& t, const std::string& path, double value,
+                           const std::string& where = {});
+/// Every tunable number's path, for messages and --help.
+std::vector<std::string> tunablePaths();
+
+/// "ekf.forwardSd" (bounds value / 10 … value × 10) or "ekf.forwardSd=0.001:0.1"; LoadError
+/// naming `where` for a bad spec or a zero value without bounds.
+TuneParam parseTuneParam(const std::string& spec, const LiveTuning& start,
+                         const std::string& where);
+
+/// Runs the search from `start` (clamped into the bounds). `evaluate` measures one point;
+/// `progress` (optional) sees every finished trial.
+SearchResult searchNoise(const std::vector<TuneParam>& params, const std::vector<double>& start,
+                         const std::function<Measured(const std::vector<double>&)>& evaluate,
+                         const SearchConfig& config,
+                         const std::function<void(const Trial&, int index)>& progress = {});
+
+}  // namespace toponav::experiment
