@@ -10,6 +10,8 @@
 
 #include "app/commands.h"
 #include "core/common/check.h"
+#include "core/common/json_util.h"
+#include "core/localization/consistency.h"
 #include "core/localization/localizer.h"
 #include "core/perception/perception.h"
 #include "core/sim/episode.h"
@@ -51,7 +53,7 @@ Command addLocalize(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "localize", "Run the localizer along a random exploration route; CSV + summary");
   struct Opts {
-    std::string scene = "2BedroomApartment", condition = "full", out;
+    std::string scene = "2BedroomApartment", condition = "full", out, localizer;
     std::uint64_t seed = 0;
     int steps = 2000, size = 128;
   };
@@ -67,10 +69,19 @@ Command addLocalize(CLI::App& app) {
   sub->add_option("--size", o->size, "image size, pixels")
       ->capture_default_str()
       ->check(CLI::Range(32, 1024));
+  sub->add_option(
+      "--localizer", o->localizer,
+      "JSON file with LocalizerConfig fields to change, e.g. {\"ekf\": {\"bumpSensor\": "
+      "true}} (the condition comes from --condition)");
   sub->add_option("--out", o->out, "output directory")->required();
   return {
       sub, [o] {
         localization::LocalizerConfig lc;
+        if (!o->localizer.empty()) {
+          JsonReadContext ctx{o->localizer, {}};
+          fromJson(readJsonFile(o->localizer), lc, ctx);
+          for (const auto& w : ctx.warnings) std::cerr << "warning: " << w << "\n";
+        }
         lc.condition = enumFromName<localization::PoseCondition>(o->condition, "", "--condition");
         sim::SimConfig sc;
         sc.scene = o->scene;
@@ -92,13 +103,14 @@ Command addLocalize(CLI::App& app) {
         std::ofstream csv(csvPath);
         csv << "step,action,true_x,true_z,true_yaw_deg,est_x,est_z,est_yaw_deg,var_x,var_z,"
                "var_yaw,keypoints,matches,measured,accepted,mahalanobis2,trustworthy,"
-               "collided\n"
+               "collided,nees,recovered\n"
             << std::setprecision(6);
 
         localization::Localizer loc(lc);
         ExplorationRoute route(o->seed);
         double se = 0, syaw = 0;
-        int measured = 0, accepted = 0;
+        int measured = 0, accepted = 0, recoveries = 0;
+        localization::ConsistencyCounter consistency;
         auto record = [&](int k, char a) {
           const Pose2 truth = start.between(s.truePose());
           const auto& r = loc.last();
@@ -108,12 +120,18 @@ Command addLocalize(CLI::App& app) {
           syaw += ey * ey;
           measured += r.measured;
           accepted += r.accepted;
+          recoveries += r.recovered;
+          const double nees = lc.condition == localization::PoseCondition::GtPose
+                                  ? std::nan("")
+                                  : localization::nees(truth, r.estimate, r.covariance);
+          consistency.addNees(nees);
           csv << k << ',' << a << ',' << truth.x() << ',' << truth.z() << ','
               << rad2deg(truth.yaw()) << ',' << r.estimate.x() << ',' << r.estimate.z() << ','
               << rad2deg(r.estimate.yaw()) << ',' << r.covariance(0, 0) << ',' << r.covariance(1, 1)
               << ',' << r.covariance(2, 2) << ',' << r.keypoints << ',' << r.matches << ','
               << r.measured << ',' << r.accepted << ',' << r.mahalanobis2 << ',' << r.trustworthy
-              << ',' << s.observation().collided << '\n';
+              << ',' << s.observation().collided << ',' << (std::isnan(nees) ? -1.0 : nees) << ','
+              << r.recovered << '\n';
           return e;
         };
         Pose2 t0 = start.between(s.truePose());
@@ -139,13 +157,17 @@ Command addLocalize(CLI::App& app) {
                         {"measurements", measured},
                         {"accepted", accepted},
                         {"acceptanceRate", measured ? double(accepted) / measured : 0.0},
-                        {"anchors", loc.bank().size()}};
+                        {"anchors", loc.bank().size()},
+                        {"neesInBand", consistency.neesShare()},
+                        {"recoveries", recoveries}};
         writeJsonFile((fs::path(o->out) / "summary.json").string(), summary);
         std::cout << std::fixed << std::setprecision(3) << o->condition << " seed " << o->seed
                   << ": position RMSE " << summary["positionRmse"].get<double>() << " m, yaw RMSE "
                   << std::setprecision(1) << summary["yawRmseDeg"].get<double>()
                   << " deg, final drift " << std::setprecision(3) << finalDrift << " m, accepted "
-                  << accepted << "/" << measured << "\n";
+                  << accepted << "/" << measured << ", NEES in band " << std::setprecision(1)
+                  << 100 * std::max(0.0, consistency.neesShare()) << " %, recoveries " << recoveries
+                  << "\n";
         return 0;
       }};
 }
