@@ -84,6 +84,9 @@ EpisodeSpec EpisodeFactory::sample(Simulator& sim, std::uint64_t seed) const {
   spec.seed = seed;
   spec.noiseSeed = deriveSeed(seed, "actuation");
   const int component = 0;  // the largest connected navigable region
+  if (grid.componentCount() == 0)
+    throw LoadError(sim.scene().name, "rooms",
+                    "no navigable space: the home has no rooms, or furniture covers all of them");
   int nextId = sim.firstFreeId();
   std::vector<assets::SceneObject> objects;  // the targets so far, in the world frame
   std::vector<double> innerRadius;           // per placed target: footprint + agent + margin
