@@ -89,19 +89,33 @@ int main(int argc, char** argv) {
   toponav::widgets::TuningPanel* panel = window.tuningPanel();
   // An option given on the command line wins over the remembered value.
   bool ok = true;
+  // A bad value names its option and what was expected (not the whole usage text).
+  auto bad = [&](const QCommandLineOption& o, const char* expected) {
+    std::fprintf(stderr, "toponav-workbench: --%s '%s': expected %s\n",
+                 o.names().first().toLocal8Bit().constData(),
+                 parser.value(o).toLocal8Bit().constData(), expected);
+    return 2;
+  };
+  // Without a window image to write, a headless run of steps would never end.
+  for (const QCommandLineOption* o : {&steps, &tune})
+    if (parser.isSet(*o) && !parser.isSet(screenshot)) {
+      std::fprintf(stderr, "toponav-workbench: --%s needs --screenshot\n",
+                   o->names().first().toLocal8Bit().constData());
+      return 2;
+    }
   const quint64 seedValue =
       parser.isSet(seed) ? parser.value(seed).toULongLong(&ok) : panel->seed();
-  if (!ok) parser.showHelp(2);
+  if (!ok) return bad(seed, "a seed, 0 .. 2^64-1");
   const int sizeValue = parser.isSet(size) ? parser.value(size).toInt(&ok) : panel->imageSize();
-  if (!ok || sizeValue < 16 || sizeValue > 2048) parser.showHelp(2);
+  if (!ok || sizeValue < 16 || sizeValue > 2048) return bad(size, "pixels, 16 .. 2048");
   const int stepCount = parser.value(steps).toInt(&ok);
-  if (!ok || stepCount < 0) parser.showHelp(2);
+  if (!ok || stepCount < 0) return bad(steps, "a step count >= 0");
   toponav::widgets::EpisodeSettings settings = window.settings();
   if (parser.isSet(condition)) settings.condition = parser.value(condition).toStdString();
   if (parser.isSet(task)) settings.task = parser.value(task).toStdString();
   if (parser.isSet(policy)) settings.policy = parser.value(policy).toStdString();
   if (parser.isSet(budget)) settings.stepBudget = parser.value(budget).toInt(&ok);
-  if (!ok || settings.stepBudget < 1) parser.showHelp(2);
+  if (!ok || settings.stepBudget < 1) return bad(budget, "actions per episode >= 1");
   const QString sceneName = parser.isSet(scene) ? parser.value(scene) : panel->scene();
   struct Tune {
     std::string path;  // JSON pointer into Tuning

@@ -329,3 +329,20 @@ TEST(Cli, TuneWritesTrialsAndASessionWithTheBestValues) {
   EXPECT_NE(bad.out.find("not a tunable number"), std::string::npos) << bad.out;
   fs::remove_all(out);
 }
+
+TEST(Workbench, StepsWithoutAScreenshotAndBadValuesAreNamed) {
+  const std::string wb = std::string(TOPONAV_WORKBENCH) + " --offscreen";
+  // Used to run forever: nothing ends a headless run without an image to write.
+  const Result steps = run(wb + " --steps 10");
+  EXPECT_EQ(steps.code, 2) << steps.out;
+  EXPECT_NE(steps.out.find("--steps needs --screenshot"), std::string::npos) << steps.out;
+  const Result tune = run(wb + " --tune ekf.gateChi2=20@2");
+  EXPECT_EQ(tune.code, 2) << tune.out;
+  EXPECT_NE(tune.out.find("--tune needs --screenshot"), std::string::npos) << tune.out;
+  // A bad value names its option and the expected range, not the whole usage text.
+  const Result size = run(wb + " --size 5 --screenshot x.png");
+  EXPECT_EQ(size.code, 2) << size.out;
+  EXPECT_NE(size.out.find("--size '5': expected pixels, 16 .. 2048"), std::string::npos)
+      << size.out;
+  EXPECT_EQ(size.out.find("Usage:"), std::string::npos) << size.out;
+}
