@@ -114,13 +114,16 @@ int runTune(const TuneOpts& o, CLI::App* sub) {
                                      ? session::resolveSessionPath(ls.file, ls.session.policy)
                                      : ls.session.policy;
   sim::Simulator sim(simc);
-  const auto t0 = Clock::now();
-  auto evaluate = [&](const std::vector<double>& v) {
+  auto tuningAt = [&](const std::vector<double>& v) {
     experiment::LiveTuning t = start;
     for (std::size_t i = 0; i < params.size(); ++i)
       t = experiment::withTuningValue(t, params[i].path, v[i]);
+    return t;
+  };
+  const auto t0 = Clock::now();
+  auto evaluate = [&](const std::vector<double>& v) {
     experiment::RunnerConfig rc = ls.session.runner;
-    setEstimator(rc, t);
+    setEstimator(rc, tuningAt(v));
     experiment::EpisodeRunner runner(sim, rc);
     auto policy = session::makePolicy(policyPath, runner);
     std::vector<double> rmse, share;
@@ -176,10 +179,7 @@ int runTune(const TuneOpts& o, CLI::App* sub) {
   }
   // The best values as a session: the input session (or one made from the options) with them.
   session::Session tuned = ls.session;
-  experiment::LiveTuning t = start;
-  for (std::size_t i = 0; i < params.size(); ++i)
-    t = experiment::withTuningValue(t, params[i].path, best.values[i]);
-  setEstimator(tuned.runner, t);
+  setEstimator(tuned.runner, tuningAt(best.values));
   tuned.name = (tuned.name.empty() ? std::string("tuned") : tuned.name + " (tuned)");
   tuned.recording.clear();
   const std::string tunedFile = (fs::path(o.out) / "tuned_session.json").string();
@@ -210,15 +210,10 @@ Command addTune(CLI::App& app) {
                   "tune on this session's episodes (configs, seeds, policy)");
   sub->add_option("--seeds", o->seeds, "without --session: episode seeds A..B (oracle policy)")
       ->capture_default_str();
-  sub->add_option(
-         "--params", o->params,
-         "comma-separated fields, PATH (bounds value/10..value*10) or PATH=LO:HI; "
-         "tunable: " +
-             [] {
-               std::string s;
-               for (const auto& p : experiment::tunablePaths()) s += (s.empty() ? "" : ", ") + p;
-               return s;
-             }())
+  sub->add_option("--params", o->params,
+                  "comma-separated fields, PATH (bounds value/10..value*10) or PATH=LO:HI; "
+                  "tunable: " +
+                      choiceText(experiment::tunablePaths()))
       ->required();
   sub->add_option("--evaluations", o->evaluations, "trials (each runs every seed)")
       ->capture_default_str()

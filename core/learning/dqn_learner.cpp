@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "core/common/check.h"
+#include "core/common/require_value.h"
 #include "core/learning/torch_q_network.h"
 
 namespace toponav::learning {
@@ -28,18 +29,15 @@ DqnLearner::DqnLearner(const DqnConfig& config)
       replay_(static_cast<std::size_t>(std::max(1, config.replayCapacity))),
       rng_(config.seed, "dqn-minibatch") {
   // Config values, not programming errors: a session or experiment file can hold them.
-  auto need = [](bool ok, const char* field, const std::string& what, double got) {
-    if (!ok) throw LoadError("", field, what + ", got " + std::to_string(got));
-  };
-  need(config.gamma > 0 && config.gamma <= 1, "trainer.dqn.gamma", "must be in (0, 1]",
-       config.gamma);
-  need(config.batchSize > 0, "trainer.dqn.batchSize", "must be >= 1", config.batchSize);
-  need(config.targetSyncEvery > 0, "trainer.dqn.targetSyncEvery", "must be >= 1",
-       config.targetSyncEvery);
-  need(config.learningRate > 0 && std::isfinite(config.learningRate), "trainer.dqn.learningRate",
-       "must be > 0", config.learningRate);
-  need(config.replayCapacity >= config.batchSize, "trainer.dqn.replayCapacity",
-       "must be >= trainer.dqn.batchSize", config.replayCapacity);
+  requireValue(config.gamma > 0 && config.gamma <= 1, "trainer.dqn.gamma", "must be in (0, 1]",
+               config.gamma);
+  requireValue(config.batchSize > 0, "trainer.dqn.batchSize", "must be >= 1", config.batchSize);
+  requireValue(config.targetSyncEvery > 0, "trainer.dqn.targetSyncEvery", "must be >= 1",
+               config.targetSyncEvery);
+  requireValue(config.learningRate > 0 && std::isfinite(config.learningRate),
+               "trainer.dqn.learningRate", "must be > 0", config.learningRate);
+  requireValue(config.replayCapacity >= config.batchSize, "trainer.dqn.replayCapacity",
+               "must be >= trainer.dqn.batchSize", config.replayCapacity);
   setTorchThreads(config.threads);
   online_ = std::make_unique<QNetwork>(config.network, config.seed);
   target_ = std::make_unique<QNetwork>(config.network, config.seed);

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/common/check.h"
+#include "core/common/require_value.h"
 
 namespace toponav::localization {
 
@@ -99,15 +100,15 @@ struct OrbExtractor::Impl {
 };
 
 OrbExtractor::OrbExtractor(const OrbConfig& cfg) : cfg_(cfg), impl_(std::make_unique<Impl>()) {
-  auto need = [](bool ok, const char* field, const std::string& what, double got) {
-    if (!ok) throw LoadError("", field, what + ", got " + std::to_string(got));
-  };
-  need(cfg.features >= 1, "localizer.orb.features", "must be >= 1", cfg.features);
-  need(cfg.levels >= 1 && cfg.levels <= 32, "localizer.orb.levels", "must be in 1..32", cfg.levels);
-  need(cfg.scaleFactor > 1.0 && cfg.scaleFactor <= 4.0, "localizer.orb.scaleFactor",
-       "must be in (1, 4]", cfg.scaleFactor);
-  need(cfg.edgeThreshold >= 0, "localizer.orb.edgeThreshold", "must be >= 0", cfg.edgeThreshold);
-  need(cfg.fastThreshold >= 1, "localizer.orb.fastThreshold", "must be >= 1", cfg.fastThreshold);
+  requireValue(cfg.features >= 1, "localizer.orb.features", "must be >= 1", cfg.features);
+  requireValue(cfg.levels >= 1 && cfg.levels <= 32, "localizer.orb.levels", "must be in 1..32",
+               cfg.levels);
+  requireValue(cfg.scaleFactor > 1.0 && cfg.scaleFactor <= 4.0, "localizer.orb.scaleFactor",
+               "must be in (1, 4]", cfg.scaleFactor);
+  requireValue(cfg.edgeThreshold >= 0, "localizer.orb.edgeThreshold", "must be >= 0",
+               cfg.edgeThreshold);
+  requireValue(cfg.fastThreshold >= 1, "localizer.orb.fastThreshold", "must be >= 1",
+               cfg.fastThreshold);
   impl_->orb =
       cv::ORB::create(cfg.features, static_cast<float>(cfg.scaleFactor), cfg.levels,
                       cfg.edgeThreshold, 0, 2, cv::ORB::HARRIS_SCORE, 31, cfg.fastThreshold);

@@ -7,6 +7,7 @@
 
 #include "core/common/check.h"
 #include "core/common/log.h"
+#include "core/common/require_value.h"
 
 namespace toponav::sim {
 
@@ -17,26 +18,25 @@ namespace {
 
 /// The agent and actuation fields a simulator cannot run with (LoadError naming the field).
 const SimConfig& checked(const SimConfig& c) {
-  auto need = [](bool ok, const char* field, const std::string& what, double got) {
-    if (!ok) throw LoadError("", field, what + ", got " + std::to_string(got));
-  };
   const auto& a = c.agent;
-  need(std::isfinite(a.radius) && a.radius > 0, "sim.agent.radius", "must be > 0 m", a.radius);
-  need(std::isfinite(a.height) && a.height > 0, "sim.agent.height", "must be > 0 m", a.height);
-  need(std::isfinite(a.cameraHeight) && a.cameraHeight > 0 && a.cameraHeight <= a.height,
-       "sim.agent.cameraHeight", "must be in (0, sim.agent.height]", a.cameraHeight);
+  requireValue(std::isfinite(a.radius) && a.radius > 0, "sim.agent.radius", "must be > 0 m",
+               a.radius);
+  requireValue(std::isfinite(a.height) && a.height > 0, "sim.agent.height", "must be > 0 m",
+               a.height);
+  requireValue(std::isfinite(a.cameraHeight) && a.cameraHeight > 0 && a.cameraHeight <= a.height,
+               "sim.agent.cameraHeight", "must be in (0, sim.agent.height]", a.cameraHeight);
   const auto& n = c.actuation;
-  need(std::isfinite(n.forwardStep) && n.forwardStep > 0, "sim.actuation.forwardStep",
-       "must be > 0 m", n.forwardStep);
-  need(std::isfinite(n.turnDeg) && n.turnDeg > 0 && n.turnDeg <= 180, "sim.actuation.turnDeg",
-       "must be in (0, 180]", n.turnDeg);
+  requireValue(std::isfinite(n.forwardStep) && n.forwardStep > 0, "sim.actuation.forwardStep",
+               "must be > 0 m", n.forwardStep);
+  requireValue(std::isfinite(n.turnDeg) && n.turnDeg > 0 && n.turnDeg <= 180,
+               "sim.actuation.turnDeg", "must be in (0, 180]", n.turnDeg);
   for (const auto& [v, f] : {std::pair{n.turnNoiseSdDeg, "sim.actuation.turnNoiseSdDeg"},
                              std::pair{n.forwardNoiseSd, "sim.actuation.forwardNoiseSd"},
                              std::pair{n.slipNoiseSd, "sim.actuation.slipNoiseSd"}})
-    need(std::isfinite(v) && v >= 0, f, "must be >= 0", v);
+    requireValue(std::isfinite(v) && v >= 0, f, "must be >= 0", v);
   // The truncated normal rejects draws beyond ±truncateSd sd: at 0 it would never return.
-  need(std::isfinite(n.truncateSd) && n.truncateSd >= 0.5, "sim.actuation.truncateSd",
-       "must be >= 0.5 (standard deviations)", n.truncateSd);
+  requireValue(std::isfinite(n.truncateSd) && n.truncateSd >= 0.5, "sim.actuation.truncateSd",
+               "must be >= 0.5 (standard deviations)", n.truncateSd);
   return c;
 }
 
