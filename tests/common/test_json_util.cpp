@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -33,6 +35,24 @@ void describe(V& v, Outer& c) {
   v("enabled", c.enabled);
   v("mode", c.mode);
   v("weights", c.weights);
+  v("inner", c.inner);
+}
+
+struct Ranged {
+  double radius = 0.1;                 ///< metres
+  double gamma = 0.9;                  ///< (0, 1]
+  int levels = 8;                      ///< 1..32
+  std::uint64_t seed = 7;
+  std::vector<int> channels = {4, 8};  ///< each >= 1
+  Inner inner;                         ///< no declared ranges
+};
+template <class V>
+void describe(V& v, Ranged& c) {
+  v("radius", c.radius, toponav::Range::above(0));
+  v("gamma", c.gamma, toponav::Range::aboveUpTo(0, 1));
+  v("levels", c.levels, toponav::Range::within(1, 32));
+  v("seed", c.seed);
+  v("channels", c.channels, toponav::Range::atLeast(1));
   v("inner", c.inner);
 }
 
@@ -120,4 +140,91 @@ TEST(JsonUtil, AtomicWriteLeavesOldFileOnFailureAndReplacesOnSuccess) {
   EXPECT_EQ(readJsonFile(f)["v"], 2);
   EXPECT_THROW(readJsonFile((dir / "missing.json").string()), LoadError);
   fs::remove_all(dir);
+}
+
+namespace {
+std::string loadError(const std::string& text) {
+  demo::Ranged r;
+  JsonReadContext ctx;
+  ctx.file = "x.json";
+  try {
+    fromJson(Json::parse(text), r, ctx, "cfg");
+  } catch (const LoadError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(JsonUtil, DeclaredRangesAreCheckedOnReadWithFileAndPath) {
+  EXPECT_EQ(loadError(R"({"radius": 0.5, "gamma": 1, "levels": 32, "channels": [1]})"), "");
+  EXPECT_EQ(loadError(R"({"radius": 0})"), "x.json: cfg.radius: must be > 0, got 0");
+  EXPECT_EQ(loadError(R"({"radius": -1.5})"), "x.json: cfg.radius: must be > 0, got -1.5");
+  EXPECT_EQ(loadError(R"({"gamma": 0})"), "x.json: cfg.gamma: must be in (0, 1], got 0");
+  EXPECT_EQ(loadError(R"({"gamma": 5})"), "x.json: cfg.gamma: must be in (0, 1], got 5");
+  EXPECT_EQ(loadError(R"({"levels": 0})"), "x.json: cfg.levels: must be within 1..32, got 0");
+  EXPECT_EQ(loadError(R"({"channels": [3, 0]})"),
+            "x.json: cfg.channels[1]: must be >= 1, got 0");
+}
+
+TEST(JsonUtil, IntegersNeverNarrowSilently) {
+  // 2^32 + 1 would wrap to 1 in a 32-bit int.
+  EXPECT_NE(loadError(R"({"levels": 4294967297})").find("cfg.levels: must be within"),
+            std::string::npos);
+  EXPECT_NE(loadError(R"({"inner": {"count": 4294967297}})").find("cfg.inner.count"),
+            std::string::npos);
+  EXPECT_NE(loadError(R"({"inner": {"count": -4294967297}})").find("cfg.inner.count"),
+            std::string::npos);
+  EXPECT_EQ(loadError(R"({"inner": {"count": 2147483647}})"), "");
+  EXPECT_EQ(loadError(R"({"seed": 18446744073709551615})"), "");
+  EXPECT_NE(loadError(R"({"seed": -1})").find("non-negative"), std::string::npos);
+}
+
+TEST(JsonUtil, CheckRangesFindsBadValuesBuiltInCode) {
+  demo::Ranged r;
+  EXPECT_NO_THROW(checkRanges(r, "cfg"));
+  r.levels = 33;
+  try {
+    checkRanges(r, "cfg");
+    ADD_FAILURE() << "levels 33 passed";
+  } catch (const LoadError& e) {
+    EXPECT_EQ(e.where(), "cfg.levels");
+  }
+  r = demo::Ranged{};
+  r.inner.radius = std::nan("");  // no declared range, but never NaN
+  try {
+    checkRanges(r, "cfg");
+    ADD_FAILURE() << "NaN passed";
+  } catch (const LoadError& e) {
+    EXPECT_EQ(std::string(e.what()), "<input>: cfg.inner.radius: must be a finite number, got NaN");
+  }
+  r = demo::Ranged{};
+  r.radius = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(checkRanges(r), LoadError);
+}
+
+TEST(JsonUtil, NumericFieldsListsEveryNumberWithItsRange) {
+  const auto fields = numericFields(demo::Ranged{}, "cfg");
+  std::vector<std::string> paths;
+  for (const auto& f : fields) paths.push_back(f.path);
+  EXPECT_EQ(paths, (std::vector<std::string>{"cfg.radius", "cfg.gamma", "cfg.levels", "cfg.seed",
+                                             "cfg.channels[]", "cfg.inner.radius",
+                                             "cfg.inner.count"}));
+  EXPECT_TRUE(fields[0].declared);
+  EXPECT_FALSE(fields[0].range.contains(0.0));
+  EXPECT_TRUE(fields[0].range.contains(1e-9));
+  EXPECT_TRUE(fields[2].integer);
+  EXPECT_FALSE(fields[3].declared);
+  EXPECT_TRUE(fields[4].integer);
+  EXPECT_FALSE(fields[4].range.contains(0.0));
+  EXPECT_FALSE(fields[5].declared);
+}
+
+TEST(JsonUtil, RangeTextAndBoundaries) {
+  EXPECT_EQ(Range::atLeast(0).text(), "must be >= 0");
+  EXPECT_EQ(Range::atLeastBelow(0, 1).text(), "must be in [0, 1)");
+  EXPECT_TRUE(Range::atLeastBelow(0, 1).contains(0.0));
+  EXPECT_FALSE(Range::atLeastBelow(0, 1).contains(1.0));
+  EXPECT_FALSE(Range{}.contains(std::nan("")));
+  EXPECT_TRUE(Range{}.contains(-1e300));
 }
