@@ -253,7 +253,7 @@ Command addBenchWorkbench(CLI::App& bench) {
   sub->add_option("--repeats", o->repeats, "repeats; the median is reported")
       ->capture_default_str()
       ->check(CLI::Range(1, 100));
-  sub->add_option("--seed", o->seed, "episode seed")->capture_default_str();
+  sub->add_option("--seed", o->seed, "episode seed")->check(unsignedText())->capture_default_str();
   sub->add_option("--condition", o->condition, "pose condition")->capture_default_str();
   sub->add_option("--task", o->task, "task type (long episodes keep the run going)")
       ->capture_default_str();

@@ -59,7 +59,8 @@ struct EpisodeOpts : EpisodeSetup {
 void addCommonOptions(CLI::App* sub, EpisodeOpts& o) {
   addEpisodeSetupOptions(sub, o);
   sub->add_option("--seed", o.seed, "seed of the first episode (then seed+1, ...)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(unsignedText());
 }
 
 std::string pct(double f) {

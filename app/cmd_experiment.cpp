@@ -90,13 +90,34 @@ void episodeFigure(const ExperimentConfig& cfg, const std::string& dir,
       << ", " << trace.record.actions << " actions\n";
 }
 
+/// Data rows of an existing CSV (0 if there is none).
+std::size_t csvRows(const std::string& path) {
+  std::ifstream in(path);
+  std::size_t lines = 0;
+  std::string line;
+  while (std::getline(in, line))
+    if (!line.empty()) ++lines;
+  return lines > 0 ? lines - 1 : 0;
+}
+
 /// results.csv, table.md, table.tex and the figures from the finished cells. 0 if complete.
 int tabulateDir(const std::string& dir, bool figures) {
   const ExperimentConfig cfg = readExperimentDir(dir);
   const std::vector<CellResult> done = loadFinishedCells(cfg, dir);
   const std::size_t total = cells(cfg).size();
+  // Never replace a table with an empty or a smaller one (a moved cells/ folder, a bad cell).
+  const fs::path csvPath = fs::path(dir) / "results.csv";
+  if (done.empty())
+    throw LoadError(dir, "cells", "no finished cell to tabulate; nothing was written");
+  std::size_t episodes = 0;
+  for (const CellResult& c : done) episodes += c.episodes.size();
+  const std::size_t before = csvRows(csvPath.string());
+  if (before > episodes)
+    throw LoadError(csvPath.string(), "",
+                    "holds " + std::to_string(before) + " episodes, the finished cells only " +
+                        std::to_string(episodes) + "; not overwritten (move it away to tabulate)");
   {
-    std::ofstream csv(fs::path(dir) / "results.csv");
+    std::ofstream csv(csvPath);
     writeResultsCsv(csv, done);
     if (!csv) throw LoadError(dir + "/results.csv", "", "cannot write");
   }
@@ -160,6 +181,7 @@ std::string selfExe() { return fs::read_symlink("/proc/self/exe").string(); }
 int runAll(const ExperimentOpts& o) {
   const ExperimentConfig cfg = resolveConfig(o);
   prepareExperimentDir(cfg, o.out);
+  const ExperimentLock lock(o.out);  // until the tables are written
   DriverOptions opts;
   opts.jobs = o.jobs;
   opts.maxCells = o.maxCells;
@@ -192,6 +214,7 @@ int runAll(const ExperimentOpts& o) {
 }
 
 int runOneCell(const ExperimentOpts& o) {
+  bindCellToDriver();
   const ExperimentConfig cfg = readExperimentDir(o.out);
   Cell cell;
   if (!findCell(cfg, o.cells.front(), cell))

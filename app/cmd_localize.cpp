@@ -59,7 +59,7 @@ Command addLocalize(CLI::App& app) {
   };
   auto o = std::make_shared<Opts>();
   sub->add_option("--scene", o->scene, "example home name or path")->capture_default_str();
-  sub->add_option("--seed", o->seed, "episode seed")->capture_default_str();
+  sub->add_option("--seed", o->seed, "episode seed")->check(unsignedText())->capture_default_str();
   sub->add_option("--steps", o->steps, "elementary actions")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));

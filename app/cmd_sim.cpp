@@ -141,7 +141,8 @@ Command addDrive(CLI::App& app) {
   sub->add_option("--scene", *scene, "example home name or .sh3d / Home.xml path")
       ->capture_default_str();
   sub->add_option("--seed", *seed, "episode seed (start pose, targets, actuation noise)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(unsignedText());
   sub->add_option("--actions", *actions, "F forward, L left, R right, D found; e.g. FFLRRF")
       ->required();
   sub->add_option("--out", *out, "output directory")->required();

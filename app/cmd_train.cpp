@@ -35,7 +35,8 @@ void addOptions(CLI::App* sub, TrainOpts& o) {
       ->capture_default_str()
       ->check(CLI::IsMember(enumNames<localization::PoseCondition>()));
   sub->add_option("--seed", o.seed, "training seed (weights, exploration, episodes)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(unsignedText());
   sub->add_option("--threads", o.threads, "torch threads")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));

@@ -36,6 +36,7 @@ std::vector<std::uint64_t> parseSeeds(const std::string& s) {
   const auto dots = s.find("..");
   try {
     if (dots == std::string::npos) throw std::invalid_argument("no ..");
+    if (s.find('-') != std::string::npos) throw std::invalid_argument("sign");  // stoull wraps it
     std::size_t a = 0, b = 0;
     const unsigned long long lo = std::stoull(s.substr(0, dots), &a);
     const unsigned long long hi = std::stoull(s.substr(dots + 2), &b);

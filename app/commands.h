@@ -61,6 +61,17 @@ inline std::string choiceText(const std::vector<std::string>& names) {
   return out;
 }
 
+/// For unsigned options: CLI11 would read "-1" as 2^64 - 1.
+inline CLI::Validator unsignedText() {
+  return CLI::Validator(
+      [](std::string& s) {
+        const bool digits = !s.empty() && std::all_of(s.begin(), s.end(),
+                                                      [](char c) { return c >= '0' && c <= '9'; });
+        return digits ? std::string() : "expected a non-negative integer, got '" + s + "'";
+      },
+      "UINT");
+}
+
 /// A wall time for progress lines: "42s", "3m07s", "1h05m"; "?" if negative or not finite.
 std::string duration(double seconds);
 

@@ -115,7 +115,8 @@ int main(int argc, char** argv) {
   if (parser.isSet(task)) settings.task = parser.value(task).toStdString();
   if (parser.isSet(policy)) settings.policy = parser.value(policy).toStdString();
   if (parser.isSet(budget)) settings.stepBudget = parser.value(budget).toInt(&ok);
-  if (!ok || settings.stepBudget < 1) return bad(budget, "actions per episode >= 1");
+  if (!ok || settings.stepBudget < 1 || settings.stepBudget > 1000000)
+    return bad(budget, "actions per episode within 1..1000000");
   const QString sceneName = parser.isSet(scene) ? parser.value(scene) : panel->scene();
   struct Tune {
     std::string path;  // JSON pointer into Tuning

@@ -13,6 +13,7 @@
 #include <QSpinBox>
 #include <QToolButton>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 
 #include "core/assets/home_loader.h"
@@ -22,6 +23,15 @@ namespace toponav::widgets {
 
 namespace {
 const double kDeg = 180.0 / M_PI;
+
+/// The declared range of a live-tuning field (core config structs), so the box never offers a
+/// value the run would refuse.
+Range declaredRange(const QString& path) {
+  static const std::vector<NumericField> fields = numericFields(Tuning{});
+  for (const NumericField& f : fields)
+    if (QString::fromStdString(f.path) == path) return f.range;
+  return Range::atLeast(0);
+}
 
 QComboBox* combo(QWidget* parent, const QStringList& items) {
   auto* c = new QComboBox(parent);
@@ -69,7 +79,10 @@ void TuningPanel::addLive(QFormLayout* form, const QString& path, const QString&
                           std::function<double&(Tuning&)> ref) {
   auto* box = new QDoubleSpinBox(this);
   box->setObjectName(path);
-  box->setRange(0, max);
+  const Range r = declaredRange(path);
+  const double tick = std::pow(10.0, -decimals);
+  const double lo = std::isfinite(r.lo) ? r.lo * scale + (r.loOpen ? tick : 0.0) : 0.0;
+  box->setRange(std::max(0.0, lo), std::isfinite(r.hi) ? std::min(max, r.hi * scale) : max);
   box->setDecimals(decimals);
   box->setSingleStep(std::pow(10.0, -decimals + 1) / 2);
   box->setSuffix(unit.isEmpty() ? QString() : QStringLiteral(" ") + unit);

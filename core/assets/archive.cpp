@@ -14,6 +14,24 @@ namespace toponav::assets {
 
 namespace fs = std::filesystem;
 
+namespace {
+std::string mib(zip_uint64_t bytes) { return std::to_string(bytes >> 20) + " MiB"; }
+}  // namespace
+
+void ZipArchive::checkEntrySize(const std::string& name, const zip_stat_t& st) const {
+  if (st.size > kMaxEntryBytes)
+    throw LoadError(path_, name,
+                    "entry inflates to " + mib(st.size) + ", above the " + mib(kMaxEntryBytes) +
+                        " limit; not read");
+  if ((st.valid & ZIP_STAT_COMP_SIZE) && st.size > kRatioCheckBytes &&
+      st.size > kMaxRatio * std::max<zip_uint64_t>(st.comp_size, 1))
+    throw LoadError(path_, name,
+                    "entry inflates " +
+                        std::to_string(st.size / std::max<zip_uint64_t>(st.comp_size, 1)) +
+                        " times its stored size (" + mib(st.size) + "), above the " +
+                        std::to_string(kMaxRatio) + ":1 limit of a zip bomb check; not read");
+}
+
 ZipArchive::ZipArchive(const std::string& path) : path_(path) {
   int code = 0;
   zip_ = zip_open(path.c_str(), ZIP_RDONLY, &code);
@@ -57,24 +75,42 @@ bool ZipArchive::readPrefix(const std::string& entry, std::size_t maxBytes,
   zip_int64_t i = zip_name_locate(zip_, entry.c_str(), 0);
   if (i < 0) i = zip_name_locate(zip_, entry.c_str(), ZIP_FL_NOCASE);
   if (i < 0) return false;
+  const std::string& name = names_[static_cast<std::size_t>(i)];
   zip_stat_t st;
   zip_stat_init(&st);
   if (zip_stat_index(zip_, static_cast<zip_uint64_t>(i), 0, &st) != 0) return false;
+  const bool whole = maxBytes > kMaxEntryBytes;
+  if (whole && (st.valid & ZIP_STAT_SIZE)) checkEntrySize(name, st);
   zip_file_t* f = zip_fopen_index(zip_, static_cast<zip_uint64_t>(i), 0);
   if (!f) return false;
   if (st.valid & ZIP_STAT_SIZE)
     out.reserve(static_cast<std::size_t>(std::min<zip_uint64_t>(st.size, maxBytes)));
   char buf[65536];
-  bool ok = true;
   while (out.size() < maxBytes) {
     const std::size_t want = std::min<std::size_t>(sizeof buf, maxBytes - out.size());
     const zip_int64_t got = zip_fread(f, buf, want);
-    if (got < 0) ok = false;
-    if (got <= 0) break;
+    if (got < 0) {
+      zip_error_t* e = zip_file_get_error(f);
+      const bool crc = zip_error_code_zip(e) == ZIP_ER_CRC;
+      const std::string why = zip_error_strerror(e);
+      zip_fclose(f);
+      out.clear();
+      throw LoadError(
+          path_, name,
+          crc ? "corrupt entry: its CRC check failed" : "cannot read the entry: " + why);
+    }
+    if (got == 0) break;
     out.append(buf, static_cast<std::size_t>(got));
+    if (whole && out.size() > kMaxEntryBytes) {  // the stored size may lie
+      zip_fclose(f);
+      out.clear();
+      throw LoadError(
+          path_, name,
+          "entry inflates to more than the " + mib(kMaxEntryBytes) + " limit; not read");
+    }
   }
   zip_fclose(f);
-  return ok;
+  return true;
 }
 
 std::string normalizePath(const std::string& path) {

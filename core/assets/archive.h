@@ -18,6 +18,7 @@
 #include <vector>
 
 struct zip;  // libzip's zip_t
+struct zip_stat;
 
 namespace toponav::assets {
 
@@ -34,14 +35,20 @@ class ZipArchive {
   /// The stored name of `entry` (exact match first, then case-insensitive); empty if absent.
   std::string find(const std::string& entry) const;
   bool contains(const std::string& entry) const { return !find(entry).empty(); }
-  /// Reads a whole entry (exact or case-insensitive name); false if absent or unreadable.
+  /// Reads a whole entry (exact or case-insensitive name); false if absent. LoadError naming the
+  /// archive and entry if it is corrupt (CRC), inflates beyond kMaxEntryBytes, or beyond
+  /// kMaxRatio times its compressed size (zip bombs: a 400 KB file must not take 1.5 GB).
   bool read(const std::string& entry, std::string& out) const;
+  static constexpr unsigned long long kMaxEntryBytes = 256ull << 20;
+  static constexpr unsigned long long kRatioCheckBytes = 16ull << 20;  ///< smaller: no ratio check
+  static constexpr unsigned kMaxRatio = 1000;
   /// Reads at most `maxBytes` from the start of an entry (a header peek).
   bool readPrefix(const std::string& entry, std::size_t maxBytes, std::string& out) const;
   /// All entry names, in archive order.
   const std::vector<std::string>& entryNames() const { return names_; }
 
  private:
+  void checkEntrySize(const std::string& name, const struct zip_stat& st) const;
   std::string path_;
   struct zip* zip_ = nullptr;
   std::vector<std::string> names_;

@@ -228,6 +228,12 @@ class SceneBuilder {
   void buildRoomSurfaces() {
     for (std::size_t i = 0; i < home_.rooms.size(); ++i) {
       const XmlRoom& r = home_.rooms[i];
+      if (r.points.size() > kMaxFaceVertices) {  // ear clipping is quadratic in the points
+        table_.warn(r.where + ": room outline of " + std::to_string(r.points.size()) +
+                    " points, above the limit of " + std::to_string(kMaxFaceVertices) +
+                    "; no floor or ceiling");
+        continue;
+      }
       const auto tris = triangulatePolygon(r.points);
       if (tris.empty()) {
         if (r.points.size() >= 3 || r.floorVisible || r.ceilingVisible)
@@ -356,6 +362,47 @@ class SceneBuilder {
   int nextId_ = 1;
 };
 
+/// The sanity pass after building, before any episode is sampled: what no home can hold is
+/// dropped with a warning that says what and why.
+void sanityPass(Scene& scene) {
+  auto warn = [&](const std::string& m) {
+    TOPONAV_LOG_WARN("{}: {}", scene.sourceFile, m);
+    scene.warnings.push_back(m);
+  };
+  auto far = [](double v) { return !std::isfinite(v) || std::abs(v) > kMaxSceneCoordinate; };
+  std::vector<SceneObject> kept;
+  for (SceneObject& o : scene.objects) {
+    const Aabb& b = o.bounds;
+    if (b.valid() && (far(b.lo[0]) || far(b.lo[2]) || far(b.hi[0]) || far(b.hi[2]) ||
+                      far(b.lo[1]) || far(b.hi[1]))) {
+      warn("'" + o.name + "' lies more than " + std::to_string(int(kMaxSceneCoordinate)) +
+           " m from the plan's origin; skipped");
+      continue;
+    }
+    kept.push_back(std::move(o));
+  }
+  scene.objects = std::move(kept);
+  std::vector<Room> rooms;
+  for (Room& r : scene.rooms) {
+    const bool outside = std::any_of(r.polygon.begin(), r.polygon.end(),
+                                     [&](const Vec2& p) { return far(p.x) || far(p.z); });
+    if (outside || !(r.ceilingY > r.floorY)) {
+      warn("room '" + r.name + "' " +
+           (outside ? "lies more than " + std::to_string(int(kMaxSceneCoordinate)) + " m away"
+                    : "has its ceiling at or below its floor") +
+           "; not navigable");
+      continue;
+    }
+    rooms.push_back(std::move(r));
+  }
+  scene.rooms = std::move(rooms);
+  if (std::none_of(scene.rooms.begin(), scene.rooms.end(),
+                   [](const Room& r) { return r.area() > 0.0; }))
+    warn(
+        "no room with a floor area: episodes cannot be placed in this home (draw rooms in "
+        "Sweet Home 3D)");
+}
+
 Scene buildScene(const std::string& xml, const std::string& file, const std::string& name,
                  ContentResolver& res, const HomeLoadConfig& cfg) {
   const HomeXml home = parseHomeXml(xml, file, cfg.level);
@@ -363,6 +410,7 @@ Scene buildScene(const std::string& xml, const std::string& file, const std::str
   scene.name = name;
   scene.sourceFile = file;
   SceneBuilder(home, res, cfg, scene).build();
+  sanityPass(scene);
   return scene;
 }
 
@@ -413,8 +461,11 @@ Scene loadHomeFile(const std::string& path, const HomeLoadConfig& cfg) {
   if (!readFile(p.string(), bytes)) throw LoadError(p.string(), "", "cannot read the file");
   std::string name = p.stem().string();
   if (name == "Home" && p.has_parent_path()) name = p.parent_path().filename().string();
-  if (bytes.size() >= 4 && bytes.compare(0, 4, "PK\x03\x04") == 0) {
+  // PK\3\4 starts a zip with entries, PK\5\6 an empty one.
+  if (bytes.size() >= 4 &&
+      (bytes.compare(0, 4, "PK\x03\x04") == 0 || bytes.compare(0, 4, "PK\x05\x06") == 0)) {
     auto zip = std::make_shared<const ZipArchive>(p.string());
+    if (zip->entryNames().empty()) throw LoadError(p.string(), "", "an empty zip archive");
     std::string xml;
     if (!zip->read("Home.xml", xml))
       throw LoadError(p.string(), "Home.xml",

@@ -43,8 +43,13 @@
 
 #include "core/assets/scene.h"
 #include "core/common/check.h"
+#include "core/common/range.h"
 
 namespace toponav::assets {
+
+/// Metres from the plan's origin beyond which a piece or room is dropped by the load's sanity
+/// pass (a coordinate in the wrong unit, or garbage): 5 km.
+constexpr double kMaxSceneCoordinate = 5000.0;
 
 struct HomeLoadConfig {
   bool proceduralDetail = true;   ///< copied into Material::proceduralDetail of untextured surfaces
@@ -62,14 +67,14 @@ struct HomeLoadConfig {
 template <class V>
 void describe(V& v, HomeLoadConfig& c) {
   v("proceduralDetail", c.proceduralDetail);
-  v("doorMinHeight", c.doorMinHeight);
-  v("doorMaxElevation", c.doorMaxElevation);
-  v("doorProbeDistance", c.doorProbeDistance);
-  v("agentHeight", c.agentHeight);
-  v("flatItemHeight", c.flatItemHeight);
-  v("arcSegmentDeg", c.arcSegmentDeg);
+  v("doorMinHeight", c.doorMinHeight, Range::within(0, 10));
+  v("doorMaxElevation", c.doorMaxElevation, Range::within(0, 10));
+  v("doorProbeDistance", c.doorProbeDistance, Range::within(0, 10));
+  v("agentHeight", c.agentHeight, Range::aboveUpTo(0, 5));
+  v("flatItemHeight", c.flatItemHeight, Range::within(0, 5));
+  v("arcSegmentDeg", c.arcSegmentDeg, Range::within(0.5, 90));
   v("level", c.level);
-  v("maxTextureSize", c.maxTextureSize);
+  v("maxTextureSize", c.maxTextureSize, Range::within(0, 16384));
 }
 
 /// The example homes of the Sweet Home 3D jar, in a fixed order.

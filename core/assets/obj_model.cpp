@@ -149,8 +149,38 @@ std::string extractDefaultMaterials(const std::string& b) {
   return out;
 }
 
+namespace {
+/// "" or the first face line with more than kMaxFaceVertices corners: the triangulation of a
+/// face is quadratic in its corners, and one face of 200 000 would take hours.
+std::string oversizedFace(const std::string& text) {
+  std::size_t line = 1, start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    if (end - start > 2 && text[start] == 'f' &&
+        (text[start + 1] == ' ' || text[start + 1] == '\t')) {
+      std::size_t corners = 0;
+      bool inToken = false;
+      for (std::size_t i = start + 1; i < end; ++i) {
+        const bool space = text[i] == ' ' || text[i] == '\t' || text[i] == '\r';
+        if (!space && !inToken) ++corners;
+        inToken = !space;
+      }
+      if (corners > kMaxFaceVertices)
+        return "line " + std::to_string(line) + ": a face with " + std::to_string(corners) +
+               " corners, above the limit of " + std::to_string(kMaxFaceVertices);
+    }
+    start = end + 1;
+    ++line;
+  }
+  return "";
+}
+}  // namespace
+
 std::shared_ptr<const ModelData> parseObjModel(const std::string& objText, const ContentRef& ref,
                                                const std::string& defaultMtl, std::string& error) {
+  error = oversizedFace(objText);
+  if (!error.empty()) return nullptr;
   tinyobj::attrib_t attrib;
   std::vector<tinyobj::shape_t> shapes;
   std::vector<tinyobj::material_t> mats;

@@ -69,9 +69,12 @@ ContentRef resolveTexture(const ContentRef& mtl, const std::string& mapKd);
 /// True if the MTL at `mtl` has a map_Kd whose image exists.
 bool mtlHasTexture(const ContentRef& mtl);
 
+/// Corners of one OBJ face beyond which the model is refused (triangulation is quadratic).
+constexpr std::size_t kMaxFaceVertices = 4096;
+
 /// Parses OBJ text. `ref` locates the mtllib files and textures; `defaultMtl` is the fallback
 /// material library. Returns nullptr with `error` set when the file is broken (no triangles,
-/// indices out of range, non-finite coordinates).
+/// indices out of range, non-finite coordinates, a face above kMaxFaceVertices corners).
 std::shared_ptr<const ModelData> parseObjModel(const std::string& objText, const ContentRef& ref,
                                                const std::string& defaultMtl, std::string& error);
 

@@ -52,12 +52,12 @@ void JsonReader::typeError(const JsonReadContext& ctx, const std::string& path,
                   std::string("expected ") + expected + ", got " + detail::jsonTypeName(got));
 }
 
-void JsonReader::rangeError(const JsonReadContext& ctx, const std::string& path,
-                            const Range& range, const Json& got) {
+void JsonReader::rangeError(const JsonReadContext& ctx, const std::string& path, const Range& range,
+                            const Json& got) {
   std::string problem = range.text();
-  throw LoadError(ctx.file, path.empty() ? "<root>" : path,
-                  (problem.empty() ? std::string("must be a finite number") : problem) + ", got " +
-                      got.dump());
+  throw LoadError(
+      ctx.file, path.empty() ? "<root>" : path,
+      (problem.empty() ? std::string("must be a finite number") : problem) + ", got " + got.dump());
 }
 
 Json parseJson(const std::string& text, const std::string& file) {

@@ -242,7 +242,8 @@ void fromJson(const Json& j, T& cfg, JsonReadContext& ctx, const std::string& pa
 /// Throws LoadError(file, "path.field", "must be …, got …") at the first value outside.
 class RangeChecker {
  public:
-  RangeChecker(std::string path, std::string file) : path_(std::move(path)), file_(std::move(file)) {}
+  RangeChecker(std::string path, std::string file)
+      : path_(std::move(path)), file_(std::move(file)) {}
   template <class T>
   void operator()(const char* key, const T& value) {
     check(value, join(key));
@@ -276,8 +277,8 @@ void checkRanges(const T& cfg, const std::string& path = {}, const std::string& 
 
 /// One numeric field of a config struct (vectors of numbers list their elements' range once).
 struct NumericField {
-  std::string path;     ///< "agent.radius"; vector elements as "convChannels[]"
-  Range range;          ///< the declared range; the whole line if none is declared
+  std::string path;  ///< "agent.radius"; vector elements as "convChannels[]"
+  Range range;       ///< the declared range; the whole line if none is declared
   bool declared = false;
   bool integer = false;
 };

@@ -4,8 +4,7 @@
 
 namespace toponav {
 
-namespace {
-std::string num(double x) {
+std::string formatNumber(double x) {
   if (std::isnan(x)) return "NaN";
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
   std::ostringstream os;
@@ -13,18 +12,19 @@ std::string num(double x) {
   os << x;
   return os.str();
 }
-}  // namespace
 
 std::string Range::text() const {
   const bool hasLo = std::isfinite(lo), hasHi = std::isfinite(hi);
   if (!hasLo && !hasHi) return "must be a finite number";
-  if (!hasHi) return std::string("must be ") + (loOpen ? "> " : ">= ") + num(lo);
-  if (!hasLo) return std::string("must be ") + (hiOpen ? "< " : "<= ") + num(hi);
-  if (!loOpen && !hiOpen) return "must be within " + num(lo) + ".." + num(hi);
-  return std::string("must be in ") + (loOpen ? "(" : "[") + num(lo) + ", " + num(hi) +
-         (hiOpen ? ")" : "]");
+  if (!hasHi) return std::string("must be ") + (loOpen ? "> " : ">= ") + formatNumber(lo);
+  if (!hasLo) return std::string("must be ") + (hiOpen ? "< " : "<= ") + formatNumber(hi);
+  if (!loOpen && !hiOpen) return "must be within " + formatNumber(lo) + ".." + formatNumber(hi);
+  return std::string("must be in ") + (loOpen ? "(" : "[") + formatNumber(lo) + ", " +
+         formatNumber(hi) + (hiOpen ? ")" : "]");
 }
 
-std::string rangeProblem(const Range& r, double got) { return r.text() + ", got " + num(got); }
+std::string rangeProblem(const Range& r, double got) {
+  return r.text() + ", got " + formatNumber(got);
+}
 
 }  // namespace toponav

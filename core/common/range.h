@@ -41,7 +41,9 @@ struct Range {
   static constexpr double kInf = std::numeric_limits<double>::infinity();
 };
 
-/// "must be > 0, got -1" (NaN and infinities spelled out).
+/// A number as messages show it: shortest form, "NaN", "inf".
+std::string formatNumber(double x);
+/// "must be > 0, got -1".
 std::string rangeProblem(const Range& r, double got);
 
 }  // namespace toponav

@@ -5,11 +5,12 @@
 #include <string>
 
 #include "core/common/check.h"
+#include "core/common/range.h"
 
 namespace toponav {
 
 inline void requireValue(bool ok, const char* field, const std::string& expected, double got) {
-  if (!ok) throw LoadError("", field, expected + ", got " + std::to_string(got));
+  if (!ok) throw LoadError("", field, expected + ", got " + formatNumber(got));
 }
 
 }  // namespace toponav

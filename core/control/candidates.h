@@ -43,7 +43,7 @@ struct CandidateConfig {
 template <class V>
 void describe(V& v, CandidateConfig& c) {
   v("rule", c.rule);
-  v("giveUpLimit", c.giveUpLimit);
+  v("giveUpLimit", c.giveUpLimit, Range::within(0, 100000));
 }
 
 /// Tracks one episode's exclusions. Copyable, so a caller can ask "what would the candidates

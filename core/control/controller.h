@@ -52,23 +52,23 @@ struct ControllerConfig {
 };
 template <class V>
 void describe(V& v, ControllerConfig& c) {
-  v("turnDeg", c.turnDeg);
-  v("faceToleranceDeg", c.faceToleranceDeg);
-  v("waypointReached", c.waypointReached);
-  v("homingRange", c.homingRange);
-  v("arriveDistance", c.arriveDistance);
-  v("contactDistance", c.contactDistance);
-  v("homingToleranceDeg", c.homingToleranceDeg);
-  v("lookAroundTurns", c.lookAroundTurns);
-  v("macroTimeout", c.macroTimeout);
-  v("stallWindow", c.stallWindow);
-  v("maxBumps", c.maxBumps);
-  v("maxRecoveries", c.maxRecoveries);
-  v("maxGoals", c.maxGoals);
-  v("recoverTurns", c.recoverTurns);
-  v("recoverSteps", c.recoverSteps);
-  v("lostPatience", c.lostPatience);
-  v("exploreSteps", c.exploreSteps);
+  v("turnDeg", c.turnDeg, Range::aboveUpTo(0, 180));
+  v("faceToleranceDeg", c.faceToleranceDeg, Range::aboveUpTo(0, 180));
+  v("waypointReached", c.waypointReached, Range::aboveUpTo(0, 100));
+  v("homingRange", c.homingRange, Range::within(0, 100));
+  v("arriveDistance", c.arriveDistance, Range::aboveUpTo(0, 100));
+  v("contactDistance", c.contactDistance, Range::within(0, 100));
+  v("homingToleranceDeg", c.homingToleranceDeg, Range::aboveUpTo(0, 180));
+  v("lookAroundTurns", c.lookAroundTurns, Range::within(1, 100000));
+  v("macroTimeout", c.macroTimeout, Range::within(1, 1000000));
+  v("stallWindow", c.stallWindow, Range::within(1, 1000000));
+  v("maxBumps", c.maxBumps, Range::within(1, 100000));
+  v("maxRecoveries", c.maxRecoveries, Range::within(0, 100000));
+  v("maxGoals", c.maxGoals, Range::within(1, 100000));
+  v("recoverTurns", c.recoverTurns, Range::within(0, 100000));
+  v("recoverSteps", c.recoverSteps, Range::within(0, 100000));
+  v("lostPatience", c.lostPatience, Range::within(0, 1000000));
+  v("exploreSteps", c.exploreSteps, Range::within(1, 1000000));
 }
 
 enum class FoundCause { Arrived, GaveUp };

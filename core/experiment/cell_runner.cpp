@@ -25,8 +25,42 @@ std::string cellDir(const std::string& outDir, const std::string& cellName) {
   return (fs::path(outDir) / "cells" / cellName).string();
 }
 
-bool cellFinished(const std::string& outDir, const std::string& cellName) {
+bool hasDoneFile(const std::string& outDir, const std::string& cellName) {
   return fs::exists(fs::path(cellDir(outDir, cellName)) / "done.json");
+}
+
+std::string unfinishedReason(const ExperimentConfig& config, const Cell& cell,
+                             const std::string& outDir) {
+  const fs::path dir = cellDir(outDir, cell.name);
+  const std::string donePath = (dir / "done.json").string();
+  if (!fs::exists(donePath)) return "no done.json";
+  try {
+    const Json j = readJsonFile(donePath);
+    if (!j.is_object() || !j.contains("cell") || !j.contains("times"))
+      return donePath + ": expected an object with \"cell\" and \"times\"";
+    JsonReadContext ctx{donePath, {}};
+    Cell named;
+    fromJson(j["cell"], named, ctx, "cell");
+    if (toJson(named) != toJson(cell))
+      return donePath + ": cell: names " + j["cell"].dump() + ", expected " + toJson(cell).dump();
+    CellTimes times;
+    fromJson(j["times"], times, ctx, "times");
+    const std::string linesPath = (dir / "episodes.jsonl").string();
+    if (!fs::exists(linesPath)) return linesPath + ": missing";
+    const std::vector<EpisodeRecord> eps = readEpisodes(linesPath);
+    if (static_cast<int>(eps.size()) != cell.evalEpisodes)
+      return linesPath + ": " + std::to_string(eps.size()) + " records, the cell evaluates " +
+             std::to_string(cell.evalEpisodes);
+    for (std::size_t i = 0; i < eps.size(); ++i)
+      if (eps[i].seed != config.evalSeed + i)
+        return linesPath + ": record " + std::to_string(i + 1) + " has seed " +
+               std::to_string(eps[i].seed) + ", expected " + std::to_string(config.evalSeed + i);
+  } catch (const LoadError& e) {
+    return e.what();
+  } catch (const Json::exception& e) {
+    return donePath + ": " + e.what();
+  }
+  return "";
 }
 
 bool readCellProgress(const std::string& outDir, const std::string& cellName, CellProgress& out) {
@@ -138,7 +172,11 @@ std::vector<CellResult> loadFinishedCells(const ExperimentConfig& config,
                                           const std::string& outDir) {
   std::vector<CellResult> out;
   for (const Cell& cell : cells(config)) {
-    if (!cellFinished(outDir, cell.name)) continue;
+    const std::string why = unfinishedReason(config, cell, outDir);
+    if (!why.empty()) {
+      if (why != "no done.json") TOPONAV_LOG_WARN("experiment: {} left out: {}", cell.name, why);
+      continue;
+    }
     CellResult r;
     r.cell = cell;
     r.episodes = readEpisodes((fs::path(cellDir(outDir, cell.name)) / "episodes.jsonl").string());

@@ -49,8 +49,17 @@ void describe(V& v, CellTimes& c) {
 }
 
 std::string cellDir(const std::string& outDir, const std::string& cellName);
-/// done.json exists.
-bool cellFinished(const std::string& outDir, const std::string& cellName);
+/// Why the cell does not count as finished ("" if it does): done.json must exist, parse, and
+/// name this very cell; episodes.jsonl must hold exactly its evaluation episodes, on the seeds
+/// evalSeed, evalSeed + 1, … in order. A cell that fails is recomputed, never tabulated.
+std::string unfinishedReason(const ExperimentConfig& config, const Cell& cell,
+                             const std::string& outDir);
+inline bool cellFinished(const ExperimentConfig& config, const Cell& cell,
+                         const std::string& outDir) {
+  return unfinishedReason(config, cell, outDir).empty();
+}
+/// done.json exists (cheap; for progress displays only).
+bool hasDoneFile(const std::string& outDir, const std::string& cellName);
 /// The cell's progress.json, or false if there is none (yet) or it cannot be read.
 bool readCellProgress(const std::string& outDir, const std::string& cellName, CellProgress& out);
 /// The times of a finished cell (LoadError if done.json is bad).
@@ -62,7 +71,8 @@ CellTimes runCell(const ExperimentConfig& config, const Cell& cell, const std::s
                   const std::function<void(const CellProgress&)>& onProgress = {},
                   const assets::Scene* scene = nullptr);
 
-/// Finished cells of the config in cells() order, with their episodes.
+/// Finished cells of the config in cells() order, with their episodes; a cell whose done.json
+/// or records fail the checks of unfinishedReason is left out with a warning.
 std::vector<CellResult> loadFinishedCells(const ExperimentConfig& config,
                                           const std::string& outDir);
 

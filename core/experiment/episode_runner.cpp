@@ -15,9 +15,16 @@ double since(Clock::time_point t) {
 }
 }  // namespace
 
+namespace {
+const RunnerConfig& checked(const RunnerConfig& c) {
+  checkRanges(c, "runner");  // before any part is built from it
+  return c;
+}
+}  // namespace
+
 EpisodeRunner::EpisodeRunner(sim::Simulator& sim, const RunnerConfig& config)
     : sim_(sim),
-      config_(config),
+      config_(checked(config)),
       actuation_(sim.config().actuation),
       mapBuilder_(config.map),
       controller_(config.controller) {

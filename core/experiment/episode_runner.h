@@ -38,7 +38,7 @@ template <class V>
 void describe(V& v, RunnerConfig& c) {
   v("task", c.task);
   v("condition", c.condition);
-  v("stepBudget", c.stepBudget);
+  v("stepBudget", c.stepBudget, Range::within(1, 1000000));
   v("targets", c.targets);
   v("perception", c.perception);
   v("localizer", c.localizer);

@@ -78,10 +78,13 @@ ExperimentConfig presetConfig(const std::string& name, const std::string& where)
     return c;
   }
   if (name == "lite") {
-    // All 25 cells, one seed; sized with EpisodeCosts to ≈ 2.1 h projected at --jobs 2.
+    // Table 1's 25 cells plus Full-Plus (ours), one seed: 30 cells, ≤ 3 h projected at --jobs 2
+    // with the built-in and the measured EpisodeCosts (docs/experiments.md). The 3-target cells
+    // train 20 episodes: far from the 150 that GT-Pose 3-immediate needs (docs/results.md).
+    c.conditions = allConditions();
     c.tasks = {plan(TaskType::One, 40, 20), plan(TaskType::TwoImmediate, 25, 15),
-               plan(TaskType::TwoTerminal, 25, 15), plan(TaskType::ThreeImmediate, 15, 10),
-               plan(TaskType::ThreeTerminal, 15, 10)};
+               plan(TaskType::TwoTerminal, 25, 15), plan(TaskType::ThreeImmediate, 20, 10),
+               plan(TaskType::ThreeTerminal, 20, 10)};
     return c;
   }
   if (name == "paper") {

@@ -55,8 +55,8 @@ struct TaskPlan {
 template <class V>
 void describe(V& v, TaskPlan& c) {
   v("task", c.task);
-  v("trainEpisodes", c.trainEpisodes);
-  v("evalEpisodes", c.evalEpisodes);
+  v("trainEpisodes", c.trainEpisodes, Range::within(0, 10000000));
+  v("evalEpisodes", c.evalEpisodes, Range::within(1, 1000000));
 }
 
 /// Evaluation episodes of one condition × task cell, replacing the task's (per seed).
@@ -69,7 +69,7 @@ template <class V>
 void describe(V& v, EvalOverride& c) {
   v("condition", c.condition);
   v("task", c.task);
-  v("evalEpisodes", c.evalEpisodes);
+  v("evalEpisodes", c.evalEpisodes, Range::within(1, 1000000));
 }
 
 struct ExperimentConfig {
@@ -97,10 +97,10 @@ void describe(V& v, ExperimentConfig& c) {
   v("conditions", c.conditions);
   v("tasks", c.tasks);
   v("seeds", c.seeds);
-  v("evalSeed", c.evalSeed);
+  v("evalSeed", c.evalSeed, Range::atLeastBelow(0, 1000000));
   v("evalOverrides", c.evalOverrides);
-  v("imageSize", c.imageSize);
-  v("stepBudget", c.stepBudget);
+  v("imageSize", c.imageSize, Range::within(32, 1024));
+  v("stepBudget", c.stepBudget, Range::within(1, 1000000));
   v("trainer", c.trainer);
   v("runner", c.runner);
 }
@@ -122,8 +122,8 @@ void describe(V& v, Cell& c) {
   v("condition", c.condition);
   v("task", c.task);
   v("seed", c.seed);
-  v("trainEpisodes", c.trainEpisodes);
-  v("evalEpisodes", c.evalEpisodes);
+  v("trainEpisodes", c.trainEpisodes, Range::within(0, 10000000));
+  v("evalEpisodes", c.evalEpisodes, Range::within(0, 1000000));
 }
 
 /// quick, lite or paper (LoadError naming `where` otherwise).

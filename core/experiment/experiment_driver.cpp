@@ -1,11 +1,16 @@
 #include "core/experiment/experiment_driver.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
+#include <sys/file.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -26,12 +31,15 @@ double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+constexpr const char* kDriverPidVar = "TOPONAV_EXPERIMENT_DRIVER";
+
 /// Starts `argv` with stdout + stderr into `log` and LP_NUM_THREADS=1; -1 on failure.
 pid_t spawnCell(const std::vector<std::string>& argv, const std::string& log) {
   std::vector<std::string> env;
   for (char** e = environ; *e; ++e)
     if (std::strncmp(*e, "LP_NUM_THREADS=", 15) != 0) env.emplace_back(*e);
   env.emplace_back("LP_NUM_THREADS=1");  // one rasterizer thread per process (DESIGN.md)
+  env.emplace_back(std::string(kDriverPidVar) + "=" + std::to_string(getpid()));
   std::vector<char*> cargv, cenv;
   for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
   cargv.push_back(nullptr);
@@ -59,7 +67,7 @@ double estimateEta(const std::vector<Cell>& all, const std::string& outDir,
   double measured = 0, projectedDone = 0, remaining = 0;
   for (const Cell& c : all) {
     const double p = projectCellSeconds(c, k);
-    if (cellFinished(outDir, c.name)) {
+    if (hasDoneFile(outDir, c.name)) {
       try {
         measured += readCellTimes(outDir, c.name).wallSeconds;
         projectedDone += p;
@@ -81,6 +89,37 @@ double estimateEta(const std::vector<Cell>& all, const std::string& outDir,
 }
 
 }  // namespace
+
+ExperimentLock::ExperimentLock(const std::string& outDir) {
+  const std::string path = (fs::path(outDir) / ".lock").string();
+  fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw LoadError(path, "", std::string("cannot open: ") + std::strerror(errno));
+  if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    char buf[32] = {};
+    const ssize_t n = pread(fd_, buf, sizeof(buf) - 1, 0);
+    close(fd_);
+    fd_ = -1;
+    throw LoadError(outDir, "",
+                    "another toponav experiment runs in this directory (process " +
+                        std::string(n > 0 ? buf : "?") + "); wait for it or stop it first");
+  }
+  const std::string pid = std::to_string(getpid());
+  if (ftruncate(fd_, 0) == 0 && pwrite(fd_, pid.c_str(), pid.size(), 0) < 0) {
+    // the pid is only for the message above; the lock itself holds
+  }
+}
+
+ExperimentLock::~ExperimentLock() {
+  if (fd_ >= 0) close(fd_);  // releases the flock
+}
+
+void bindCellToDriver() {
+  const char* v = std::getenv(kDriverPidVar);
+  if (!v) return;
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  // The driver may have died between spawning us and the prctl.
+  if (std::to_string(getppid()) != v) std::_Exit(1);
+}
 
 std::string experimentFile(const std::string& outDir) {
   return (fs::path(outDir) / "experiment.json").string();
@@ -119,10 +158,14 @@ DriverReport runExperiment(const ExperimentConfig& config, const std::string& ou
   report.total = static_cast<int>(all.size());
   std::vector<const Cell*> todo;
   for (const Cell& c : all) {
-    if (cellFinished(outDir, c.name))
+    const std::string why = unfinishedReason(config, c, outDir);
+    if (why.empty()) {
       ++report.skipped;
-    else
-      todo.push_back(&c);
+      continue;
+    }
+    if (why != "no done.json")  // tampered, truncated or another cell's: computed again
+      TOPONAV_LOG_WARN("experiment: {} is recomputed: {}", c.name, why);
+    todo.push_back(&c);
   }
   if (options.maxCells >= 0 && static_cast<int>(todo.size()) > options.maxCells)
     todo.resize(static_cast<std::size_t>(options.maxCells));
@@ -179,7 +222,7 @@ DriverReport runExperiment(const ExperimentConfig& config, const std::string& ou
       const Cell* c = children[pid];
       children.erase(pid);
       const bool ok = WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0;
-      if (ok && cellFinished(outDir, c->name)) {
+      if (ok && cellFinished(config, *c, outDir)) {
         ++report.ran;
         ++status.finished;
       } else {

@@ -45,6 +45,23 @@ struct DriverReport {
   double wallSeconds = 0;
 };
 
+/// Holds DIR/.lock (flock) for the driver's lifetime: a second driver on the same directory gets
+/// a LoadError naming the first one's process instead of writing into the same cells.
+class ExperimentLock {
+ public:
+  explicit ExperimentLock(const std::string& outDir);
+  ~ExperimentLock();
+  ExperimentLock(const ExperimentLock&) = delete;
+  ExperimentLock& operator=(const ExperimentLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+/// In a cell child (`experiment --cell`) started by a driver: dies with the driver (SIGTERM on
+/// its death), and exits at once if the driver is already gone. A no-op when run by hand.
+void bindCellToDriver();
+
 /// DIR/experiment.json.
 std::string experimentFile(const std::string& outDir);
 /// Writes DIR/experiment.json, or checks that the one there holds the same config (LoadError

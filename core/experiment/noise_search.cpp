@@ -48,6 +48,12 @@ struct Context {
   SearchResult* result;
 };
 
+Range declaredRange(const std::string& path) {
+  for (const NumericField& f : numericFields(LiveTuning{}))
+    if (f.path == path) return f.range;
+  return Range{};
+}
+
 double objective(unsigned n, const double* x, double*, void* data) {
   auto& c = *static_cast<Context*>(data);
   Trial t;
@@ -105,8 +111,10 @@ TuneParam parseTuneParam(const std::string& spec, const LiveTuning& start,
       throw LoadError("", where,
                       "'" + p.path + "' is " + std::to_string(v) + ": give bounds, e.g. " + p.path +
                           "=0.001:0.1");
-    p.lo = v / 10.0;
-    p.hi = v * 10.0;
+    // A decade either way, inside the field's declared range.
+    const Range r = declaredRange(p.path);
+    p.lo = std::max(v / 10.0, r.lo > 0 ? r.lo * (r.loOpen ? 1.0 + 1e-9 : 1.0) : 0.0);
+    p.hi = std::min(v * 10.0, r.hi);
     return p;
   }
   const std::string range = spec.substr(eq + 1);
@@ -122,6 +130,9 @@ TuneParam parseTuneParam(const std::string& spec, const LiveTuning& start,
   }
   if (!(p.lo > 0.0) || !(p.hi > p.lo) || !std::isfinite(p.hi))
     throw LoadError("", where, "'" + spec + "': expected 0 < LO < HI");
+  const Range r = declaredRange(p.path);
+  if (!r.contains(p.lo) || !r.contains(p.hi))
+    throw LoadError("", where, "'" + spec + "': " + p.path + " " + r.text());
   return p;
 }
 

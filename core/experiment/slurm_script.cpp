@@ -94,7 +94,7 @@ std::vector<std::string> cellsToSubmit(const ExperimentConfig& config, const std
   }
   std::vector<std::string> out;
   for (const Cell& c : all)
-    if ((wanted.empty() || wanted.count(c.name)) && !cellFinished(outDir, c.name))
+    if ((wanted.empty() || wanted.count(c.name)) && !cellFinished(config, c, outDir))
       out.push_back(c.name);
   return out;
 }
@@ -186,7 +186,7 @@ CollectReport collectStatus(const ExperimentConfig& config, const std::string& o
   CollectReport r;
   for (const Cell& c : cells(config)) {
     ++r.total;
-    if (cellFinished(outDir, c.name)) {
+    if (cellFinished(config, c, outDir)) {
       ++r.finished;
       continue;
     }

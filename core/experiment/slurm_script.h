@@ -23,7 +23,7 @@ template <class V>
 void describe(V& v, SlurmOptions& c) {
   v("partition", c.partition);
   v("time", c.time);
-  v("cpusPerTask", c.cpusPerTask);
+  v("cpusPerTask", c.cpusPerTask, Range::within(1, 1024));
   v("jobName", c.jobName);
 }
 

@@ -19,6 +19,10 @@ namespace fs = std::filesystem;
 
 namespace {
 using Clock = std::chrono::steady_clock;
+const TrainerConfig& checked(const TrainerConfig& c) {
+  checkRanges(c, "trainer");  // before the learner is built from it
+  return c;
+}
 double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
@@ -44,7 +48,7 @@ std::uint64_t trainEpisodeSeed(std::uint64_t trainSeed, int index) {
 Trainer::Trainer(EpisodeRunner& runner, const TrainerConfig& config,
                  learning::CheckpointInfo provenance)
     : runner_(runner),
-      config_(withTask(config, runner.config())),
+      config_(withTask(checked(config), runner.config())),
       provenance_(std::move(provenance)),
       learner_(std::make_unique<learning::DqnLearner>(config_.dqn)),
       policy_(learner_->online(), true) {

@@ -44,22 +44,22 @@ struct TrainerConfig {
 template <class V>
 void describe(V& v, TrainerConfig& c) {
   v("dqn", c.dqn);
-  v("episodes", c.episodes);
+  v("episodes", c.episodes, Range::within(0, 10000000));
   v("exploration", c.exploration);
-  v("epsilonStart", c.epsilonStart);
-  v("epsilonEnd", c.epsilonEnd);
-  v("temperatureStart", c.temperatureStart);
-  v("temperatureEnd", c.temperatureEnd);
-  v("annealFraction", c.annealFraction);
+  v("epsilonStart", c.epsilonStart, Range::within(0, 1));
+  v("epsilonEnd", c.epsilonEnd, Range::within(0, 1));
+  v("temperatureStart", c.temperatureStart, Range::aboveUpTo(0, 1e6));
+  v("temperatureEnd", c.temperatureEnd, Range::aboveUpTo(0, 1e6));
+  v("annealFraction", c.annealFraction, Range::within(0, 1));
   v("candidates", c.candidates);
-  v("trainStepBudget", c.trainStepBudget);
+  v("trainStepBudget", c.trainStepBudget, Range::within(0, 1000000));
   v("dumpTransitions", c.dumpTransitions);
   v("relabel", c.relabel);
-  v("updatesPerMacro", c.updatesPerMacro);
-  v("evalEvery", c.evalEvery);
-  v("evalEpisodes", c.evalEpisodes);
+  v("updatesPerMacro", c.updatesPerMacro, Range::within(0, 1000));
+  v("evalEvery", c.evalEvery, Range::within(0, 10000000));
+  v("evalEpisodes", c.evalEpisodes, Range::within(0, 1000000));
   v("evalSeed", c.evalSeed);
-  v("checkpointEvery", c.checkpointEvery);
+  v("checkpointEvery", c.checkpointEvery, Range::within(0, 10000000));
 }
 
 /// One row of the learning curve.

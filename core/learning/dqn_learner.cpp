@@ -29,13 +29,12 @@ DqnLearner::DqnLearner(const DqnConfig& config)
       replay_(static_cast<std::size_t>(std::max(1, config.replayCapacity))),
       rng_(config.seed, "dqn-minibatch") {
   // Config values, not programming errors: a session or experiment file can hold them.
-  requireValue(config.gamma > 0 && config.gamma <= 1, "trainer.dqn.gamma", "must be in (0, 1]",
-               config.gamma);
-  requireValue(config.batchSize > 0, "trainer.dqn.batchSize", "must be >= 1", config.batchSize);
-  requireValue(config.targetSyncEvery > 0, "trainer.dqn.targetSyncEvery", "must be >= 1",
-               config.targetSyncEvery);
-  requireValue(config.learningRate > 0 && std::isfinite(config.learningRate),
-               "trainer.dqn.learningRate", "must be > 0", config.learningRate);
+  checkRanges(config, "trainer.dqn");
+  if (config.network.convChannels.empty())
+    throw LoadError("", "trainer.dqn.network.convChannels", "must list at least one layer");
+  requireValue(config.warmupTransitions <= config.replayCapacity, "trainer.dqn.warmupTransitions",
+               "must be <= trainer.dqn.replayCapacity (or the learner never trains)",
+               config.warmupTransitions);
   requireValue(config.replayCapacity >= config.batchSize, "trainer.dqn.replayCapacity",
                "must be >= trainer.dqn.batchSize", config.replayCapacity);
   setTorchThreads(config.threads);

@@ -38,17 +38,17 @@ struct DqnConfig {
 template <class V>
 void describe(V& v, DqnConfig& c) {
   v("network", c.network);
-  v("gamma", c.gamma);
-  v("learningRate", c.learningRate);
-  v("huberDelta", c.huberDelta);
-  v("gradClipNorm", c.gradClipNorm);
-  v("batchSize", c.batchSize);
-  v("replayCapacity", c.replayCapacity);
-  v("warmupTransitions", c.warmupTransitions);
-  v("targetSyncEvery", c.targetSyncEvery);
+  v("gamma", c.gamma, Range::aboveUpTo(0, 1));
+  v("learningRate", c.learningRate, Range::aboveUpTo(0, 1));
+  v("huberDelta", c.huberDelta, Range::aboveUpTo(0, 1e6));
+  v("gradClipNorm", c.gradClipNorm, Range::within(0, 1e6));
+  v("batchSize", c.batchSize, Range::within(1, 65536));
+  v("replayCapacity", c.replayCapacity, Range::within(1, 1000000));
+  v("warmupTransitions", c.warmupTransitions, Range::within(0, 1000000));
+  v("targetSyncEvery", c.targetSyncEvery, Range::within(1, 10000000));
   v("doubleDqn", c.doubleDqn);
-  v("mcMix", c.mcMix);
-  v("threads", c.threads);
+  v("mcMix", c.mcMix, Range::within(0, 1));
+  v("threads", c.threads, Range::within(1, 64));
   v("seed", c.seed);
 }
 

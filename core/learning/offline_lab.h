@@ -26,7 +26,7 @@ template <class V>
 void describe(V& v, OfflineVariant& c) {
   v("name", c.name);
   v("dqn", c.dqn);
-  v("updatesPerMacro", c.updatesPerMacro);
+  v("updatesPerMacro", c.updatesPerMacro, Range::within(0, 1000));
   v("relabel", c.relabel);
 }
 

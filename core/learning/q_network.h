@@ -27,11 +27,11 @@ struct QNetworkConfig {
 };
 template <class V>
 void describe(V& v, QNetworkConfig& c) {
-  v("numTargets", c.numTargets);
-  v("patchSize", c.patchSize);
-  v("convChannels", c.convChannels);
-  v("featureSize", c.featureSize);
-  v("hiddenSize", c.hiddenSize);
+  v("numTargets", c.numTargets, Range::within(1, 64));
+  v("patchSize", c.patchSize, Range::within(1, 256));
+  v("convChannels", c.convChannels, Range::within(1, 4096));
+  v("featureSize", c.featureSize, Range::within(1, 4096));
+  v("hiddenSize", c.hiddenSize, Range::within(0, 4096));
 }
 bool operator==(const QNetworkConfig& a, const QNetworkConfig& b);
 inline bool operator!=(const QNetworkConfig& a, const QNetworkConfig& b) { return !(a == b); }

@@ -32,15 +32,15 @@ struct EkfConfig {
 };
 template <class V>
 void describe(V& v, EkfConfig& c) {
-  v("forwardSd", c.forwardSd);
-  v("slipSd", c.slipSd);
-  v("turnSd", c.turnSd);
-  v("forwardYawSd", c.forwardYawSd);
-  v("noiseInflation", c.noiseInflation);
-  v("gateChi2", c.gateChi2);
-  v("initialSd", c.initialSd);
+  v("forwardSd", c.forwardSd, Range::within(0, 10));
+  v("slipSd", c.slipSd, Range::within(0, 10));
+  v("turnSd", c.turnSd, Range::within(0, 3.2));
+  v("forwardYawSd", c.forwardYawSd, Range::within(0, 3.2));
+  v("noiseInflation", c.noiseInflation, Range::within(0, 100));
+  v("gateChi2", c.gateChi2, Range::aboveUpTo(0, 1e6));
+  v("initialSd", c.initialSd, Range::within(0, 10));
   v("bumpSensor", c.bumpSensor);
-  v("bumpForwardFraction", c.bumpForwardFraction);
+  v("bumpForwardFraction", c.bumpForwardFraction, Range::within(0, 1));
 }
 
 struct UpdateResult {

@@ -23,14 +23,14 @@ struct KabschConfig {
 };
 template <class V>
 void describe(V& v, KabschConfig& c) {
-  v("minMatches", c.minMatches);
-  v("minDistance", c.minDistance);
-  v("sigmaFloor", c.sigmaFloor);
-  v("residualGain", c.residualGain);
-  v("refMatches", c.refMatches);
-  v("minYawSd", c.minYawSd);
-  v("maxRmsResidual", c.maxRmsResidual);
-  v("minSpread", c.minSpread);
+  v("minMatches", c.minMatches, Range::within(3, 100000));
+  v("minDistance", c.minDistance, Range::aboveUpTo(0, 100));
+  v("sigmaFloor", c.sigmaFloor, Range::aboveUpTo(0, 10));
+  v("residualGain", c.residualGain, Range::within(0, 100));
+  v("refMatches", c.refMatches, Range::within(1, 100000));
+  v("minYawSd", c.minYawSd, Range::within(0, 3.2));
+  v("maxRmsResidual", c.maxRmsResidual, Range::aboveUpTo(0, 100));
+  v("minSpread", c.minSpread, Range::within(0, 100));
 }
 
 struct Correspondence {

@@ -10,7 +10,6 @@
 #include <string>
 
 #include "core/common/check.h"
-#include "core/common/require_value.h"
 
 namespace toponav::localization {
 
@@ -100,15 +99,7 @@ struct OrbExtractor::Impl {
 };
 
 OrbExtractor::OrbExtractor(const OrbConfig& cfg) : cfg_(cfg), impl_(std::make_unique<Impl>()) {
-  requireValue(cfg.features >= 1, "localizer.orb.features", "must be >= 1", cfg.features);
-  requireValue(cfg.levels >= 1 && cfg.levels <= 32, "localizer.orb.levels", "must be in 1..32",
-               cfg.levels);
-  requireValue(cfg.scaleFactor > 1.0 && cfg.scaleFactor <= 4.0, "localizer.orb.scaleFactor",
-               "must be in (1, 4]", cfg.scaleFactor);
-  requireValue(cfg.edgeThreshold >= 0, "localizer.orb.edgeThreshold", "must be >= 0",
-               cfg.edgeThreshold);
-  requireValue(cfg.fastThreshold >= 1, "localizer.orb.fastThreshold", "must be >= 1",
-               cfg.fastThreshold);
+  checkRanges(cfg, "localizer.orb");
   impl_->orb =
       cv::ORB::create(cfg.features, static_cast<float>(cfg.scaleFactor), cfg.levels,
                       cfg.edgeThreshold, 0, 2, cv::ORB::HARRIS_SCORE, 31, cfg.fastThreshold);

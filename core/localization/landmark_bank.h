@@ -33,17 +33,17 @@ struct OrbConfig {
 };
 template <class V>
 void describe(V& v, OrbConfig& c) {
-  v("features", c.features);
-  v("scaleFactor", c.scaleFactor);
-  v("levels", c.levels);
-  v("fastThreshold", c.fastThreshold);
-  v("edgeThreshold", c.edgeThreshold);
-  v("maxHamming", c.maxHamming);
-  v("ratio", c.ratio);
-  v("maxBankSize", c.maxBankSize);
-  v("anchorFrames", c.anchorFrames);
+  v("features", c.features, Range::within(1, 100000));
+  v("scaleFactor", c.scaleFactor, Range::aboveUpTo(1, 4));
+  v("levels", c.levels, Range::within(1, 32));
+  v("fastThreshold", c.fastThreshold, Range::within(1, 255));
+  v("edgeThreshold", c.edgeThreshold, Range::within(0, 1000));
+  v("maxHamming", c.maxHamming, Range::within(0, 256));
+  v("ratio", c.ratio, Range::aboveUpTo(0, 1));
+  v("maxBankSize", c.maxBankSize, Range::within(1, 100000));
+  v("anchorFrames", c.anchorFrames, Range::within(1, 1000000));
   v("perMask", c.perMask);
-  v("maxDepth", c.maxDepth);
+  v("maxDepth", c.maxDepth, Range::aboveUpTo(0, 100));
 }
 
 using Descriptor = std::array<std::uint8_t, 32>;

@@ -38,8 +38,15 @@ EkfConfig effectiveEkf(const LocalizerConfig& c) {
 
 }  // namespace
 
+namespace {
+const LocalizerConfig& checked(const LocalizerConfig& c) {
+  checkRanges(c, "localizer");  // before any part is built from it
+  return c;
+}
+}  // namespace
+
 Localizer::Localizer(const LocalizerConfig& config)
-    : config_(config),
+    : config_(checked(config)),
       ekf_(effectiveEkf(config)),
       orb_(config.orb),
       bank_(config.orb),
@@ -52,6 +59,7 @@ Localizer::Localizer(const LocalizerConfig& config)
 Localizer::~Localizer() = default;
 
 void Localizer::setConfig(const LocalizerConfig& c) {
+  checkRanges(c, "localizer");
   config_ = c;
   ekf_.setConfig(effectiveEkf(c));
   recovery_.setConfig(c.recovery);

@@ -46,9 +46,9 @@ struct LocalizerConfig {
 template <class V>
 void describe(V& v, LocalizerConfig& c) {
   v("condition", c.condition);
-  v("forwardStep", c.forwardStep);
-  v("turnDeg", c.turnDeg);
-  v("cameraHeight", c.cameraHeight);
+  v("forwardStep", c.forwardStep, Range::aboveUpTo(0, 10));
+  v("turnDeg", c.turnDeg, Range::aboveUpTo(0, 180));
+  v("cameraHeight", c.cameraHeight, Range::aboveUpTo(0, 10));
   v("orb", c.orb);
   v("kabsch", c.kabsch);
   v("ekf", c.ekf);

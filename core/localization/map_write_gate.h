@@ -21,9 +21,9 @@ struct MapWriteGateConfig {
 };
 template <class V>
 void describe(V& v, MapWriteGateConfig& c) {
-  v("maxStepsSinceAccepted", c.maxStepsSinceAccepted);
-  v("maxPositionVariance", c.maxPositionVariance);
-  v("maxYawVariance", c.maxYawVariance);
+  v("maxStepsSinceAccepted", c.maxStepsSinceAccepted, Range::within(0, 1000000));
+  v("maxPositionVariance", c.maxPositionVariance, Range::aboveUpTo(0, 1e4));
+  v("maxYawVariance", c.maxYawVariance, Range::aboveUpTo(0, 100));
   v("alwaysOpen", c.alwaysOpen);
 }
 

@@ -23,11 +23,11 @@ struct RecoveryConfig {
 };
 template <class V>
 void describe(V& v, RecoveryConfig& c) {
-  v("consistentFits", c.consistentFits);
-  v("minMatches", c.minMatches);
-  v("minObjects", c.minObjects);
-  v("maxGapSteps", c.maxGapSteps);
-  v("agreeChi2", c.agreeChi2);
+  v("consistentFits", c.consistentFits, Range::within(2, 100000));
+  v("minMatches", c.minMatches, Range::within(0, 100000));
+  v("minObjects", c.minObjects, Range::within(0, 100000));
+  v("maxGapSteps", c.maxGapSteps, Range::within(1, 1000000));
+  v("agreeChi2", c.agreeChi2, Range::aboveUpTo(0, 1e6));
 }
 
 /// One Kabsch fit and the filter's belief at that step.

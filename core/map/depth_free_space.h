@@ -22,12 +22,12 @@ struct DepthFreeSpaceConfig {
 };
 template <class V>
 void describe(V& v, DepthFreeSpaceConfig& c) {
-  v("cameraHeight", c.cameraHeight);
-  v("agentRadius", c.agentRadius);
-  v("agentHeight", c.agentHeight);
-  v("margin", c.margin);
-  v("minDistance", c.minDistance);
-  v("floorClearance", c.floorClearance);
+  v("cameraHeight", c.cameraHeight, Range::aboveUpTo(0, 5));
+  v("agentRadius", c.agentRadius, Range::within(0, 2));
+  v("agentHeight", c.agentHeight, Range::aboveUpTo(0, 5));
+  v("margin", c.margin, Range::within(0, 10));
+  v("minDistance", c.minDistance, Range::within(0, 10));
+  v("floorClearance", c.floorClearance, Range::within(0, 5));
 }
 
 class DepthFreeSpace : public FreeSpace {

@@ -34,11 +34,11 @@ template <class V>
 void describe(V& v, MapBuilderConfig& c) {
   v("map", c.map);
   v("freeSpace", c.freeSpace);
-  v("cameraHeight", c.cameraHeight);
-  v("forwardStep", c.forwardStep);
-  v("turnDeg", c.turnDeg);
-  v("maxObjectDepth", c.maxObjectDepth);
-  v("pendingCapacity", c.pendingCapacity);
+  v("cameraHeight", c.cameraHeight, Range::aboveUpTo(0, 5));
+  v("forwardStep", c.forwardStep, Range::aboveUpTo(0, 5));
+  v("turnDeg", c.turnDeg, Range::aboveUpTo(0, 180));
+  v("maxObjectDepth", c.maxObjectDepth, Range::within(0, 100));
+  v("pendingCapacity", c.pendingCapacity, Range::within(0, 100000));
   v("seenEdges", c.seenEdges);
 }
 

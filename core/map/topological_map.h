@@ -31,10 +31,10 @@ struct MapConfig {
 };
 template <class V>
 void describe(V& v, MapConfig& c) {
-  v("mergeRadius", c.mergeRadius);
-  v("linkRadius", c.linkRadius);
-  v("maxDetour", c.maxDetour);
-  v("maxPatches", c.maxPatches);
+  v("mergeRadius", c.mergeRadius, Range::within(0, 10));
+  v("linkRadius", c.linkRadius, Range::within(0, 10));
+  v("maxDetour", c.maxDetour, Range::within(1, 100));
+  v("maxPatches", c.maxPatches, Range::within(0, 64));
 }
 
 /// Whether the straight segment between two ground points is free for the agent, as far as the

@@ -18,9 +18,9 @@ struct PerceptionConfig {
 };
 template <class V>
 void describe(V& v, PerceptionConfig& c) {
-  v("minPixels", c.minPixels);
-  v("patchSize", c.patchSize);
-  v("maxDepth", c.maxDepth);
+  v("minPixels", c.minPixels, Range::within(0, 16777216));
+  v("patchSize", c.patchSize, Range::within(1, 1024));
+  v("maxDepth", c.maxDepth, Range::within(0, 100));
 }
 
 struct BoundingBox {

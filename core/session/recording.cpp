@@ -2,6 +2,7 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -277,8 +278,11 @@ Recording readRecording(const std::string& path) {
     }
   }
   {
-    Statement st(db, "SELECT record FROM episodes ORDER BY episode;", path);
-    while (st.next()) rec.episodeRecords.push_back(parseJson(st.text(0), path));
+    Statement st(db, "SELECT episode, record FROM episodes ORDER BY episode;", path);
+    while (st.next()) {
+      rec.endedEpisodes.push_back(static_cast<int>(st.integer(0)));
+      rec.episodeRecords.push_back(parseJson(st.text(1), path));
+    }
   }
   return rec;
 }
@@ -341,7 +345,42 @@ ReplayReport replayCheck(const Recording& rec,
       ++rep.steps;
       if (progress) progress(episode, want.step);
     }
+    const auto ended = std::find(rec.endedEpisodes.begin(), rec.endedEpisodes.end(), episode);
+    if (ended == rec.endedEpisodes.end()) continue;  // a run stopped mid-episode: steps suffice
+    const int lastRecorded = rec.steps[i - 1].step;
+    while (run.step()) {
+    }
+    std::ostringstream s;
+    if (run.last().step != lastRecorded) {
+      s << "episode " << episode << ": the recording ends at step " << lastRecorded
+        << ", the episode ran to step " << run.last().step << " (steps missing from the recording)";
+    } else {
+      const Json& want =
+          rec.episodeRecords[static_cast<std::size_t>(ended - rec.endedEpisodes.begin())];
+      const Json got = toJson(run.runner().record());
+      for (auto it = got.begin(); it != got.end(); ++it) {
+        // Wall time differs on every run; a field an older recorder did not write is skipped.
+        if (it.key().find("Seconds") != std::string::npos || !want.contains(it.key())) continue;
+        if (want[it.key()] != it.value()) {
+          s << "episode " << episode << ": final record field " << it.key() << " recorded "
+            << want[it.key()].dump() << ", replayed " << it.value().dump();
+          break;
+        }
+      }
+    }
+    if (!s.str().empty()) {
+      rep.identical = false;
+      rep.divergence = s.str();
+      return rep;
+    }
   }
+  for (int e : rec.endedEpisodes)
+    if (std::none_of(rec.steps.begin(), rec.steps.end(),
+                     [&](const StepRecord& r) { return r.episode == e; })) {
+      rep.identical = false;
+      rep.divergence = "episode " + std::to_string(e) + " ended but has no recorded step";
+      return rep;
+    }
   return rep;
 }
 

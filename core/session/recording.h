@@ -45,6 +45,7 @@ struct Recording {
   std::string sessionFile;           ///< the file the session came from (anchors relative paths)
   std::vector<StepRecord> steps;     ///< ascending by (episode, step)
   std::vector<Json> episodeRecords;  ///< final metrics of the episodes that ended
+  std::vector<int> endedEpisodes;    ///< the episode of each of episodeRecords
   std::vector<std::string> warnings;
 };
 
@@ -59,7 +60,8 @@ struct ReplayReport {
   int steps = 0;           ///< steps compared (identical ones, if diverged: up to the first)
   std::string divergence;  ///< where and how it first diverged (empty if identical)
 };
-/// Re-simulates the recording's session and compares every recorded step's hash.
+/// Re-simulates the recording's session and compares every recorded step's hash; for an episode
+/// that ended, also that the recording holds every step to its end and its final record.
 ReplayReport replayCheck(const Recording& rec,
                          const std::function<void(int episode, int step)>& progress = {});
 

@@ -29,8 +29,8 @@ struct TuningEvent {
 };
 template <class V>
 void describe(V& v, TuningEvent& c) {
-  v("episode", c.episode);
-  v("step", c.step);
+  v("episode", c.episode, Range::atLeastBelow(0, 10000000));
+  v("step", c.step, Range::within(1, 1000000));
   v("tuning", c.tuning);
 }
 
@@ -49,7 +49,7 @@ struct Session {
 };
 template <class V>
 void describe(V& v, Session& c) {
-  v("schema", c.schema);
+  v("schema", c.schema, Range::within(1, kSchemaVersion));
   v("name", c.name);
   v("description", c.description);
   v("sim", c.sim);
@@ -57,7 +57,7 @@ void describe(V& v, Session& c) {
   v("training", c.training);
   v("policy", c.policy);
   v("seed", c.seed);
-  v("episodes", c.episodes);
+  v("episodes", c.episodes, Range::within(1, 10000000));
   v("tuning", c.tuning);
   v("recording", c.recording);
 }

@@ -104,6 +104,7 @@ bool SessionRun::step() {
 }
 
 void SessionRun::setTuning(const experiment::LiveTuning& t) {
+  checkRanges(t, "tuning");  // before anything changes: a refused value leaves the run as it was
   const int next = runner_->steps() + 1;
   auto& ev = session_.tuning;
   ev.erase(std::remove_if(ev.begin(), ev.end(),

@@ -29,12 +29,12 @@ struct ActuationConfig {
 };
 template <class V>
 void describe(V& v, ActuationConfig& c) {
-  v("forwardStep", c.forwardStep);
-  v("turnDeg", c.turnDeg);
-  v("turnNoiseSdDeg", c.turnNoiseSdDeg);
-  v("forwardNoiseSd", c.forwardNoiseSd);
-  v("slipNoiseSd", c.slipNoiseSd);
-  v("truncateSd", c.truncateSd);
+  v("forwardStep", c.forwardStep, Range::aboveUpTo(0, 5));
+  v("turnDeg", c.turnDeg, Range::aboveUpTo(0, 180));
+  v("turnNoiseSdDeg", c.turnNoiseSdDeg, Range::within(0, 90));
+  v("forwardNoiseSd", c.forwardNoiseSd, Range::within(0, 10));
+  v("slipNoiseSd", c.slipNoiseSd, Range::within(0, 10));
+  v("truncateSd", c.truncateSd, Range::within(0.5, 10));
 }
 
 struct AgentConfig {
@@ -44,9 +44,9 @@ struct AgentConfig {
 };
 template <class V>
 void describe(V& v, AgentConfig& c) {
-  v("radius", c.radius);
-  v("height", c.height);
-  v("cameraHeight", c.cameraHeight);
+  v("radius", c.radius, Range::aboveUpTo(0, 2));
+  v("height", c.height, Range::aboveUpTo(0, 5));
+  v("cameraHeight", c.cameraHeight, Range::aboveUpTo(0, 5));
 }
 
 struct StepResult {

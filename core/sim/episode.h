@@ -34,13 +34,13 @@ struct TaskConfig {
 template <class V>
 void describe(V& v, TaskConfig& c) {
   v("targetModels", c.targetModels);
-  v("numTargets", c.numTargets);
-  v("minTargetSeparation", c.minTargetSeparation);
-  v("successRadius", c.successRadius);
-  v("minStartDistance", c.minStartDistance);
-  v("maxPlacementTries", c.maxPlacementTries);
+  v("numTargets", c.numTargets, Range::within(1, 64));
+  v("minTargetSeparation", c.minTargetSeparation, Range::within(0, 100));
+  v("successRadius", c.successRadius, Range::aboveUpTo(0, 10));
+  v("minStartDistance", c.minStartDistance, Range::within(0, 100));
+  v("maxPlacementTries", c.maxPlacementTries, Range::within(1, 1000000));
   v("keepPassages", c.keepPassages);
-  v("maxCutOffArea", c.maxCutOffArea);
+  v("maxCutOffArea", c.maxCutOffArea, Range::within(0, 10000));
 }
 
 struct PlacedTarget {

@@ -12,6 +12,7 @@
 
 #include "core/assets/scene.h"
 #include "core/common/pose2.h"
+#include "core/common/range.h"
 #include "core/common/rng.h"
 
 namespace toponav::sim {
@@ -24,10 +25,10 @@ struct NavGridConfig {
 };
 template <class V>
 void describe(V& v, NavGridConfig& c) {
-  v("cellSize", c.cellSize);
-  v("agentRadius", c.agentRadius);
-  v("agentHeight", c.agentHeight);
-  v("roomMargin", c.roomMargin);
+  v("cellSize", c.cellSize, Range::aboveUpTo(0, 2));
+  v("agentRadius", c.agentRadius, Range::within(0, 2));
+  v("agentHeight", c.agentHeight, Range::aboveUpTo(0, 5));
+  v("roomMargin", c.roomMargin, Range::within(0, 2));
 }
 
 struct GridCell {

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "core/common/check.h"
+#include "core/common/json_util.h"
 #include "core/common/log.h"
 #include "core/sim/render_batch.h"
 #include "core/sim/render_gl.h"
@@ -53,28 +54,9 @@ assets::Aabb transformBox(const assets::Aabb& b, const assets::Mat4& m) {
 }  // namespace
 
 void checkRenderConfig(const RenderConfig& c, const std::string& file, const std::string& path) {
-  const auto f = [&](const char* name) {
-    return path.empty() ? std::string(name) : path + "." + name;
-  };
-  require(c.width >= 1 && c.width <= 8192, file, f("width"), "must be in 1..8192 pixels");
-  require(c.height >= 1 && c.height <= 8192, file, f("height"), "must be in 1..8192 pixels");
-  require(c.hfovDeg > 0 && c.hfovDeg < 180, file, f("hfovDeg"), "must be in (0, 180) degrees");
-  require(c.nearClip > 0, file, f("nearClip"), "must be > 0 metres");
-  require(c.farClip > c.nearClip, file, f("farClip"), "must be greater than nearClip");
-  require(c.maxRoomLights >= 0 && c.maxRoomLights <= kMaxRoomLights, file, f("maxRoomLights"),
-          "must be in 0..16");
-  require(c.detailStrength >= 0 && c.detailStrength < 1, file, f("detailStrength"),
-          "must be in [0, 1)");
-  require(c.detailFrequency > 0, file, f("detailFrequency"), "must be > 0 per metre");
-  require(c.detailOctaves == 1 || c.detailOctaves == 2, file, f("detailOctaves"), "must be 1 or 2");
-  require(c.simplifyTargetError >= 0, file, f("simplifyTargetError"), "must be >= 0");
-  require(c.simplifyMinTriangles >= 0, file, f("simplifyMinTriangles"), "must be >= 0");
-  require(c.lodLevels >= 1 && c.lodLevels <= 8, file, f("lodLevels"), "must be in 1..8");
-  require(c.lodErrorStep >= 1, file, f("lodErrorStep"), "must be >= 1");
-  require(c.lodPixelError >= 0, file, f("lodPixelError"), "must be >= 0 pixels");
-  require(c.occlusionCells >= 1, file, f("occlusionCells"), "must be >= 1");
-  require(c.textureSize >= 1 && c.textureSize <= 4096, file, f("textureSize"),
-          "must be in 1..4096 pixels");
+  checkRanges(c, path, file);  // the declared ranges (renderer.h)
+  require(c.farClip > c.nearClip, file, path.empty() ? "farClip" : path + ".farClip",
+          "must be greater than nearClip");
 }
 
 Renderer::Renderer(const assets::Scene& scene, const RenderConfig& config)

@@ -27,6 +27,7 @@
 #include "core/assets/scene.h"
 #include "core/common/observation.h"
 #include "core/common/pose2.h"
+#include "core/common/range.h"
 #include "core/sim/offscreen_context.h"
 #include "core/sim/render_camera.h"
 #include "core/sim/render_lighting.h"
@@ -70,31 +71,31 @@ struct RenderConfig {
 
 template <class V>
 void describe(V& v, RenderConfig& c) {
-  v("width", c.width);
-  v("height", c.height);
-  v("hfovDeg", c.hfovDeg);
-  v("nearClip", c.nearClip);
-  v("farClip", c.farClip);
+  v("width", c.width, Range::within(16, 4096));
+  v("height", c.height, Range::within(16, 4096));
+  v("hfovDeg", c.hfovDeg, Range::atLeastBelow(1, 180));
+  v("nearClip", c.nearClip, Range::within(0.001, 10));
+  v("farClip", c.farClip, Range::aboveUpTo(0, 100));
   v("lighting", c.lighting);
-  v("sunIntensity", c.sunIntensity);
-  v("roomLightIntensity", c.roomLightIntensity);
-  v("roomLightFalloff", c.roomLightFalloff);
-  v("maxRoomLights", c.maxRoomLights);
+  v("sunIntensity", c.sunIntensity, Range::within(0, 1));
+  v("roomLightIntensity", c.roomLightIntensity, Range::within(0, 1));
+  v("roomLightFalloff", c.roomLightFalloff, Range::within(0, 100));
+  v("maxRoomLights", c.maxRoomLights, Range::within(0, 16));
   v("proceduralDetail", c.proceduralDetail);
   v("structureDetail", c.structureDetail);
-  v("detailStrength", c.detailStrength);
-  v("detailFrequency", c.detailFrequency);
-  v("detailOctaves", c.detailOctaves);
+  v("detailStrength", c.detailStrength, Range::atLeastBelow(0, 1));
+  v("detailFrequency", c.detailFrequency, Range::aboveUpTo(0, 1000));
+  v("detailOctaves", c.detailOctaves, Range::within(1, 2));
   v("simplify", c.simplify);
-  v("simplifyTargetError", c.simplifyTargetError);
-  v("simplifyMinTriangles", c.simplifyMinTriangles);
-  v("lodLevels", c.lodLevels);
-  v("lodErrorStep", c.lodErrorStep);
-  v("lodPixelError", c.lodPixelError);
-  v("textureSize", c.textureSize);
-  v("glassOpacity", c.glassOpacity);
+  v("simplifyTargetError", c.simplifyTargetError, Range::within(0, 1));
+  v("simplifyMinTriangles", c.simplifyMinTriangles, Range::within(0, 100000000));
+  v("lodLevels", c.lodLevels, Range::within(1, 8));
+  v("lodErrorStep", c.lodErrorStep, Range::within(1, 100));
+  v("lodPixelError", c.lodPixelError, Range::within(0, 100));
+  v("textureSize", c.textureSize, Range::within(1, 4096));
+  v("glassOpacity", c.glassOpacity, Range::within(0, 1));
   v("occlusionCulling", c.occlusionCulling);
-  v("occlusionCells", c.occlusionCells);
+  v("occlusionCells", c.occlusionCells, Range::within(1, 4096));
 }
 
 /// Throws LoadError naming `path`.<field> for an out-of-range value.

@@ -11,36 +11,23 @@
 
 namespace toponav::sim {
 
-Simulator::Simulator(const SimConfig& config)
-    : Simulator(assets::loadScene(config.scene, config.home), config) {}
-
 namespace {
 
-/// The agent and actuation fields a simulator cannot run with (LoadError naming the field).
+/// Fields a simulator cannot run with (LoadError naming the field): the declared ranges, and
+/// the camera inside the agent's cylinder.
 const SimConfig& checked(const SimConfig& c) {
-  const auto& a = c.agent;
-  requireValue(std::isfinite(a.radius) && a.radius > 0, "sim.agent.radius", "must be > 0 m",
-               a.radius);
-  requireValue(std::isfinite(a.height) && a.height > 0, "sim.agent.height", "must be > 0 m",
-               a.height);
-  requireValue(std::isfinite(a.cameraHeight) && a.cameraHeight > 0 && a.cameraHeight <= a.height,
-               "sim.agent.cameraHeight", "must be in (0, sim.agent.height]", a.cameraHeight);
-  const auto& n = c.actuation;
-  requireValue(std::isfinite(n.forwardStep) && n.forwardStep > 0, "sim.actuation.forwardStep",
-               "must be > 0 m", n.forwardStep);
-  requireValue(std::isfinite(n.turnDeg) && n.turnDeg > 0 && n.turnDeg <= 180,
-               "sim.actuation.turnDeg", "must be in (0, 180]", n.turnDeg);
-  for (const auto& [v, f] : {std::pair{n.turnNoiseSdDeg, "sim.actuation.turnNoiseSdDeg"},
-                             std::pair{n.forwardNoiseSd, "sim.actuation.forwardNoiseSd"},
-                             std::pair{n.slipNoiseSd, "sim.actuation.slipNoiseSd"}})
-    requireValue(std::isfinite(v) && v >= 0, f, "must be >= 0", v);
-  // The truncated normal rejects draws beyond ±truncateSd sd: at 0 it would never return.
-  requireValue(std::isfinite(n.truncateSd) && n.truncateSd >= 0.5, "sim.actuation.truncateSd",
-               "must be >= 0.5 (standard deviations)", n.truncateSd);
+  checkRanges(c, "sim");
+  requireValue(c.agent.cameraHeight <= c.agent.height, "sim.agent.cameraHeight",
+               "must be <= sim.agent.height (" + formatNumber(c.agent.height) + " m)",
+               c.agent.cameraHeight);
   return c;
 }
 
 }  // namespace
+
+// Checked before the scene loads: the loader's own fields are part of the config.
+Simulator::Simulator(const SimConfig& config)
+    : Simulator(assets::loadScene(checked(config).scene, config.home), config) {}
 
 Simulator::Simulator(assets::Scene scene, const SimConfig& config)
     : config_(checked(config)), scene_(std::move(scene)), agent_(config.agent, config.actuation) {

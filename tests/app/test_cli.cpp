@@ -275,7 +275,8 @@ TEST(Cli, BenchEpisodeCountsTrianglesAndNamesABadRenderField) {
   Result r = run(kCli + " bench episode --episodes 1 --budget 20 --size 32 --conditions gt-pose" +
                  " --render-config " + bad.string());
   EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.out.find(bad.string() + ": render.lodPixelError: must be >= 0"), std::string::npos)
+  EXPECT_NE(r.out.find(bad.string() + ": render.lodPixelError: must be within 0..100, got -1"),
+            std::string::npos)
       << r.out;
   fs::remove(bad);
   r = run(kCli + " bench episode --episodes 1 --budget 20 --size 32 --conditions gt-pose");
@@ -345,4 +346,37 @@ TEST(Workbench, StepsWithoutAScreenshotAndBadValuesAreNamed) {
   EXPECT_NE(size.out.find("--size '5': expected pixels, 16 .. 2048"), std::string::npos)
       << size.out;
   EXPECT_EQ(size.out.find("Usage:"), std::string::npos) << size.out;
+}
+
+TEST(Cli, TabulateNeverReplacesATableWithAnEmptyOne) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("toponav_cli_tabulate_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  // Writes experiment.json and starts no cell.
+  run(kCli + " experiment --preset quick --max-cells 0 --no-figures --out " + dir.string());
+  ASSERT_TRUE(fs::exists(dir / "experiment.json"));
+  const std::string table = "cell,condition\na,full\nb,full\n";
+  std::ofstream(dir / "results.csv") << table;
+  std::ofstream(dir / "table.md") << "the old table\n";
+  const Result r = run(kCli + " experiment --tabulate --no-figures --out " + dir.string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("no finished cell to tabulate; nothing was written"), std::string::npos)
+      << r.out;
+  std::ifstream in(dir / "results.csv");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), table);
+  std::ifstream md(dir / "table.md");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(md), {}), "the old table\n");
+  fs::remove_all(dir);
+}
+
+TEST(Cli, ANegativeSeedIsRefusedNotWrapped) {
+  // CLI11 alone reads "-1" into an unsigned seed as 2^64 - 1.
+  Result r = run(kCli + " episode --seed -1 --episodes 1 --budget 5 --size 32 --out /nonexistent");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("--seed"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("expected a non-negative integer, got '-1'"), std::string::npos) << r.out;
+  r = run(kCli + " tune --condition full --seeds 5..-1 --params ekf.forwardSd --out /nonexistent");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("--seeds"), std::string::npos) << r.out;
 }

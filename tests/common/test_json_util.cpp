@@ -39,9 +39,9 @@ void describe(V& v, Outer& c) {
 }
 
 struct Ranged {
-  double radius = 0.1;                 ///< metres
-  double gamma = 0.9;                  ///< (0, 1]
-  int levels = 8;                      ///< 1..32
+  double radius = 0.1;  ///< metres
+  double gamma = 0.9;   ///< (0, 1]
+  int levels = 8;       ///< 1..32
   std::uint64_t seed = 7;
   std::vector<int> channels = {4, 8};  ///< each >= 1
   Inner inner;                         ///< no declared ranges
@@ -163,8 +163,7 @@ TEST(JsonUtil, DeclaredRangesAreCheckedOnReadWithFileAndPath) {
   EXPECT_EQ(loadError(R"({"gamma": 0})"), "x.json: cfg.gamma: must be in (0, 1], got 0");
   EXPECT_EQ(loadError(R"({"gamma": 5})"), "x.json: cfg.gamma: must be in (0, 1], got 5");
   EXPECT_EQ(loadError(R"({"levels": 0})"), "x.json: cfg.levels: must be within 1..32, got 0");
-  EXPECT_EQ(loadError(R"({"channels": [3, 0]})"),
-            "x.json: cfg.channels[1]: must be >= 1, got 0");
+  EXPECT_EQ(loadError(R"({"channels": [3, 0]})"), "x.json: cfg.channels[1]: must be >= 1, got 0");
 }
 
 TEST(JsonUtil, IntegersNeverNarrowSilently) {
@@ -207,9 +206,9 @@ TEST(JsonUtil, NumericFieldsListsEveryNumberWithItsRange) {
   const auto fields = numericFields(demo::Ranged{}, "cfg");
   std::vector<std::string> paths;
   for (const auto& f : fields) paths.push_back(f.path);
-  EXPECT_EQ(paths, (std::vector<std::string>{"cfg.radius", "cfg.gamma", "cfg.levels", "cfg.seed",
-                                             "cfg.channels[]", "cfg.inner.radius",
-                                             "cfg.inner.count"}));
+  EXPECT_EQ(paths,
+            (std::vector<std::string>{"cfg.radius", "cfg.gamma", "cfg.levels", "cfg.seed",
+                                      "cfg.channels[]", "cfg.inner.radius", "cfg.inner.count"}));
   EXPECT_TRUE(fields[0].declared);
   EXPECT_FALSE(fields[0].range.contains(0.0));
   EXPECT_TRUE(fields[0].range.contains(1e-9));

@@ -49,14 +49,15 @@ TEST(ExperimentConfig, JsonRoundTripOfEveryPreset) {
 
 TEST(ExperimentConfig, PresetCellsAndNames) {
   const auto lite = cells(presetConfig("lite"));
-  EXPECT_EQ(lite.size(), 25u);
+  EXPECT_EQ(lite.size(), 30u);  // Table 1's 25 and Full-Plus (ours)
   std::set<std::string> names;
   for (const Cell& c : lite) {
     names.insert(c.name);
     EXPECT_EQ(c.trainEpisodes == 0, c.condition == Condition::RandomMacro) << c.name;
     EXPECT_GE(c.evalEpisodes, 1);
   }
-  EXPECT_EQ(names.size(), 25u);
+  EXPECT_EQ(names.size(), 30u);
+  EXPECT_TRUE(names.count("full-plus__3-terminal__s1"));
   EXPECT_TRUE(names.count("full__2-immediate__s1"));
   EXPECT_TRUE(names.count("random-macro__3-terminal__s1"));
 
@@ -116,8 +117,8 @@ TEST(ExperimentConfig, ProjectionSchedulesLongestFirst) {
   // Cells: Full/1 = 8, Random/1 = 2, Full/3 = 6, Random/3 = 3 → sum 19; two jobs: {8, 2}, {6, 3}.
   EXPECT_DOUBLE_EQ(projectWallSeconds(c, k, 1), 19.0);
   EXPECT_DOUBLE_EQ(projectWallSeconds(c, k, 2), 10.0);
-  // lite fits 2.5 h at two jobs under the default per-episode costs.
-  EXPECT_LT(projectWallSeconds(presetConfig("lite"), EpisodeCosts{}, 2), 2.5 * 3600);
+  // lite fits 3 h at two jobs under the default per-episode costs (the bound).
+  EXPECT_LT(projectWallSeconds(presetConfig("lite"), EpisodeCosts{}, 2), 3.0 * 3600);
 }
 
 TEST(ExperimentConfig, BadConfigsNameTheField) {

@@ -40,7 +40,8 @@ TEST(BadValues, AgentAndActuationFieldsAreNamed) {
   EXPECT_NE(errorOf([&] { make(c); }).find("sim.agent.radius"), std::string::npos);
   c = small();
   c.agent.radius = -0.1;
-  EXPECT_NE(errorOf([&] { make(c); }).find("must be > 0"), std::string::npos);
+  EXPECT_NE(errorOf([&] { make(c); }).find("sim.agent.radius: must be in (0, 2], got -0.1"),
+            std::string::npos);
   c = small();
   c.actuation.truncateSd = 0;  // used to loop forever in the truncated normal
   EXPECT_NE(errorOf([&] { make(c); }).find("sim.actuation.truncateSd"), std::string::npos);

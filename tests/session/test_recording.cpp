@@ -245,3 +245,38 @@ TEST(Recording, RefusesToOverwriteAndRejectsForeignFiles) {
   EXPECT_THROW(readRecording((d / "text.sqlite").string()), LoadError);
   fs::remove_all(d);
 }
+
+TEST(Recording, ReplayCheckFindsADeletedTailAndAnEditedFinalRecord) {
+  if (!haveCatalog()) GTEST_SKIP() << "furniture catalogs missing: run scripts/setup.sh";
+  const fs::path d = test::freshTempDir("rec_tail");
+  const LoadedSession ls = smallSession(d, 60);
+  const std::string path = (d / "run.sqlite").string();
+  record(ls, path);
+  ASSERT_TRUE(replayCheck(readRecording(path)).identical);
+
+  // The episode ended at step 60: deleting its last steps is no longer "identical".
+  execSql(path, "DELETE FROM steps WHERE episode = 0 AND step > 50;");
+  ReplayReport rep = replayCheck(readRecording(path));
+  EXPECT_FALSE(rep.identical);
+  EXPECT_NE(rep.divergence.find("the recording ends at step 50, the episode ran to step 60"),
+            std::string::npos)
+      << rep.divergence;
+
+  // A fresh recording whose final record was edited.
+  fs::remove(path);
+  record(ls, path);
+  execSql(path, "UPDATE episodes SET record = json_set(record, '$.actions', 7) WHERE episode = 0;");
+  rep = replayCheck(readRecording(path));
+  EXPECT_FALSE(rep.identical);
+  EXPECT_NE(rep.divergence.find("final record field actions recorded 7, replayed 60"),
+            std::string::npos)
+      << rep.divergence;
+
+  // A run stopped mid-episode (no final record) is still identical up to where it stopped.
+  fs::remove(path);
+  record(ls, path);
+  execSql(path, "DELETE FROM episodes; DELETE FROM steps WHERE step > 30;");
+  rep = replayCheck(readRecording(path));
+  EXPECT_TRUE(rep.identical) << rep.divergence;
+  EXPECT_EQ(rep.steps, 31);
+}

@@ -1,0 +1,206 @@
+// Bounded loaders (issue: hardening): a zip entry that inflates beyond the limit, a corrupt
+// entry, an empty archive, an image that declares more pixels than the limit, and an OBJ face
+// with more corners than the limit are refused with a message naming what and why, before any
+// large allocation or quadratic work.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <functional>
+
+#include "core/assets/archive.h"
+#include "core/assets/home_loader.h"
+#include "core/assets/image_decode.h"
+#include "core/assets/obj_model.h"
+#include "core/common/check.h"
+#include "tests/assets/asset_test_util.h"
+
+using namespace toponav;
+using namespace toponav::assets;
+using namespace toponav::assets::testing;
+
+namespace {
+
+// A zip source of `size` zero bytes, streamed: the test never holds them in memory.
+struct Zeros {
+  zip_uint64_t size, pos = 0;
+};
+zip_int64_t zerosCallback(void* state, void* data, zip_uint64_t len, zip_source_cmd_t cmd) {
+  auto* z = static_cast<Zeros*>(state);
+  switch (cmd) {
+    case ZIP_SOURCE_OPEN:
+      z->pos = 0;
+      return 0;
+    case ZIP_SOURCE_READ: {
+      const zip_uint64_t n = std::min(len, z->size - z->pos);
+      std::memset(data, 0, n);
+      z->pos += n;
+      return static_cast<zip_int64_t>(n);
+    }
+    case ZIP_SOURCE_CLOSE:
+      return 0;
+    case ZIP_SOURCE_STAT: {
+      auto* st = static_cast<zip_stat_t*>(data);
+      zip_stat_init(st);
+      st->size = z->size;
+      st->valid |= ZIP_STAT_SIZE;
+      return sizeof(zip_stat_t);
+    }
+    case ZIP_SOURCE_ERROR:
+      return 2 * sizeof(int);
+    case ZIP_SOURCE_FREE:
+      return 0;
+    case ZIP_SOURCE_SUPPORTS:
+      return zip_source_make_command_bitmap(ZIP_SOURCE_OPEN, ZIP_SOURCE_READ, ZIP_SOURCE_CLOSE,
+                                            ZIP_SOURCE_STAT, ZIP_SOURCE_ERROR, ZIP_SOURCE_FREE, -1);
+    default:
+      return -1;
+  }
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const LoadError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace
+
+TEST(BoundedLoaders, AZipBombIsRefusedBeforeItInflates) {
+  TempDir d;
+  const std::string path = d.file("bomb.sh3d");
+  Zeros zeros{ZipArchive::kMaxEntryBytes + (1u << 20)};
+  int err = 0;
+  zip_t* z = zip_open(path.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &err);
+  ASSERT_NE(z, nullptr);
+  zip_source_t* src = zip_source_function(z, zerosCallback, &zeros);
+  ASSERT_NE(src, nullptr);
+  ASSERT_GE(zip_file_add(z, "Home.xml", src, 0), 0);
+  ASSERT_EQ(zip_close(z), 0);
+  EXPECT_LT(std::filesystem::file_size(path), 2u << 20);  // a small file
+
+  const ZipArchive zip(path);
+  std::string out;
+  const std::string e = errorOf([&] { zip.read("Home.xml", out); });
+  EXPECT_NE(e.find(path + ": Home.xml: entry inflates to 257 MiB, above the 256 MiB limit"),
+            std::string::npos)
+      << e;
+  EXPECT_TRUE(out.empty());
+  // A header peek stays allowed.
+  EXPECT_TRUE(zip.readPrefix("Home.xml", 16, out));
+  EXPECT_EQ(out.size(), 16u);
+  EXPECT_NE(errorOf([&] { loadScene(path); }).find("above the 256 MiB limit"), std::string::npos);
+}
+
+TEST(BoundedLoaders, ACorruptEntryIsReportedAsCorruption) {
+  TempDir d;
+  const std::string path = d.file("crc.sh3d");
+  const std::string xml = "<home version='6000'><room><point x='0' y='0'/></room></home>";
+  {
+    int err = 0;
+    zip_t* z = zip_open(path.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &err);
+    zip_source_t* src = zip_source_buffer(z, xml.data(), xml.size(), 0);
+    const zip_int64_t i = zip_file_add(z, "Home.xml", src, 0);
+    zip_set_file_compression(z, static_cast<zip_uint64_t>(i), ZIP_CM_STORE, 0);
+    ASSERT_EQ(zip_close(z), 0);
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  const auto at = bytes.find("version='6000'");
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + 9] = '7';  // stored data changed, CRC not
+  writeFile(path, bytes);
+  const std::string e = errorOf([&] { loadScene(path); });
+  EXPECT_NE(e.find(path + ": Home.xml: corrupt entry: its CRC check failed"), std::string::npos)
+      << e;
+}
+
+TEST(BoundedLoaders, AnEmptyZipIsNamedAsSuch) {
+  TempDir d;
+  const std::string path = d.file("empty.sh3d");
+  writeFile(path, std::string("PK\x05\x06", 4) + std::string(18, '\0'));
+  EXPECT_EQ(errorOf([&] { loadScene(path); }), path + ": an empty zip archive");
+}
+
+TEST(BoundedLoaders, ImageDimensionsAreReadFromTheHeaderFirst) {
+  for (const char* ext : {".png", ".jpg", ".bmp"}) {
+    std::vector<uchar> buf;
+    ASSERT_TRUE(cv::imencode(ext, cv::Mat(5, 7, CV_8UC3, cv::Scalar(10, 20, 30)), buf));
+    const std::string bytes(buf.begin(), buf.end());
+    long w = 0, h = 0;
+    ASSERT_TRUE(imageHeaderSize(bytes, w, h)) << ext;
+    EXPECT_EQ(w, 7) << ext;
+    EXPECT_EQ(h, 5) << ext;
+    Texture t;
+    std::string error;
+    EXPECT_TRUE(decodeImage(bytes, 0, t, error)) << ext << ": " << error;
+  }
+  // A PNG whose header declares 12000 x 12000 pixels (1.2 GB decoded) is not decoded.
+  std::vector<uchar> buf;
+  ASSERT_TRUE(cv::imencode(".png", cv::Mat(4, 4, CV_8UC3, cv::Scalar(0)), buf));
+  std::string png(buf.begin(), buf.end());
+  for (int k : {16, 20}) {  // IHDR width, height (big-endian)
+    png[k] = 0, png[k + 1] = 0, png[k + 2] = char(12000 >> 8), png[k + 3] = char(12000 & 0xFF);
+  }
+  long w = 0, h = 0;
+  ASSERT_TRUE(imageHeaderSize(png, w, h));
+  EXPECT_EQ(w, 12000);
+  Texture t;
+  std::string error;
+  EXPECT_FALSE(decodeImage(png, 0, t, error));
+  EXPECT_NE(error.find("image of 12000 x 12000 pixels, above the limit"), std::string::npos)
+      << error;
+}
+
+TEST(BoundedLoaders, AnOversizedObjFaceIsRefusedBeforeTriangulation) {
+  std::string obj;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i)
+    obj += "v " + std::to_string(std::cos(i * 1e-5)) + " 0 " + std::to_string(std::sin(i * 1e-5)) +
+           "\n";
+  obj += "f";
+  for (int i = 1; i <= n; ++i) obj += " " + std::to_string(i);
+  obj += "\n";
+  std::string error;
+  EXPECT_EQ(parseObjModel(obj, ContentRef{}, "", error), nullptr);
+  EXPECT_NE(error.find("line 200001: a face with 200000 corners, above the limit of 4096"),
+            std::string::npos)
+      << error;
+}
+
+TEST(BoundedLoaders, TheSanityPassDropsWhatNoHomeCanHold) {
+  TempDir d;
+  writeFile(d.file("box.obj"), "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 1\nf 1 2 3\nf 1 3 4\n");
+  writeFile(d.file("Home.xml"), R"(<?xml version='1.0'?>
+<home version='5500' name='Far' wallHeight='250.0'>
+  <pieceOfFurniture name='Near' catalogId='t#near' model='box.obj' x='100' y='100' width='50' depth='50' height='50'/>
+  <pieceOfFurniture name='Far' catalogId='t#far' model='box.obj' x='1e9' y='100' width='50' depth='50' height='50'/>
+  <room name='A'><point x='0' y='0'/><point x='400' y='0'/><point x='400' y='400'/><point x='0' y='400'/></room>
+</home>
+)");
+  const Scene s = loadScene(d.file("Home.xml"));
+  bool near = false, far = false;
+  for (const SceneObject& o : s.objects) {
+    near = near || o.name == "Near";
+    far = far || o.name == "Far";
+  }
+  EXPECT_TRUE(near);
+  EXPECT_FALSE(far);
+  bool warned = false;
+  for (const std::string& w : s.warnings)
+    warned = warned || w.find("'Far' lies more than 5000 m from the plan's origin; skipped") !=
+                           std::string::npos;
+  EXPECT_TRUE(warned);
+
+  writeFile(d.file("NoRooms.xml"), R"(<?xml version='1.0'?>
+<home version='5500' name='NoRooms' wallHeight='250.0'>
+  <pieceOfFurniture name='Near' catalogId='t#near' model='box.obj' x='100' y='100' width='50' depth='50' height='50'/>
+</home>
+)");
+  const Scene empty = loadScene(d.file("NoRooms.xml"));
+  ASSERT_FALSE(empty.warnings.empty());
+  EXPECT_NE(empty.warnings.back().find("no room with a floor area"), std::string::npos);
+}
