@@ -9,6 +9,7 @@
 #include "core/common/check.h"
 #include "core/experiment/cell_runner.h"
 #include "core/experiment/slurm_queue.h"
+#include "tests/experiment/finished_cell.h"
 #include "tests/temp_dir.h"
 
 using namespace toponav;
@@ -125,8 +126,7 @@ TEST(SlurmQueue, CollectDoesNotOfferToResubmitAQueuedCell) {
   SlurmJobs jobs;
   jobs.submissions = {submission(0, "812", {all[0].name, all[1].name, all[2].name})};
   writeSlurmJobs(dir.string(), jobs);
-  fs::create_directories(cellDir(dir.string(), all[0].name));
-  std::ofstream(fs::path(cellDir(dir.string(), all[0].name)) / "done.json") << "{}";
+  test::writeFinishedCell(c, dir, all[0]);
 
   CollectReport r = collectStatus(c, dir.string());
   ASSERT_EQ(r.unfinished.size(), 2u);

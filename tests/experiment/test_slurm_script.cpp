@@ -8,6 +8,7 @@
 
 #include "core/experiment/cell_runner.h"
 #include "core/experiment/slurm_script.h"
+#include "tests/experiment/finished_cell.h"
 #include "tests/temp_dir.h"
 
 using namespace toponav;
@@ -23,9 +24,8 @@ ExperimentConfig threeCells() {
   return c;
 }
 
-void markFinished(const fs::path& dir, const std::string& cell) {
-  fs::create_directories(cellDir(dir.string(), cell));
-  std::ofstream(fs::path(cellDir(dir.string(), cell)) / "done.json") << "{}";
+void markFinished(const ExperimentConfig& c, const fs::path& dir, const Cell& cell) {
+  test::writeFinishedCell(c, dir, cell);
 }
 
 std::string readFile(const std::string& p) {
@@ -75,7 +75,7 @@ TEST(SlurmScript, CellListLeavesOutFinishedCells) {
   const fs::path dir = test::freshTempDir("slurm_cells");
   ASSERT_EQ(cells(c).size(), 3u);
   EXPECT_EQ(cellsToSubmit(c, dir.string(), {}).size(), 3u);
-  markFinished(dir, cells(c)[0].name);
+  markFinished(c, dir, cells(c)[0]);
   const auto todo = cellsToSubmit(c, dir.string(), {});
   ASSERT_EQ(todo.size(), 2u);
   EXPECT_EQ(todo[0], cells(c)[1].name);
@@ -146,8 +146,8 @@ TEST(SlurmScript, CollectNamesTheMissingCellItsLogAndTheResubmitCommand) {
   sub.options.time = "45";
   jobs.submissions.push_back(sub);
   writeSlurmJobs(dir.string(), jobs);
-  markFinished(dir, all[0].name);
-  markFinished(dir, all[2].name);
+  markFinished(c, dir, all[0]);
+  markFinished(c, dir, all[2]);
   fs::create_directories(dir / "logs");
   std::ofstream(slurmLogPath(dir.string(), "812", 1))
       << "toponav: cell " << all[1].name << "\nslurmstepd: error: *** JOB 813 CANCELLED DUE TO "
@@ -189,7 +189,7 @@ TEST(SlurmScript, CollectNamesTheMissingCellItsLogAndTheResubmitCommand) {
   EXPECT_EQ(r2.unfinished[0].arrayIndex, 0);
   EXPECT_FALSE(r2.unfinished[0].logExists);
 
-  markFinished(dir, all[1].name);
+  markFinished(c, dir, all[1]);
   EXPECT_TRUE(collectStatus(c, dir.string()).unfinished.empty());
   fs::remove_all(dir);
 }

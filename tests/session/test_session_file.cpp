@@ -2,8 +2,10 @@
 // gives an error that names the file and the field.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "core/session/session.h"
 #include "tests/temp_dir.h"
@@ -14,21 +16,43 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// Every leaf changed: numbers shifted, booleans flipped; strings and enums stay valid.
-void perturb(Json& j) {
+/// A different value inside the field's declared range (the round trip must not be refused).
+double shifted(double v, const Range& r, bool integer) {
+  const double candidates[] = {integer ? v + 3 : v * 1.25 + 0.125, integer ? v + 1 : (v + r.hi) / 2,
+                               integer ? v - 1 : (v + r.lo) / 2};
+  for (double c : candidates)
+    if (c != v && r.contains(c) && (!integer || c == std::floor(c))) return c;
+  if (r.lo != r.hi) ADD_FAILURE() << "no other value in range near " << v;
+  return v;  // a one-value range (the schema version)
+}
+
+/// Every leaf changed: numbers shifted within their ranges, booleans flipped; strings and enums
+/// stay valid.
+void perturb(Json& j, const std::string& path, const std::map<std::string, Range>& ranges) {
+  const auto at = [&](const std::string& key) { return path.empty() ? key : path + "." + key; };
   if (j.is_object()) {
-    for (auto& [k, v] : j.items()) perturb(v);
+    for (auto& [k, v] : j.items()) perturb(v, at(k), ranges);
   } else if (j.is_array()) {
-    for (auto& v : j) perturb(v);
+    for (std::size_t i = 0; i < j.size(); ++i)
+      perturb(j[i], j[i].is_number() ? path + "[]" : path + "[" + std::to_string(i) + "]", ranges);
   } else if (j.is_boolean()) {
     j = !j.get<bool>();
-  } else if (j.is_number_unsigned()) {
-    j = j.get<std::uint64_t>() + 3;
-  } else if (j.is_number_integer()) {
-    j = j.get<long long>() + 3;
-  } else if (j.is_number_float()) {
-    j = j.get<double>() * 1.25 + 0.125;
+  } else if (j.is_number()) {
+    const auto it = ranges.find(path);
+    const Range r = it == ranges.end() ? Range{} : it->second;
+    if (j.is_number_unsigned())
+      j = static_cast<std::uint64_t>(shifted(static_cast<double>(j.get<std::uint64_t>()), r, true));
+    else if (j.is_number_integer())
+      j = static_cast<long long>(shifted(static_cast<double>(j.get<long long>()), r, true));
+    else
+      j = shifted(j.get<double>(), r, false);
   }
+}
+
+void perturb(Json& j) {
+  std::map<std::string, Range> ranges;
+  for (const NumericField& f : numericFields(Session{})) ranges[f.path] = f.range;
+  perturb(j, "", ranges);
 }
 
 std::string expectLoadError(const std::string& text, const std::string& file) {
