@@ -16,6 +16,7 @@
 #include "core/experiment/noise_search.h"
 #include "core/session/session.h"
 #include "core/session/session_run.h"
+#include "core/session/session_tune.h"
 
 namespace toponav::app {
 
@@ -59,21 +60,6 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
-/// The estimator settings of a runner config, as the live-tunable struct.
-experiment::LiveTuning estimatorOf(const experiment::RunnerConfig& rc) {
-  experiment::LiveTuning t;
-  t.ekf = rc.localizer.ekf;
-  t.kabsch = rc.localizer.kabsch;
-  t.gate = rc.localizer.gate;
-  return t;
-}
-
-void setEstimator(experiment::RunnerConfig& rc, const experiment::LiveTuning& t) {
-  rc.localizer.ekf = t.ekf;
-  rc.localizer.kabsch = t.kabsch;
-  rc.localizer.gate = t.gate;
-}
-
 int runTune(const TuneOpts& o, CLI::App* sub) {
   session::LoadedSession ls;
   std::vector<std::uint64_t> seeds;
@@ -93,53 +79,15 @@ int runTune(const TuneOpts& o, CLI::App* sub) {
     ls.session.seed = seeds.front();
     ls.session.episodes = static_cast<int>(seeds.size());
   }
-  if (ls.session.runner.condition == localization::PoseCondition::GtPose)
-    throw LoadError(o.session, "--condition", "gt-pose has no estimator to tune");
-  const experiment::LiveTuning start = estimatorOf(ls.session.runner);
-  std::vector<experiment::TuneParam> params;
-  std::vector<double> x0;
-  for (const std::string& spec : split(o.params)) {
-    params.push_back(experiment::parseTuneParam(spec, start, "--params"));
-    x0.push_back(experiment::tuningValue(start, params.back().path));
-  }
-  if (params.empty()) throw LoadError("", "--params", "name at least one parameter");
   std::error_code ec;
   fs::create_directories(o.out, ec);
   if (ec) throw LoadError(o.out, "", "cannot create directory: " + ec.message());
-
-  // One simulator for every trial: the scene loads once.
-  sim::SimConfig simc = ls.session.sim;
-  if (session::isScenePath(simc.scene))
-    simc.scene = session::resolveSessionPath(ls.file, simc.scene);
-  const std::string policyPath = session::isCheckpoint(ls.session.policy)
-                                     ? session::resolveSessionPath(ls.file, ls.session.policy)
-                                     : ls.session.policy;
-  sim::Simulator sim(simc);
-  auto tuningAt = [&](const std::vector<double>& v) {
-    experiment::LiveTuning t = start;
-    for (std::size_t i = 0; i < params.size(); ++i)
-      t = experiment::withTuningValue(t, params[i].path, v[i]);
-    return t;
-  };
-  const auto t0 = Clock::now();
-  auto evaluate = [&](const std::vector<double>& v) {
-    experiment::RunnerConfig rc = ls.session.runner;
-    setEstimator(rc, tuningAt(v));
-    experiment::EpisodeRunner runner(sim, rc);
-    auto policy = session::makePolicy(policyPath, runner);
-    std::vector<double> rmse, share;
-    for (std::uint64_t seed : seeds) {
-      const experiment::EpisodeRecord r = runner.run(seed, *policy);
-      rmse.push_back(r.posRmse);
-      share.push_back(std::max(0.0, r.neesInBand));
-    }
-    return experiment::Measured{median(rmse), median(share)};
-  };
   experiment::SearchConfig sc;
   sc.maxEvaluations = o.evaluations;
   sc.minNeesShare = o.minNeesShare;
-  const auto result =
-      experiment::searchNoise(params, x0, evaluate, sc, [&](const experiment::Trial& t, int k) {
+  const auto t0 = Clock::now();
+  const session::SessionTune tune =
+      session::tuneSession(ls, seeds, split(o.params), sc, [&](const experiment::Trial& t, int k) {
         const double s = std::chrono::duration<double>(Clock::now() - t0).count();
         std::cerr << "tune " << (k + 1) << "/" << o.evaluations << std::fixed
                   << std::setprecision(3) << "  pos RMSE " << t.measured.posRmse
@@ -147,6 +95,9 @@ int runTune(const TuneOpts& o, CLI::App* sub) {
                   << " %" << (t.feasible ? "" : " (below the floor)") << "  ETA "
                   << duration(s / (k + 1) * (o.evaluations - k - 1)) << "\n";
       });
+  const auto& result = tune.search;
+  const auto& params = tune.params;
+  const auto& x0 = tune.start;
   const experiment::Trial& best = result.trials[result.best];
 
   std::ofstream csv(fs::path(o.out) / "trials.csv");
@@ -179,10 +130,7 @@ int runTune(const TuneOpts& o, CLI::App* sub) {
        << std::defaultfloat;
   }
   // The best values as a session: the input session (or one made from the options) with them.
-  session::Session tuned = ls.session;
-  setEstimator(tuned.runner, tuningAt(best.values));
-  tuned.name = (tuned.name.empty() ? std::string("tuned") : tuned.name + " (tuned)");
-  tuned.recording.clear();
+  session::Session tuned = tune.tuned;
   const std::string tunedFile = (fs::path(o.out) / "tuned_session.json").string();
   if (!ls.file.empty()) tuned = session::rebaseSession(tuned, ls.file, tunedFile);
   session::saveSession(tuned, tunedFile);

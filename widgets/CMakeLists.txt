@@ -10,7 +10,8 @@ add_library(toponav_widgets STATIC
   snapshot.cpp snapshot.h
   timeline_bar.cpp timeline_bar.h
   tuning.cpp tuning.h
-  tuning_panel.cpp tuning_panel.h)
+  tuning_panel.cpp tuning_panel.h
+  tune_dialog.cpp tune_dialog.h)
 add_library(toponav::widgets ALIAS toponav_widgets)
 target_include_directories(toponav_widgets PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(toponav_widgets PUBLIC toponav::experiment toponav::session Qt6::Widgets

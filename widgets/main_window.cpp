@@ -21,6 +21,7 @@
 #include "widgets/map_view.h"
 #include "widgets/onboard_view.h"
 #include "widgets/timeline_bar.h"
+#include "widgets/tune_dialog.h"
 #include "widgets/tuning_panel.h"
 
 namespace toponav::widgets {
@@ -154,6 +155,9 @@ void MainWindow::buildToolBar() {
   add(tr("Macro"), QKeySequence(Qt::Key_M), [this] { stepMacro(); });
   runAction_ = add(tr("Run"), QKeySequence(Qt::Key_R), [this] { toggleRun(); });
   add(tr("New episode"), QKeySequence(Qt::Key_N), [this] { newEpisode(); });
+  agentMenu->addSeparator();
+  agentMenu->addAction(tr("&Tune on this session..."), QKeySequence(Qt::CTRL | Qt::Key_T), this,
+                       [this] { openTuneDialog(); });
   bar->addSeparator();
   bar->addWidget(new QLabel(tr(" speed "), bar));
   speed_ = new QDoubleSpinBox(bar);
@@ -167,6 +171,24 @@ void MainWindow::buildToolBar() {
 }
 
 MainWindow::~MainWindow() { stopWorker(); }
+
+TuneDialog* MainWindow::openTuneDialog() {
+  if (!last_ || !last_->session) {
+    showError(tr("Tune: load a scene or open a session first"));
+    return nullptr;
+  }
+  session::LoadedSession ls;
+  ls.session = *last_->session;
+  ls.file = last_->sessionFile.toStdString();
+  auto* d = new TuneDialog(ls, last_->tuning, this);
+  d->setAttribute(Qt::WA_DeleteOnClose);
+  connect(d, &TuneDialog::applyRequested, this, [this](const Tuning& t) {
+    setTuning(t);
+    statusBar()->showMessage(tr("Tuned values applied from the next step"), 5000);
+  });
+  d->show();
+  return d;
+}
 
 void MainWindow::stopWorker() {
   if (!thread_.isRunning()) return;

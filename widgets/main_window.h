@@ -20,6 +20,7 @@ class DriftPlots;
 class MapView;
 class OnboardView;
 class TimelineBar;
+class TuneDialog;
 class TuningPanel;
 
 /// The workbench's main window. It holds docks only (onboard view, map, drift plots, tuning,
@@ -58,6 +59,9 @@ class MainWindow : public QMainWindow {
   void openSession(const QString& path);
   /// Saves the session that reproduces the current episode to its file (Save As if none).
   bool saveSession();
+  /// Episode ▸ Tune on this session (Ctrl+T): a dialog that tunes the estimator on episodes of
+  /// the current session and offers the best values; null (and an error shown) before a load.
+  TuneDialog* openTuneDialog();
   /// Saves it to `path` (empty: asks with a dialog) and makes that the current file. An error
   /// shows in a dialog and leaves an existing file as it was.
   bool saveSessionAs(const QString& path = {});

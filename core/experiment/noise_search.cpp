@@ -46,6 +46,7 @@ struct Context {
   const std::function<void(const Trial&, int)>* progress;
   const SearchConfig* config;
   SearchResult* result;
+  nlopt_opt opt;
 };
 
 Range declaredRange(const std::string& path) {
@@ -56,6 +57,10 @@ Range declaredRange(const std::string& path) {
 
 double objective(unsigned n, const double* x, double*, void* data) {
   auto& c = *static_cast<Context*>(data);
+  if (c.config->cancelled && c.config->cancelled()) {
+    nlopt_force_stop(c.opt);  // NLopt returns after this call; the value is not used
+    return 1e12;
+  }
   Trial t;
   for (unsigned i = 0; i < n; ++i) {
     const TuneParam& p = (*c.params)[i];
@@ -156,7 +161,7 @@ SearchResult searchNoise(const std::vector<TuneParam>& params, const std::vector
   nlopt_set_initial_step(opt, step.data());
   nlopt_set_maxeval(opt, std::max(1, config.maxEvaluations));
   nlopt_set_xtol_rel(opt, config.xtolRel);
-  Context ctx{&params, &evaluate, &progress, &config, &result};
+  Context ctx{&params, &evaluate, &progress, &config, &result, opt};
   nlopt_set_min_objective(opt, objective, &ctx);
   double f = 0;
   nlopt_optimize(opt, x.data(), &f);  // stopping at maxeval or xtol is the normal end

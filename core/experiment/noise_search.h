@@ -22,9 +22,10 @@ struct TuneParam {
 
 struct SearchConfig {
   int maxEvaluations = 30;
-  double minNeesShare = 0.7;  ///< the consistency floor
-  double penalty = 100.0;     ///< metres of objective per unit share below the floor
-  double xtolRel = 0.02;      ///< stop when a step changes every log value by less than this
+  double minNeesShare = 0.7;        ///< the consistency floor
+  double penalty = 100.0;           ///< metres of objective per unit share below the floor
+  double xtolRel = 0.02;            ///< stop when a step changes every log value by less than this
+  std::function<bool()> cancelled;  ///< polled before each trial; true ends the search there
 };
 
 /// What one evaluation measured.

@@ -14,3 +14,7 @@ toponav_test(test_workbench_sessions
   SOURCES test_workbench_sessions.cpp
   DEPS toponav::widgets Qt6::Widgets Qt6::Test
   LABELS gui)
+toponav_test(test_tune_dialog
+  SOURCES test_tune_dialog.cpp
+  DEPS toponav::widgets Qt6::Widgets Qt6::Test
+  LABELS gui)

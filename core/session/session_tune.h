@@ -1,0 +1,38 @@
+#pragma once
+// Tuning the estimator of a session on its own runs: the episodes of `seeds` with the session's
+// configs and policy, searched by experiment::searchNoise. Used by `toponav tune` and by the
+// workbench's "Tune on this session" (which runs it on a thread of its own and may cancel it).
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/experiment/noise_search.h"
+#include "core/session/session.h"
+
+namespace toponav::session {
+
+/// The estimator settings (EKF, Kabsch, gate) of a runner config, as the live-tunable struct.
+experiment::LiveTuning estimatorOf(const experiment::RunnerConfig& rc);
+void setEstimator(experiment::RunnerConfig& rc, const experiment::LiveTuning& t);
+
+struct SessionTune {
+  std::vector<experiment::TuneParam> params;
+  std::vector<double> start;        ///< the session's values, in params order
+  experiment::SearchResult search;  ///< every trial; search.best indexes the best
+  experiment::LiveTuning best;      ///< the session's estimator with the best values
+  Session tuned;                    ///< the session with `best` as its estimator
+  bool cancelled = false;           ///< stopped early; `best` is the best so far
+};
+
+/// Tunes the fields `specs` ("ekf.forwardSd" or "ekf.forwardSd=LO:HI") of `ls`'s estimator on
+/// the episodes `seeds`. LoadError for GT-Pose (nothing to tune), a bad spec, an empty list, or
+/// a scene or checkpoint that does not load. `cancelled` is polled before every trial.
+SessionTune tuneSession(
+    const LoadedSession& ls, const std::vector<std::uint64_t>& seeds,
+    const std::vector<std::string>& specs, const experiment::SearchConfig& config,
+    const std::function<void(const experiment::Trial&, int index)>& progress = {},
+    const std::function<bool()>& cancelled = {});
+
+}  // namespace toponav::session
