@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "core/common/files.h"
+#include "core/common/log.h"
 
 namespace toponav::session {
 
@@ -35,6 +36,36 @@ void validate(const Session& s, const std::string& file) {
     const std::string p = resolveSessionPath(file, s.policy);
     if (!fs::exists(p)) fail("policy", "checkpoint not found: " + p);
   }
+}
+
+/// The copies of the simulator's step sizes, camera and radius that the episode runner
+/// overwrites with the originals: a value that differs changes nothing, so say so. (The copy of
+/// the condition in runner.localizer is overwritten too, but every saved session leaves it at
+/// its default, so it is not named.)
+std::vector<std::string> ignoredCopies(const Session& s, const std::string& file) {
+  std::vector<std::string> out;
+  auto check = [&](const char* copy, double value, const char* original, double used) {
+    if (value != used)
+      out.push_back((file.empty() ? std::string("<input>") : file) + ": " + copy + ": " +
+                    formatNumber(value) + " is ignored; the agent's stack uses " + original + " (" +
+                    formatNumber(used) + ")");
+  };
+  const auto& r = s.runner;
+  const auto& a = s.sim.actuation;
+  check("runner.localizer.forwardStep", r.localizer.forwardStep, "sim.actuation.forwardStep",
+        a.forwardStep);
+  check("runner.map.forwardStep", r.map.forwardStep, "sim.actuation.forwardStep", a.forwardStep);
+  check("runner.localizer.turnDeg", r.localizer.turnDeg, "sim.actuation.turnDeg", a.turnDeg);
+  check("runner.map.turnDeg", r.map.turnDeg, "sim.actuation.turnDeg", a.turnDeg);
+  check("runner.controller.turnDeg", r.controller.turnDeg, "sim.actuation.turnDeg", a.turnDeg);
+  const double cam = s.sim.agent.cameraHeight;
+  check("runner.localizer.cameraHeight", r.localizer.cameraHeight, "sim.agent.cameraHeight", cam);
+  check("runner.map.cameraHeight", r.map.cameraHeight, "sim.agent.cameraHeight", cam);
+  check("runner.map.freeSpace.cameraHeight", r.map.freeSpace.cameraHeight, "sim.agent.cameraHeight",
+        cam);
+  check("runner.map.freeSpace.agentRadius", r.map.freeSpace.agentRadius, "sim.agent.radius",
+        s.sim.agent.radius);
+  return out;
 }
 
 }  // namespace
@@ -74,6 +105,10 @@ LoadedSession parseSession(const std::string& text, const std::string& file) {
   fromJson(j, out.session, ctx);
   out.warnings = std::move(ctx.warnings);
   validate(out.session, file);
+  for (std::string& w : ignoredCopies(out.session, file)) {
+    TOPONAV_LOG_WARN("{}", w);
+    out.warnings.push_back(std::move(w));
+  }
   return out;
 }
 

@@ -173,3 +173,21 @@ TEST(SessionFile, InitialTuningComesFromTheConfigs) {
   EXPECT_DOUBLE_EQ(s.runner.localizer.ekf.gateChi2, 30);
   EXPECT_EQ(toJson(initialTuning(s).gate), toJson(t.gate));
 }
+
+TEST(SessionFile, ACopyTheRunnerOverwritesIsNamedAsIgnored) {
+  // runner.localizer.forwardStep is a copy of sim.actuation.forwardStep: editing it alone changes
+  // nothing, and the load says so.
+  const LoadedSession s = parseSession(
+      R"({"schema": 1, "runner": {"localizer": {"forwardStep": 0.3}, "controller": {"turnDeg": 15}}})",
+      "c.json");
+  ASSERT_EQ(s.warnings.size(), 2u);
+  EXPECT_EQ(s.warnings[0],
+            "c.json: runner.localizer.forwardStep: 0.3 is ignored; the agent's stack uses "
+            "sim.actuation.forwardStep (0.25)");
+  EXPECT_NE(s.warnings[1].find("runner.controller.turnDeg: 15 is ignored"), std::string::npos);
+  // Changing the original changes what the stack uses: the copies' old values are then named.
+  const LoadedSession t =
+      parseSession(R"({"schema": 1, "sim": {"actuation": {"turnDeg": 15}}})", "t");
+  EXPECT_EQ(t.warnings.size(), 3u);  // localizer, map and controller copies of turnDeg
+  EXPECT_TRUE(parseSession(R"({"schema": 1})", "d").warnings.empty());
+}
