@@ -79,6 +79,12 @@ Json parseJson(const std::string& text, const std::string& file) {
     const auto pos = what.find("syntax error");
     throw LoadError(file, "line " + std::to_string(line) + ", column " + std::to_string(col),
                     "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+  } catch (const Json::exception& e) {
+    // e.g. out_of_range 406, "number overflow parsing '1e999'": no byte offset to report.
+    std::string what = e.what();
+    const auto pos = what.find("] ");
+    throw LoadError(file, "",
+                    "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
   }
 }
 

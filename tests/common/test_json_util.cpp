@@ -227,3 +227,14 @@ TEST(JsonUtil, RangeTextAndBoundaries) {
   EXPECT_FALSE(Range{}.contains(std::nan("")));
   EXPECT_TRUE(Range{}.contains(-1e300));
 }
+
+TEST(JsonUtil, ANumberOverflowIsALoadErrorNotALibraryException) {
+  // Found by fuzz_config_json (fuzz/regressions/config_json/number_overflow.json).
+  try {
+    parseJson(R"({"radius": 9999999e999999997195})", "big.json");
+    ADD_FAILURE() << "no error";
+  } catch (const LoadError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "big.json: invalid JSON: number overflow parsing '9999999e999999997195'");
+  }
+}

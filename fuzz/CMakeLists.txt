@@ -1,0 +1,33 @@
+# libFuzzer targets for the loaders that read what users and other programs write (issue:
+# hardening). A project of its own, built with clang by scripts/fuzz.sh into build-fuzz/: the
+# loaders and their libraries are compiled with -fsanitize=fuzzer-no-link,address,undefined.
+cmake_minimum_required(VERSION 3.25)
+project(toponav VERSION 0.1.0 LANGUAGES C CXX)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "fuzz/: configure with clang (scripts/fuzz.sh does)")
+endif()
+get_filename_component(TOPONAV_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
+set(TOPONAV_DATA_DIR "" CACHE PATH "unused by the fuzzers")
+
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g -O1)
+add_link_options(-fsanitize=address,undefined)
+include(${TOPONAV_ROOT}/cmake/Toponav.cmake)
+add_subdirectory(${TOPONAV_ROOT}/core/common ${CMAKE_BINARY_DIR}/common)
+add_subdirectory(${TOPONAV_ROOT}/core/assets ${CMAKE_BINARY_DIR}/assets)
+foreach(t toponav_common toponav_assets)
+  target_include_directories(${t} PUBLIC ${TOPONAV_ROOT})
+endforeach()
+
+foreach(name home_xml obj_model image home_zip config_json)
+  add_executable(fuzz_${name} fuzz_${name}.cpp)
+  target_include_directories(fuzz_${name} PRIVATE ${TOPONAV_ROOT})
+  target_link_libraries(fuzz_${name} PRIVATE toponav::assets)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+endforeach()
