@@ -150,7 +150,9 @@ TEST(ExperimentTamper, ACellChildDiesWithItsDriver) {
   ASSERT_EQ(waitpid(cell, &status, 0), cell);
   alarm(0);
   EXPECT_TRUE(WIFSIGNALED(status));
-  if (WIFSIGNALED(status)) EXPECT_EQ(WTERMSIG(status), SIGTERM);
+  if (WIFSIGNALED(status)) {
+    EXPECT_EQ(WTERMSIG(status), SIGTERM);
+  }
   prctl(PR_SET_CHILD_SUBREAPER, 0);
   close(fds[0]);
   close(fds[1]);

@@ -98,7 +98,9 @@ TEST(FieldProperty, EveryNumericSessionFieldDeclaresARange) {
   // Seeds take any value; everything else a session holds is a setting with a valid range.
   const std::set<std::string> free = {"seed", "training.dqn.seed", "training.evalSeed"};
   for (const NumericField& f : numericFields(Session{}))
-    if (!free.count(f.path)) EXPECT_TRUE(f.declared) << f.path << " has no declared Range";
+    if (!free.count(f.path)) {
+      EXPECT_TRUE(f.declared) << f.path << " has no declared Range";
+    }
 }
 
 TEST(FieldProperty, BadValuesAreRefusedByNameOrRunNormally) {

@@ -76,7 +76,9 @@ TEST(TuneDialog, TunesAppliesAndCancels) {
   d->start();
   d->cancel();
   ASSERT_TRUE(done.wait(300000));
-  if (d->result()) EXPECT_LE(d->result()->search.trials.size(), 2u);
+  if (d->result()) {
+    EXPECT_LE(d->result()->search.trials.size(), 2u);
+  }
   d->close();
 }
 
