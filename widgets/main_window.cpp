@@ -116,6 +116,12 @@ MainWindow::MainWindow(QWidget* parent, Preferences prefs) : QMainWindow(parent)
     viewMenu->addAction(d->toggleViewAction());
   viewMenu->addAction(timelineBar->toggleViewAction());
   auto* helpMenu = menuBar()->addMenu(tr("&Help"));
+  helpMenu->addAction(tr("&Shortcuts"), QKeySequence::HelpContents, this, [this] {
+    QMessageBox box(QMessageBox::NoIcon, tr("Shortcuts"), shortcutsText(), QMessageBox::Close,
+                    this);
+    box.setTextFormat(Qt::RichText);
+    box.exec();
+  });
   helpMenu->addAction(tr("&About"), this, [this] {
     QMessageBox::about(this, tr("About toponav"),
                        tr("toponav %1: macro-action topological navigation under noisy "
@@ -171,6 +177,26 @@ void MainWindow::buildToolBar() {
 }
 
 MainWindow::~MainWindow() { stopWorker(); }
+
+QString MainWindow::shortcutsText() const {
+  // Read from the menus themselves, so the list cannot fall behind them.
+  QString rows;
+  for (QAction* top : menuBar()->actions()) {
+    if (!top->menu()) continue;
+    const QString menu = top->text().remove('&');
+    for (QAction* a : top->menu()->actions()) {
+      if (a->shortcut().isEmpty()) continue;
+      rows += QStringLiteral("<tr><td><b>%1</b></td><td>%2 ▸ %3</td></tr>")
+                  .arg(a->shortcut().toString(QKeySequence::NativeText).toHtmlEscaped(), menu,
+                       a->text().remove('&').toHtmlEscaped());
+    }
+  }
+  rows +=
+      tr("<tr><td><b>wheel, drag</b></td><td>map: zoom, pan</td></tr>"
+         "<tr><td><b>click, right click</b></td><td>plots: move the time cursor, follow the "
+         "newest step</td></tr>");
+  return QStringLiteral("<table cellspacing='6'>%1</table>").arg(rows);
+}
 
 TuneDialog* MainWindow::openTuneDialog() {
   if (!last_ || !last_->session) {

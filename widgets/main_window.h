@@ -62,6 +62,8 @@ class MainWindow : public QMainWindow {
   /// Episode ▸ Tune on this session (Ctrl+T): a dialog that tunes the estimator on episodes of
   /// the current session and offers the best values; null (and an error shown) before a load.
   TuneDialog* openTuneDialog();
+  /// Help ▸ Shortcuts: every menu action with a shortcut (read from the menus) and the mouse.
+  QString shortcutsText() const;
   /// Saves it to `path` (empty: asks with a dialog) and makes that the current file. An error
   /// shows in a dialog and leaves an existing file as it was.
   bool saveSessionAs(const QString& path = {});

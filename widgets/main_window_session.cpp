@@ -47,9 +47,10 @@ void MainWindow::buildFileMenu() {
   m->addAction(tr("&Open session…"), QKeySequence::Open, this, &MainWindow::chooseSession);
   recentMenu_ = m->addMenu(tr("Open &recent"));
   m->addAction(tr("&Save session"), QKeySequence::Save, this, [this] { saveSession(); });
-  m->addAction(tr("Save session &as…"), QKeySequence::SaveAs, this, [this] { saveSessionAs(); });
+  m->addAction(tr("Save session &as…"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S), this,
+               [this] { saveSessionAs(); });
   m->addSeparator();
-  m->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+  m->addAction(tr("&Quit"), QKeySequence(Qt::CTRL | Qt::Key_Q), this, &QWidget::close);
 }
 
 void MainWindow::chooseSession() {

@@ -61,6 +61,26 @@ TEST(MainWindow, HasMenusAndWritesScreenshot) {
   EXPECT_FALSE(w.saveScreenshot(dir.filePath("no/such/dir/shot.png")));
 }
 
+TEST(MainWindow, HelpShortcutsListsEveryKeyOfEveryMenu) {
+  app();
+  MainWindow w;
+  const QString text = w.shortcutsText();
+  int keyed = 0;
+  for (QAction* top : w.menuBar()->actions()) {
+    if (!top->menu()) continue;
+    for (QAction* a : top->menu()->actions()) {
+      if (a->shortcut().isEmpty()) continue;
+      ++keyed;
+      EXPECT_TRUE(text.contains(a->shortcut().toString(QKeySequence::NativeText).toHtmlEscaped()))
+          << a->text().toStdString();
+      EXPECT_TRUE(text.contains(a->text().remove('&').toHtmlEscaped())) << a->text().toStdString();
+    }
+  }
+  EXPECT_GE(keyed, 12);  // step, macro, run, new, tune, open, save, save as, quit, 1-3, fit, help
+  for (const char* key : {"Space", "Ctrl+T", "Ctrl+O", "wheel"})
+    EXPECT_TRUE(text.contains(QString::fromUtf8(key))) << key;
+}
+
 TEST(MainWindow, BadSceneShowsAnErrorAndKeepsRunning) {
   app();
   MainWindow w;
