@@ -13,6 +13,7 @@
 #include "app/commands.h"
 #include "core/common/check.h"
 #include "core/common/json_util.h"
+#include "core/common/stopwatch.h"
 #include "core/experiment/episode_runner.h"
 #include "core/experiment/trainer.h"
 
@@ -115,7 +116,7 @@ Command addTrain(CLI::App& app) {
                   std::cerr << "   " << std::flush;
                   if (row.evalGenuine >= 0) std::cerr << "\n";
                 });
-            const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+            const double wall = secondsSince(start);
             std::cerr << "\n";
             std::cout << "trained " << o->episodes << " episodes in " << duration(wall) << " ("
                       << std::fixed << std::setprecision(0) << wall << " s; "

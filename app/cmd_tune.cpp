@@ -11,6 +11,7 @@
 #include "app/commands.h"
 #include "core/common/check.h"
 #include "core/common/json_util.h"
+#include "core/common/stopwatch.h"
 #include "core/experiment/episode_runner.h"
 #include "core/experiment/metrics.h"
 #include "core/experiment/noise_search.h"
@@ -88,7 +89,7 @@ int runTune(const TuneOpts& o, CLI::App* sub) {
   const auto t0 = Clock::now();
   const session::SessionTune tune =
       session::tuneSession(ls, seeds, split(o.params), sc, [&](const experiment::Trial& t, int k) {
-        const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+        const double s = secondsSince(t0);
         std::cerr << "tune " << (k + 1) << "/" << o.evaluations << std::fixed
                   << std::setprecision(3) << "  pos RMSE " << t.measured.posRmse
                   << " m  NEES in band " << std::setprecision(0) << 100 * t.measured.neesShare

@@ -7,6 +7,7 @@
 
 #include "core/assets/home_loader.h"
 #include "core/common/log.h"
+#include "core/common/stopwatch.h"
 #include "core/experiment/trainer.h"
 #include "core/learning/dqn_policy.h"
 
@@ -16,9 +17,6 @@ namespace fs = std::filesystem;
 
 namespace {
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 }  // namespace
 
 std::string cellDir(const std::string& outDir, const std::string& cellName) {
@@ -103,7 +101,7 @@ CellTimes runCell(const ExperimentConfig& config, const Cell& cell, const std::s
     progress.phase = phase;
     progress.done = done;
     progress.total = total;
-    progress.elapsedSeconds = since(start);
+    progress.elapsedSeconds = secondsSince(start);
     const double phaseSecs = progress.elapsedSeconds - phaseStart;
     progress.etaSeconds = done > 0 ? phaseSecs / done * (total - done) : -1;
     writeJsonFile((dir / "progress.json").string(), toJson(progress));
@@ -116,7 +114,7 @@ CellTimes runCell(const ExperimentConfig& config, const Cell& cell, const std::s
   std::unique_ptr<sim::Simulator> simulator =
       scene ? std::make_unique<sim::Simulator>(*scene, sc) : std::make_unique<sim::Simulator>(sc);
   EpisodeRunner runner(*simulator, cellRunnerConfig(config, cell));
-  times.loadSeconds = since(start);
+  times.loadSeconds = secondsSince(start);
 
   std::unique_ptr<control::Policy> policy;
   if (needsTraining(cell.condition)) {
@@ -126,12 +124,12 @@ CellTimes runCell(const ExperimentConfig& config, const Cell& cell, const std::s
     info.condition = enumName(cell.condition);
     info.seed = cell.seed;
     Trainer trainer(runner, cellTrainerConfig(config, cell), info);
-    const double t0 = since(start);
+    const double t0 = secondsSince(start);
     report("train", 0, cell.trainEpisodes, t0);
     trainer.run(dir.string(), [&](const TrainProgress& p, const TrainRow&) {
       report("train", p.episode, p.episodes, t0);
     });
-    times.trainSeconds = since(start) - t0;
+    times.trainSeconds = secondsSince(start) - t0;
     times.trainSteps = trainer.trainSteps();
     // Evaluate what the checkpoint holds (the final weights), as `toponav episode` would.
     policy = learning::loadGreedyPolicy(dir.string(), numTargets(cell.task),
@@ -140,7 +138,7 @@ CellTimes runCell(const ExperimentConfig& config, const Cell& cell, const std::s
     policy = std::make_unique<control::RandomPolicy>();
   }
 
-  const double e0 = since(start);
+  const double e0 = secondsSince(start);
   report("evaluate", 0, cell.evalEpisodes, e0);
   {
     const fs::path linesPath = dir / "episodes.jsonl";
@@ -154,8 +152,8 @@ CellTimes runCell(const ExperimentConfig& config, const Cell& cell, const std::s
     }
     if (!lines) throw LoadError(linesPath.string(), "", "write failed");
   }
-  times.evalSeconds = since(start) - e0;
-  times.wallSeconds = since(start);
+  times.evalSeconds = secondsSince(start) - e0;
+  times.wallSeconds = secondsSince(start);
 
   progress.phase = "done";
   progress.elapsedSeconds = times.wallSeconds;

@@ -5,14 +5,12 @@
 
 #include "core/common/check.h"
 #include "core/common/log.h"
+#include "core/common/stopwatch.h"
 
 namespace toponav::experiment {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 }  // namespace
 
 namespace {
@@ -109,14 +107,14 @@ void EpisodeRunner::begin(std::uint64_t seed, control::Policy& policy) {
 
   auto t = Clock::now();
   objects_ = perception::perceive(sim_.observation(), config_.perception);
-  times_.perception += since(t);
+  times_.perception += secondsSince(t);
   const Pose2 truth = trueInStartFrame();
   t = Clock::now();
   const auto& ls = localizer_->observeStart(sim_.observation(), &truth);
-  times_.localizer += since(t);
+  times_.localizer += secondsSince(t);
   t = Clock::now();
   mapBuilder_.update(0, Action::Found, ls.estimate, ls.trustworthy, sim_.observation(), objects_);
-  times_.map += since(t);
+  times_.map += secondsSince(t);
   account(ls, truth);
 }
 
@@ -135,14 +133,14 @@ void EpisodeRunner::account(const localization::LocalizationStep& ls, const Pose
 void EpisodeRunner::observe(Action commanded) {
   auto t = Clock::now();
   objects_ = perception::perceive(sim_.observation(), config_.perception);
-  times_.perception += since(t);
+  times_.perception += secondsSince(t);
   const Pose2 truth = trueInStartFrame();
   t = Clock::now();
   const auto& ls = localizer_->step(commanded, sim_.observation(), &truth);
-  times_.localizer += since(t);
+  times_.localizer += secondsSince(t);
   t = Clock::now();
   mapBuilder_.update(steps_, commanded, ls.estimate, ls.trustworthy, sim_.observation(), objects_);
-  times_.map += since(t);
+  times_.map += secondsSince(t);
   account(ls, truth);
 }
 
@@ -246,7 +244,7 @@ bool EpisodeRunner::step() {
   in.objects = &objects_;
   in.map = &mapBuilder_.map();
   const control::ControlStep s = controller_.next(in);
-  times_.control += since(t);
+  times_.control += secondsSince(t);
   lastControl_ = s;
   ++steps_;
   if (s.action == Action::Found) {
@@ -256,7 +254,7 @@ bool EpisodeRunner::step() {
     const Vec2 before = sim_.truePose().position();
     t = Clock::now();
     sim_.step(s.action);
-    times_.sim += since(t);
+    times_.sim += secondsSince(t);
     times_.triangles += double(sim_.renderer().lastStats().trianglesDrawn);
     const Vec2 after = sim_.truePose().position();
     record_.pathLength += std::hypot(after.x - before.x, after.z - before.z);
@@ -283,7 +281,7 @@ void EpisodeRunner::finish() {
   const double best = record_.optimalLength;
   record_.spl =
       record_.success && std::isfinite(best) ? best / std::max(best, record_.pathLength) : 0.0;
-  record_.wallSeconds = since(started_);
+  record_.wallSeconds = secondsSince(started_);
 }
 
 EpisodeRecord EpisodeRunner::run(std::uint64_t seed, control::Policy& policy) {

@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "core/common/log.h"
+#include "core/common/stopwatch.h"
 
 extern char** environ;
 
@@ -27,9 +28,6 @@ namespace fs = std::filesystem;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 constexpr const char* kDriverPidVar = "TOPONAV_EXPERIMENT_DRIVER";
 
@@ -174,7 +172,7 @@ DriverReport runExperiment(const ExperimentConfig& config, const std::string& ou
   status.total = report.total;
   status.finished = report.skipped;
   auto publish = [&] {
-    status.elapsedSeconds = since(start);
+    status.elapsedSeconds = secondsSince(start);
     status.etaSeconds = estimateEta(all, outDir, status.running, options.jobs);
     if (options.onStatus) options.onStatus(status);
   };
@@ -199,7 +197,7 @@ DriverReport runExperiment(const ExperimentConfig& config, const std::string& ou
     }
     status.running.clear();
     publish();
-    report.wallSeconds = since(start);
+    report.wallSeconds = secondsSince(start);
     return report;
   }
 
@@ -243,7 +241,7 @@ DriverReport runExperiment(const ExperimentConfig& config, const std::string& ou
   }
   status.running.clear();
   publish();
-  report.wallSeconds = since(start);
+  report.wallSeconds = secondsSince(start);
   return report;
 }
 

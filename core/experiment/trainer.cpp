@@ -10,6 +10,7 @@
 
 #include "core/common/check.h"
 #include "core/common/log.h"
+#include "core/common/stopwatch.h"
 #include "core/experiment/learning_curve.h"
 #include "core/learning/offline_lab.h"
 
@@ -22,9 +23,6 @@ using Clock = std::chrono::steady_clock;
 const TrainerConfig& checked(const TrainerConfig& c) {
   checkRanges(c, "trainer");  // before the learner is built from it
   return c;
-}
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
 /// The network's g_t must match the task: N_T comes from the runner.
@@ -190,7 +188,7 @@ TrainRow Trainer::trainEpisode(int index) {
   row.macros = r.macros;
   row.updates = lossCount_;
   row.loss = lossCount_ ? lossSum_ / lossCount_ : std::numeric_limits<double>::quiet_NaN();
-  row.seconds = since(t0);
+  row.seconds = secondsSince(t0);
   trainSteps_ += r.actions;
   trainSeconds_ += row.seconds;
   return row;
@@ -272,7 +270,7 @@ void Trainer::run(const std::string& outDir,
     p.genuineRate = static_cast<double>(genuine) / (e + 1);
     p.temperature = row.temperature;
     p.stepsPerSecond = trainSeconds_ > 0 ? trainSteps_ / trainSeconds_ : 0;
-    p.etaSeconds = since(start) / (e + 1) * (config_.episodes - e - 1);
+    p.etaSeconds = secondsSince(start) / (e + 1) * (config_.episodes - e - 1);
     p.lastEvalGenuine = haveEval ? lastEval.genuineRate : -1;
     if (onEpisode) onEpisode(p, row);
   }

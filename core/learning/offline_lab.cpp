@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/common/check.h"
+#include "core/common/stopwatch.h"
 
 namespace toponav::learning {
 
@@ -129,7 +130,7 @@ OfflineResult runVariant(const TransitionDump& dump, OfflineVariant v, double he
              losses.size() - std::min(losses.size(), std::max<std::size_t>(1, losses.size() / 10)));
   r.train = scoreDecisions(learner.online(), dump, 0, r.trainEpisodes);
   r.held = scoreDecisions(learner.online(), dump, r.trainEpisodes, episodes);
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.seconds = secondsSince(t0);
   return r;
 }
 

@@ -8,6 +8,7 @@
 #include "core/common/check.h"
 #include "core/common/json_util.h"
 #include "core/common/log.h"
+#include "core/common/stopwatch.h"
 #include "core/sim/render_batch.h"
 #include "core/sim/render_gl.h"
 #include "core/sim/render_lighting.h"
@@ -315,7 +316,7 @@ void Renderer::render(const Pose2& pose, double cameraHeight, Observation& out) 
   stats_ = RenderStats{};
   const auto t0 = std::chrono::steady_clock::now();
   selectVisible(cam, visible_, &stats_);
-  stats_.cullSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  stats_.cullSeconds = secondsSince(t0);
   // The parts' indices, grouped by program (one draw each), front to back within a program.
   for (auto& list : indexLists_) list.clear();
   for (const Visible& v : visible_) {
