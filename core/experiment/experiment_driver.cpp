@@ -206,9 +206,13 @@ DriverReport runExperiment(const ExperimentConfig& config, const std::string& ou
   while (next < todo.size() || !children.empty()) {
     while (next < todo.size() && static_cast<int>(children.size()) < std::max(1, options.jobs)) {
       const Cell* c = todo[next++];
-      const pid_t pid =
-          spawnCell({options.executable, "experiment", "--cell", c->name, "--out", outDir},
-                    cellLogPath(outDir, c->name));
+      pid_t pid = -1;
+      // A binary being rebuilt cannot be started for a moment (ETXTBSY): try a few times.
+      for (int attempt = 0; attempt < 5 && pid < 0; ++attempt) {
+        if (attempt > 0) std::this_thread::sleep_for(std::chrono::seconds(3));
+        pid = spawnCell({options.executable, "experiment", "--cell", c->name, "--out", outDir},
+                        cellLogPath(outDir, c->name));
+      }
       if (pid < 0)
         failCell(*c, "could not start");
       else
