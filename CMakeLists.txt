@@ -44,3 +44,4 @@ add_subdirectory(app)
 add_subdirectory(tests)
 
 toponav_check_core_has_no_qt()
+toponav_check_agent_stack()

@@ -12,6 +12,7 @@ add_subdirectory(app)
 add_subdirectory(widgets)
 add_subdirectory(integration)
 add_subdirectory(cluster)
+add_subdirectory(layering)
 
 # A short libFuzzer run over every loader target (scripts/fuzz.sh builds fuzz/ with clang into
 # build-fuzz/ and replays the kept regression inputs first); long runs: docs/reliability.md.
