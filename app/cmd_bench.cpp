@@ -15,6 +15,7 @@
 #include "core/common/check.h"
 #include "core/common/json_util.h"
 #include "core/common/rng.h"
+#include "core/common/stopwatch.h"
 #include "core/sim/raw_baseline.h"
 #include "core/sim/simulator.h"
 
@@ -22,9 +23,7 @@ namespace toponav::app {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double seconds(Clock::time_point a, Clock::time_point b) {
+double seconds(SteadyClock::time_point a, SteadyClock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
@@ -87,9 +86,9 @@ SizeResult benchSize(const assets::Scene& scene, const std::string& sceneName,
     tris = objs = cull = 0;
     for (const auto& q : poses) {
       double c0 = processCpuSeconds();
-      auto t0 = Clock::now();
+      auto t0 = SteadyClock::now();
       s.renderer().render(q, h, obs);
-      renderTime += seconds(t0, Clock::now());
+      renderTime += seconds(t0, SteadyClock::now());
       renderCpu += processCpuSeconds() - c0;
       const auto st = s.renderer().lastStats();
       tris += st.trianglesDrawn;
@@ -97,9 +96,9 @@ SizeResult benchSize(const assets::Scene& scene, const std::string& sceneName,
       cull += st.cullSeconds;
       raw.prepare(q, h);
       c0 = processCpuSeconds();
-      t0 = Clock::now();
+      t0 = SteadyClock::now();
       raw.draw(obs);
-      rawTime += seconds(t0, Clock::now());
+      rawTime += seconds(t0, SteadyClock::now());
       rawCpu += processCpuSeconds() - c0;
     }
     renderFps.push_back(poses.size() / renderTime);
@@ -108,9 +107,9 @@ SizeResult benchSize(const assets::Scene& scene, const std::string& sceneName,
     cpuRatio.push_back(rawCpu / renderCpu);
 
     s.reset(start, 7);
-    const auto t0 = Clock::now();
+    const auto t0 = SteadyClock::now();
     for (auto a : actions) s.step(a);
-    stepFps.push_back(actions.size() / seconds(t0, Clock::now()));
+    stepFps.push_back(actions.size() / seconds(t0, SteadyClock::now()));
   }
   return {size,           median(renderFps),   median(stepFps),
           median(rawFps), tris / poses.size(), objs / poses.size(),

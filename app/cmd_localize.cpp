@@ -11,6 +11,7 @@
 #include "app/commands.h"
 #include "core/common/check.h"
 #include "core/common/json_util.h"
+#include "core/common/stopwatch.h"
 #include "core/localization/consistency.h"
 #include "core/localization/localizer.h"
 #include "core/perception/perception.h"
@@ -178,8 +179,6 @@ namespace toponav::app {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 struct Recorded {
   std::vector<Observation> frames;
   std::vector<Action> actions;  ///< actions[k] led to frames[k + 1]
@@ -207,9 +206,10 @@ Recorded recordRoute(const std::string& scene, int size, int frames) {
 /// Milliseconds per frame of `pass` over all recorded frames.
 template <class F>
 double msPerFrame(const Recorded& rec, F&& pass) {
-  const auto t0 = Clock::now();
+  const auto t0 = SteadyClock::now();
   pass();
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count() / rec.frames.size();
+  return std::chrono::duration<double, std::milli>(SteadyClock::now() - t0).count() /
+         rec.frames.size();
 }
 
 struct BenchOpts {

@@ -21,8 +21,6 @@ namespace toponav::app {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 struct TrainOpts : EpisodeSetup {
   std::string condition = "full", out, config;
   std::uint64_t seed = 0;
@@ -102,7 +100,7 @@ Command addTrain(CLI::App& app) {
             sim::Simulator s(simConfig(*o));
             experiment::EpisodeRunner runner(s, runnerConfig(*o, o->condition));
             experiment::Trainer trainer(runner, trainerConfig(*o), provenance(*o));
-            const auto start = Clock::now();
+            const auto start = SteadyClock::now();
             trainer.run(
                 o->out, [](const experiment::TrainProgress& p, const experiment::TrainRow& row) {
                   std::cerr << "\rtrain " << p.episode << "/" << p.episodes << std::fixed

@@ -25,8 +25,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 struct TuneOpts : EpisodeSetup {
   std::string condition = "full", session, seeds = "1000..1004", params, out;
   int evaluations = 30;
@@ -86,7 +84,7 @@ int runTune(const TuneOpts& o, CLI::App* sub) {
   experiment::SearchConfig sc;
   sc.maxEvaluations = o.evaluations;
   sc.minNeesShare = o.minNeesShare;
-  const auto t0 = Clock::now();
+  const auto t0 = SteadyClock::now();
   const session::SessionTune tune =
       session::tuneSession(ls, seeds, split(o.params), sc, [&](const experiment::Trial& t, int k) {
         const double s = secondsSince(t0);

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "core/experiment/metrics.h"
+
 namespace toponav::sim {
 struct RenderConfig;
 struct SimConfig;
@@ -75,12 +77,8 @@ inline CLI::Validator unsignedText() {
 /// A wall time for progress lines: "42s", "3m07s", "1h05m"; "?" if negative or not finite.
 std::string duration(double seconds);
 
-/// Median of benchmark repeats (non-empty).
-inline double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+/// Median of benchmark repeats (NaN for none).
+using experiment::median;
 
 /// Overrides `render`'s fields with those in the JSON file `file` (warnings to stderr), then checks
 /// them; LoadError naming the file and field.

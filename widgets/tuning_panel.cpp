@@ -18,19 +18,17 @@
 
 #include "core/assets/home_loader.h"
 #include "core/common/pose2.h"
+#include "core/experiment/noise_search.h"
 
 namespace toponav::widgets {
 
 namespace {
 const double kDeg = 180.0 / M_PI;
 
-/// The declared range of a live-tuning field (core config structs), so the box never offers a
-/// value the run would refuse.
+/// The declared range of a live-tuning field, so the box never offers a value the run would
+/// refuse.
 Range declaredRange(const QString& path) {
-  static const std::vector<NumericField> fields = numericFields(Tuning{});
-  for (const NumericField& f : fields)
-    if (QString::fromStdString(f.path) == path) return f.range;
-  return Range::atLeast(0);
+  return experiment::tuningFieldRange(path.toStdString()).value_or(Range::atLeast(0));
 }
 
 QComboBox* combo(QWidget* parent, const QStringList& items) {

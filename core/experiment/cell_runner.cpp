@@ -15,9 +15,7 @@ namespace toponav::experiment {
 
 namespace fs = std::filesystem;
 
-namespace {
-using Clock = std::chrono::steady_clock;
-}  // namespace
+namespace {}  // namespace
 
 std::string cellDir(const std::string& outDir, const std::string& cellName) {
   return (fs::path(outDir) / "cells" / cellName).string();
@@ -28,7 +26,7 @@ bool hasDoneFile(const std::string& outDir, const std::string& cellName) {
 }
 
 std::string unfinishedReason(const ExperimentConfig& config, const Cell& cell,
-                             const std::string& outDir) {
+                             const std::string& outDir, std::vector<EpisodeRecord>* records) {
   const fs::path dir = cellDir(outDir, cell.name);
   const std::string donePath = (dir / "done.json").string();
   if (!fs::exists(donePath)) return "no done.json";
@@ -45,7 +43,7 @@ std::string unfinishedReason(const ExperimentConfig& config, const Cell& cell,
     fromJson(j["times"], times, ctx, "times");
     const std::string linesPath = (dir / "episodes.jsonl").string();
     if (!fs::exists(linesPath)) return linesPath + ": missing";
-    const std::vector<EpisodeRecord> eps = readEpisodes(linesPath);
+    std::vector<EpisodeRecord> eps = readEpisodes(linesPath);
     if (static_cast<int>(eps.size()) != cell.evalEpisodes)
       return linesPath + ": " + std::to_string(eps.size()) + " records, the cell evaluates " +
              std::to_string(cell.evalEpisodes);
@@ -53,6 +51,7 @@ std::string unfinishedReason(const ExperimentConfig& config, const Cell& cell,
       if (eps[i].seed != config.evalSeed + i)
         return linesPath + ": record " + std::to_string(i + 1) + " has seed " +
                std::to_string(eps[i].seed) + ", expected " + std::to_string(config.evalSeed + i);
+    if (records) *records = std::move(eps);
   } catch (const LoadError& e) {
     return e.what();
   } catch (const Json::exception& e) {
@@ -88,7 +87,7 @@ CellTimes readCellTimes(const std::string& outDir, const std::string& cellName) 
 CellTimes runCell(const ExperimentConfig& config, const Cell& cell, const std::string& outDir,
                   const std::function<void(const CellProgress&)>& onProgress,
                   const assets::Scene* scene) {
-  const auto start = Clock::now();
+  const auto start = SteadyClock::now();
   const fs::path dir = cellDir(outDir, cell.name);
   std::error_code ec;
   fs::remove_all(dir, ec);
@@ -170,14 +169,13 @@ std::vector<CellResult> loadFinishedCells(const ExperimentConfig& config,
                                           const std::string& outDir) {
   std::vector<CellResult> out;
   for (const Cell& cell : cells(config)) {
-    const std::string why = unfinishedReason(config, cell, outDir);
+    CellResult r;
+    r.cell = cell;
+    const std::string why = unfinishedReason(config, cell, outDir, &r.episodes);
     if (!why.empty()) {
       if (why != "no done.json") TOPONAV_LOG_WARN("experiment: {} left out: {}", cell.name, why);
       continue;
     }
-    CellResult r;
-    r.cell = cell;
-    r.episodes = readEpisodes((fs::path(cellDir(outDir, cell.name)) / "episodes.jsonl").string());
     out.push_back(std::move(r));
   }
   return out;

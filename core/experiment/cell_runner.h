@@ -52,8 +52,10 @@ std::string cellDir(const std::string& outDir, const std::string& cellName);
 /// Why the cell does not count as finished ("" if it does): done.json must exist, parse, and
 /// name this very cell; episodes.jsonl must hold exactly its evaluation episodes, on the seeds
 /// evalSeed, evalSeed + 1, … in order. A cell that fails is recomputed, never tabulated.
+/// `records`, if given, receives the checked episodes of a finished cell.
 std::string unfinishedReason(const ExperimentConfig& config, const Cell& cell,
-                             const std::string& outDir);
+                             const std::string& outDir,
+                             std::vector<EpisodeRecord>* records = nullptr);
 inline bool cellFinished(const ExperimentConfig& config, const Cell& cell,
                          const std::string& outDir) {
   return unfinishedReason(config, cell, outDir).empty();

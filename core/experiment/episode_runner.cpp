@@ -9,9 +9,7 @@
 
 namespace toponav::experiment {
 
-namespace {
-using Clock = std::chrono::steady_clock;
-}  // namespace
+namespace {}  // namespace
 
 namespace {
 const RunnerConfig& checked(const RunnerConfig& c) {
@@ -79,7 +77,7 @@ void EpisodeRunner::setStepBudget(int steps) {
 }
 
 void EpisodeRunner::begin(std::uint64_t seed, control::Policy& policy) {
-  started_ = Clock::now();
+  started_ = SteadyClock::now();
   policy_ = &policy;
   const bool gt = config_.condition == localization::PoseCondition::GtPose;
   sim_.setActuation(gt ? actuation_.noiseless() : actuation_);
@@ -105,14 +103,14 @@ void EpisodeRunner::begin(std::uint64_t seed, control::Policy& policy) {
   finished_ = false;
   record_.optimalLength = optimalTourLength(sim_.navGrid(), spec_, config_.targets.successRadius);
 
-  auto t = Clock::now();
+  auto t = SteadyClock::now();
   objects_ = perception::perceive(sim_.observation(), config_.perception);
   times_.perception += secondsSince(t);
   const Pose2 truth = trueInStartFrame();
-  t = Clock::now();
+  t = SteadyClock::now();
   const auto& ls = localizer_->observeStart(sim_.observation(), &truth);
   times_.localizer += secondsSince(t);
-  t = Clock::now();
+  t = SteadyClock::now();
   mapBuilder_.update(0, Action::Found, ls.estimate, ls.trustworthy, sim_.observation(), objects_);
   times_.map += secondsSince(t);
   account(ls, truth);
@@ -131,14 +129,14 @@ void EpisodeRunner::account(const localization::LocalizationStep& ls, const Pose
 }
 
 void EpisodeRunner::observe(Action commanded) {
-  auto t = Clock::now();
+  auto t = SteadyClock::now();
   objects_ = perception::perceive(sim_.observation(), config_.perception);
   times_.perception += secondsSince(t);
   const Pose2 truth = trueInStartFrame();
-  t = Clock::now();
+  t = SteadyClock::now();
   const auto& ls = localizer_->step(commanded, sim_.observation(), &truth);
   times_.localizer += secondsSince(t);
-  t = Clock::now();
+  t = SteadyClock::now();
   mapBuilder_.update(steps_, commanded, ls.estimate, ls.trustworthy, sim_.observation(), objects_);
   times_.map += secondsSince(t);
   account(ls, truth);
@@ -237,7 +235,7 @@ void EpisodeRunner::onFound(const control::ControlStep& s) {
 bool EpisodeRunner::step() {
   if (finished_) return false;
   if (controller_.idle()) decide();
-  auto t = Clock::now();
+  auto t = SteadyClock::now();
   control::ControlInput in;
   in.estimate = localizer_->pose();
   in.observation = &sim_.observation();
@@ -252,7 +250,7 @@ bool EpisodeRunner::step() {
     onFound(s);
   } else {
     const Vec2 before = sim_.truePose().position();
-    t = Clock::now();
+    t = SteadyClock::now();
     sim_.step(s.action);
     times_.sim += secondsSince(t);
     times_.triangles += double(sim_.renderer().lastStats().trianglesDrawn);

@@ -27,8 +27,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 constexpr const char* kDriverPidVar = "TOPONAV_EXPERIMENT_DRIVER";
 
 /// Starts `argv` with stdout + stderr into `log` and LP_NUM_THREADS=1; -1 on failure.
@@ -150,7 +148,7 @@ void prepareExperimentDir(const ExperimentConfig& config, const std::string& out
 
 DriverReport runExperiment(const ExperimentConfig& config, const std::string& outDir,
                            const DriverOptions& options) {
-  const auto start = Clock::now();
+  const auto start = SteadyClock::now();
   const std::vector<Cell> all = cells(config);
   DriverReport report;
   report.total = static_cast<int>(all.size());

@@ -49,12 +49,6 @@ struct Context {
   nlopt_opt opt;
 };
 
-Range declaredRange(const std::string& path) {
-  for (const NumericField& f : numericFields(LiveTuning{}))
-    if (f.path == path) return f.range;
-  return Range{};
-}
-
 double objective(unsigned n, const double* x, double*, void* data) {
   auto& c = *static_cast<Context*>(data);
   if (c.config->cancelled && c.config->cancelled()) {
@@ -80,6 +74,13 @@ double objective(unsigned n, const double* x, double*, void* data) {
 }
 
 }  // namespace
+
+std::optional<Range> tuningFieldRange(const std::string& path) {
+  static const std::vector<NumericField> fields = numericFields(LiveTuning{});
+  for (const NumericField& f : fields)
+    if (f.path == path) return f.range;
+  return std::nullopt;
+}
 
 std::vector<std::string> tunablePaths() {
   std::vector<std::string> out;
@@ -117,7 +118,7 @@ TuneParam parseTuneParam(const std::string& spec, const LiveTuning& start,
                       "'" + p.path + "' is " + std::to_string(v) + ": give bounds, e.g. " + p.path +
                           "=0.001:0.1");
     // A decade either way, inside the field's declared range.
-    const Range r = declaredRange(p.path);
+    const Range r = tuningFieldRange(p.path).value_or(Range{});
     p.lo = std::max(v / 10.0, r.lo > 0 ? r.lo * (r.loOpen ? 1.0 + 1e-9 : 1.0) : 0.0);
     p.hi = std::min(v * 10.0, r.hi);
     return p;
@@ -135,7 +136,7 @@ TuneParam parseTuneParam(const std::string& spec, const LiveTuning& start,
   }
   if (!(p.lo > 0.0) || !(p.hi > p.lo) || !std::isfinite(p.hi))
     throw LoadError("", where, "'" + spec + "': expected 0 < LO < HI");
-  const Range r = declaredRange(p.path);
+  const Range r = tuningFieldRange(p.path).value_or(Range{});
   if (!r.contains(p.lo) || !r.contains(p.hi))
     throw LoadError("", where, "'" + spec + "': " + p.path + " " + r.text());
   return p;

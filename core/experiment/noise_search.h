@@ -8,6 +8,7 @@
 // always beats an inconsistent one of similar RMSE.
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,9 @@ LiveTuning withTuningValue(const LiveTuning& t, const std::string& path, double 
                            const std::string& where = {});
 /// Every tunable number's path, for messages and --help.
 std::vector<std::string> tunablePaths();
+/// The range a LiveTuning field declares (the whole line if it declares none); nullopt if `path`
+/// is not a tunable number. The search bounds and the tuning panel's boxes both come from it.
+std::optional<Range> tuningFieldRange(const std::string& path);
 
 /// "ekf.forwardSd" (bounds value / 10 … value × 10) or "ekf.forwardSd=0.001:0.1"; LoadError
 /// naming `where` for a bad spec or a zero value without bounds.

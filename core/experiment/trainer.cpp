@@ -19,7 +19,6 @@ namespace toponav::experiment {
 namespace fs = std::filesystem;
 
 namespace {
-using Clock = std::chrono::steady_clock;
 const TrainerConfig& checked(const TrainerConfig& c) {
   checkRanges(c, "trainer");  // before the learner is built from it
   return c;
@@ -141,7 +140,7 @@ void Trainer::closeDump() {
 }
 
 TrainRow Trainer::trainEpisode(int index) {
-  const auto t0 = Clock::now();
+  const auto t0 = SteadyClock::now();
   TrainRow row;
   row.episode = index + 1;
   row.seed = trainEpisodeSeed(provenance_.seed, index);
@@ -232,7 +231,7 @@ void Trainer::run(const std::string& outDir,
   csv << learningCurveHeader() << "\n";
   if (config_.dumpTransitions) openDump((fs::path(outDir) / "transitions.bin").string());
 
-  const auto start = Clock::now();
+  const auto start = SteadyClock::now();
   int successes = 0, genuine = 0;
   double bestGenuine = -1;
   Summary lastEval;

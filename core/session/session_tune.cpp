@@ -4,18 +4,11 @@
 
 #include "core/common/check.h"
 #include "core/experiment/episode_runner.h"
+#include "core/experiment/metrics.h"
 #include "core/session/session_run.h"
 #include "core/sim/simulator.h"
 
 namespace toponav::session {
-
-namespace {
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-}  // namespace
 
 experiment::LiveTuning estimatorOf(const experiment::RunnerConfig& rc) {
   experiment::LiveTuning t;
@@ -71,7 +64,7 @@ SessionTune tuneSession(const LoadedSession& ls, const std::vector<std::uint64_t
       rmse.push_back(r.posRmse);
       share.push_back(std::max(0.0, r.neesInBand));
     }
-    return experiment::Measured{median(rmse), median(share)};
+    return experiment::Measured{experiment::median(rmse), experiment::median(share)};
   };
   experiment::SearchConfig sc = config;
   sc.cancelled = cancelled;

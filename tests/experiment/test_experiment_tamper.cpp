@@ -13,6 +13,7 @@
 
 #include "core/experiment/cell_runner.h"
 #include "core/experiment/experiment_driver.h"
+#include "tests/experiment/finished_cell.h"
 #include "tests/temp_dir.h"
 
 using namespace toponav;
@@ -32,17 +33,7 @@ ExperimentConfig config() {
 
 /// A finished cell as runCell leaves it, written by hand: done.json and `seeds` as records.
 void writeCell(const std::string& dir, const Cell& cell, const std::vector<std::uint64_t>& seeds) {
-  fs::create_directories(cellDir(dir, cell.name));
-  Json done;
-  done["cell"] = toJson(cell);
-  done["times"] = toJson(CellTimes{});
-  writeJsonFile(cellDir(dir, cell.name) + "/done.json", done);
-  std::ofstream lines(cellDir(dir, cell.name) + "/episodes.jsonl");
-  for (std::uint64_t s : seeds) {
-    EpisodeRecord r;
-    r.seed = s;
-    lines << toJson(r).dump() << "\n";
-  }
+  test::writeCellWithSeeds(dir, cell, seeds);
 }
 
 }  // namespace
@@ -60,7 +51,10 @@ TEST(ExperimentTamper, OnlyACompleteRecordOfThisCellCountsAsFinished) {
   EXPECT_EQ(unfinishedReason(c, a, dir), "no done.json");
   writeCell(dir, a, {1000, 1001, 1002});
   EXPECT_EQ(unfinishedReason(c, a, dir), "");
-  EXPECT_EQ(loadFinishedCells(c, dir).size(), 1u);
+  const std::vector<CellResult> loaded = loadFinishedCells(c, dir);
+  ASSERT_EQ(loaded.size(), 1u);
+  ASSERT_EQ(loaded[0].episodes.size(), 3u);
+  EXPECT_EQ(loaded[0].episodes[2].seed, 1002u);
 
   std::ofstream(done) << "garbage";
   EXPECT_NE(unfinishedReason(c, a, dir).find("invalid JSON"), std::string::npos);
