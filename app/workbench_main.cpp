@@ -57,8 +57,12 @@ int main(int argc, char** argv) {
                            "2BedroomApartment");
   QCommandLineOption seed("seed", "Episode seed.", "n", "0");
   QCommandLineOption size("size", "Camera image size, pixels.", "px", "256");
-  QCommandLineOption steps("steps", "With --screenshot: run this many episode steps first.", "n",
-                           "0");
+  QCommandLineOption exportDir("export",
+                               "Write every dock (PNG, PDF), the episode figure and CSV into "
+                               "<dir> and exit.",
+                               "dir");
+  QCommandLineOption steps(
+      "steps", "With --screenshot or --export: run this many episode steps first.", "n", "0");
   QStringList conditionNames;
   for (const std::string& n : toponav::enumNames<toponav::localization::PoseCondition>())
     conditionNames << QString::fromStdString(n);
@@ -74,15 +78,15 @@ int main(int argc, char** argv) {
                                  "options).",
                                  "file");
   QCommandLineOption tune("tune",
-                          "With --screenshot: set a tuning field at a step, e.g. "
+                          "With --screenshot or --export: set a tuning field at a step, e.g. "
                           "ekf.gateChi2=20@150 (repeatable; fields as in the tuning panel).",
                           "path=value@step");
-  parser.addOptions({offscreen, screenshot, scene, seed, size, steps, condition, task, policy,
-                     budget, sessionFile, tune});
+  parser.addOptions({offscreen, screenshot, exportDir, scene, seed, size, steps, condition, task,
+                     policy, budget, sessionFile, tune});
   parser.process(app);
 
   // Headless runs are defined by their command line alone: no stored preferences.
-  const bool headless = parser.isSet(screenshot);
+  const bool headless = parser.isSet(screenshot) || parser.isSet(exportDir);
   toponav::widgets::MainWindow window(
       nullptr, headless ? toponav::widgets::MainWindow::Preferences::Ignore
                         : toponav::widgets::MainWindow::Preferences::Remember);
@@ -96,10 +100,10 @@ int main(int argc, char** argv) {
                  parser.value(o).toLocal8Bit().constData(), expected);
     return 2;
   };
-  // Without a window image to write, a headless run of steps would never end.
+  // Without files to write, a headless run of steps would never end.
   for (const QCommandLineOption* o : {&steps, &tune})
-    if (parser.isSet(*o) && !parser.isSet(screenshot)) {
-      std::fprintf(stderr, "toponav-workbench: --%s needs --screenshot\n",
+    if (parser.isSet(*o) && !headless) {
+      std::fprintf(stderr, "toponav-workbench: --%s needs --screenshot or --export\n",
                    o->names().first().toLocal8Bit().constData());
       return 2;
     }
@@ -161,7 +165,7 @@ int main(int argc, char** argv) {
                      o->names().first().toLocal8Bit().constData());
     window.show();
     window.openSession(QString::fromLocal8Bit(sessionPath.c_str()));
-    if (!parser.isSet(screenshot) && offscreenRun) {
+    if (!headless && offscreenRun) {
       // Without a display nobody sees the dialog: a session that does not open ends the run.
       static bool opened = false;
       QObject::connect(&window, &toponav::widgets::MainWindow::snapshotShown, &app,
@@ -179,9 +183,9 @@ int main(int argc, char** argv) {
     window.openScene(sceneName, sizeValue, seedValue);
   }
 
-  if (!parser.isSet(screenshot)) return app.exec();
+  if (!headless) return app.exec();
 
-  // Headless: wait for the first view (or an error), run the steps, then write the window image.
+  // Headless: wait for the first view (or an error), run the steps, then write the files.
   const QString path = parser.value(screenshot);
   int rc = 0;
   bool done = false;
@@ -190,8 +194,18 @@ int main(int argc, char** argv) {
   auto finish = [&](int code) {
     if (done) return;
     done = true;
-    rc = window.saveScreenshot(path) ? code : 1;
-    if (rc == 0) std::printf("wrote %s\n", path.toLocal8Bit().constData());
+    rc = code;
+    if (!path.isEmpty()) {  // also after an error: the image shows it
+      rc = window.saveScreenshot(path) ? code : 1;
+      if (rc == 0) std::printf("wrote %s\n", path.toLocal8Bit().constData());
+    }
+    if (rc == 0 && parser.isSet(exportDir)) {
+      rc = window.exportAllTo(parser.value(exportDir)) ? 0 : 1;
+      if (rc == 0)
+        std::printf("exported %lld files into %s\n",
+                    static_cast<long long>(toponav::widgets::exportFileNames().size()),
+                    parser.value(exportDir).toLocal8Bit().constData());
+    }
     app.exit(rc);
   };
   QObject::connect(&window, &toponav::widgets::MainWindow::snapshotShown, &app, [&] {

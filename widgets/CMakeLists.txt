@@ -2,7 +2,8 @@ set(CMAKE_AUTOMOC ON)
 find_package(QCustomPlotQt6 REQUIRED)
 add_library(toponav_widgets STATIC
   drift_plots.cpp drift_plots.h
-  main_window.cpp main_window.h main_window_session.cpp
+  episode_export.cpp episode_export.h
+  main_window.cpp main_window.h main_window_session.cpp main_window_export.cpp
   map_view.cpp map_view.h
   onboard_view.cpp onboard_view.h
   report_figures.cpp report_figures.h

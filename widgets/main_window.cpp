@@ -336,6 +336,7 @@ void MainWindow::takeSnapshot() {
 void MainWindow::showSnapshot(SnapshotPtr s) {
   const bool newEpisode = !last_ || last_->episode != s->episode;
   last_ = s;
+  history_.add(*s);
   if (s->sessionOpened != sessionOpened_) {
     sessionOpened_ = s->sessionOpened;
     adoptOpenedSession(*s);

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "widgets/episode_export.h"
 #include "widgets/sim_worker.h"
 
 class QAction;
@@ -83,6 +84,11 @@ class MainWindow : public QMainWindow {
 
   MapView* mapView() const { return map_; }
   DriftPlots* driftPlots() const { return plots_; }
+  /// Every step of the shown episode so far (Export's CSV and summary figure).
+  const EpisodeHistory& history() const { return history_; }
+  /// File ▸ Export all: every dock and the episode into `dir` (docs/workbench.md); an error is
+  /// shown and returned as false.
+  bool exportAllTo(const QString& dir);
   OnboardView* onboardView() const { return onboard_; }
   TuningPanel* tuningPanel() const { return tuning_; }
   TimelineBar* timeline() const { return timeline_; }
@@ -137,6 +143,8 @@ class MainWindow : public QMainWindow {
   void storeRecent();
   void rebuildRecentMenu();
   void showHistoryStep(int step);
+  void buildExportMenu(QMenu* file);
+  void exportOne(const QString& what);
 
   QThread thread_;
   SimWorker* worker_ = nullptr;
@@ -155,6 +163,7 @@ class MainWindow : public QMainWindow {
   QString loadedScene_;
   int loadedSize_ = 0;
   SnapshotPtr last_;
+  EpisodeHistory history_;
   bool running_ = false;
   QString sessionFile_;
   QString sessionName_;

@@ -50,6 +50,8 @@ void MainWindow::buildFileMenu() {
   m->addAction(tr("Save session &as…"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S), this,
                [this] { saveSessionAs(); });
   m->addSeparator();
+  buildExportMenu(m);
+  m->addSeparator();
   m->addAction(tr("&Quit"), QKeySequence(Qt::CTRL | Qt::Key_Q), this, &QWidget::close);
 }
 

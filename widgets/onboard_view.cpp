@@ -85,6 +85,19 @@ void OnboardView::paintEvent(QPaintEvent*) {
   }
 }
 
+QImage OnboardView::frame() const {
+  const QImage* img = image();
+  if (!img || img->isNull()) return {};
+  QImage out = img->convertToFormat(QImage::Format_RGB32);
+  QPainter p(&out);
+  if (overlays_) paintOverlays(p, out.rect());
+  if (snap_->collided) {
+    p.setPen(QPen(Qt::red, 1));
+    p.drawRect(out.rect().adjusted(0, 0, -1, -1));
+  }
+  return out;
+}
+
 void OnboardView::paintOverlays(QPainter& p, const QRect& target) const {
   const FrameSnapshot& s = *snap_;
   if (s.rgb.isNull()) return;

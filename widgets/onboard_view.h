@@ -21,6 +21,9 @@ class OnboardView : public QWidget {
   Channel channel() const { return channel_; }
   void setOverlays(bool on);
   bool overlays() const { return overlays_; }
+  /// The shown channel at the camera's resolution, with the overlays if they are on (null
+  /// before the first snapshot): what Export writes.
+  QImage frame() const;
 
  public slots:
   void show(toponav::widgets::SnapshotPtr snapshot);

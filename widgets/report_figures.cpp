@@ -318,7 +318,8 @@ bool saveActionsFigure(const std::vector<experiment::CellResult>& cells, const Q
   return save(plot, base, 900, 380, error);
 }
 
-bool saveEpisodeFigure(const experiment::EpisodeTrace& tr, const QString& base, QString* error) {
+bool saveEpisodeFigure(const experiment::EpisodeTrace& tr, const QString& base, QString* error,
+                       EpisodeFigureLayout* layout) {
   if (tr.trueWorld.empty() || tr.rgb.empty()) return nothing(error, "empty trace");
   QCustomPlot plot;
   plot.setAutoAddPlottableToLegend(false);
@@ -424,15 +425,41 @@ bool saveEpisodeFigure(const experiment::EpisodeTrace& tr, const QString& base, 
   };
   series(posRect, tr.posError, "position error [m]");
   series(yawRect, tr.yawErrorDeg, "heading error [deg]");
-  plot.plotLayout()->setColumnStretchFactors({0.8, 1.6, 1.0, 1.0});
-  // Metres the same both ways: widen the range that is too short for the panel's shape.
-  plot.resize(1400, 360);
-  plot.replot();
+  // The map column as wide as the home's shape asks at the panel's height (so the plan fills
+  // it), then metres the same both ways: the range still too short for the panel is widened.
+  const int height = 360;
+  const double unit = 300;  // pixels of each other column
+  plot.plotLayout()->setColumnStretchFactors({0.8 * unit, 1.6 * unit, unit, unit});
+  // An offscreen plot gets no resize events: lay it out at the figure's size by hand (the PNG
+  // and PDF writers do the same), or the panel sizes read here are stale.
+  auto layOut = [&](int w) {
+    plot.resize(w, height);
+    plot.setViewport(QRect(0, 0, w, height));
+    plot.replot();
+  };
+  layOut(static_cast<int>(4.4 * unit));
+  const int margins = mapRect->outerRect().width() - mapRect->width();
+  const double aspect = (x1 - x0) / std::max(1e-9, z1 - z0);
+  const int mapWidth = std::clamp(static_cast<int>(std::lround(mapRect->height() * aspect)),
+                                  kMinMapPanelWidth, kMaxMapPanelWidth);
+  const int width = static_cast<int>(2.8 * unit) + mapWidth + margins;
+  plot.plotLayout()->setColumnStretchFactors({0.8 * unit, double(mapWidth + margins), unit, unit});
+  layOut(width);
   const double mpp = std::max((x1 - x0) / std::max(1, mapRect->width()),
                               (z1 - z0) / std::max(1, mapRect->height()));
   mx->setRange(0.5 * (x0 + x1), mpp * mapRect->width(), Qt::AlignCenter);
   mz->setRange(0.5 * (z0 + z1), mpp * mapRect->height(), Qt::AlignCenter);
-  return save(plot, base, 1400, 360, error);
+  if (layout) {
+    layout->width = width;
+    layout->height = height;
+    layout->mapWidthPx = mapRect->width();
+    layout->mapHeightPx = mapRect->height();
+    layout->mapX0 = mx->range().lower;
+    layout->mapX1 = mx->range().upper;
+    layout->mapZ0 = mz->range().lower;
+    layout->mapZ1 = mz->range().upper;
+  }
+  return save(plot, base, width, height, error);
 }
 
 }  // namespace toponav::widgets

@@ -25,8 +25,18 @@ bool saveSuccessFigure(const std::vector<experiment::TableRow>& rows, const QStr
                        QString* error = nullptr);
 bool saveActionsFigure(const std::vector<experiment::CellResult>& cells, const QString& base,
                        QString* error = nullptr);
+/// Where the single-episode figure put its map panel (tests): the figure's size, the panel's
+/// plot area in pixels and the metres its axes span.
+struct EpisodeFigureLayout {
+  int width = 0, height = 0;
+  int mapWidthPx = 0, mapHeightPx = 0;
+  double mapX0 = 0, mapX1 = 0, mapZ0 = 0, mapZ1 = 0;
+};
+/// The map panel's plot area is this wide at least and at most (a very long or deep home).
+constexpr int kMinMapPanelWidth = 120;
+constexpr int kMaxMapPanelWidth = 1400;
 bool saveEpisodeFigure(const experiment::EpisodeTrace& trace, const QString& base,
-                       QString* error = nullptr);
+                       QString* error = nullptr, EpisodeFigureLayout* layout = nullptr);
 /// (d) a learning curve: training success and genuine success per `window` episodes with the
 /// greedy evaluations, and the median elementary actions per window (log scale).
 bool saveLearningCurveFigure(const std::vector<experiment::TrainRow>& rows, int window,

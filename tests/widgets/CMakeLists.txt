@@ -18,3 +18,7 @@ toponav_test(test_tune_dialog
   SOURCES test_tune_dialog.cpp
   DEPS toponav::widgets Qt6::Widgets Qt6::Test
   LABELS gui)
+toponav_test(test_export
+  SOURCES test_export.cpp
+  DEPS toponav::widgets Qt6::Widgets Qt6::Test
+  LABELS gui)

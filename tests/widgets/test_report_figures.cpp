@@ -4,6 +4,7 @@
 
 #include <QImage>
 #include <filesystem>
+#include <utility>
 
 #include "tests/temp_dir.h"
 #include "widgets/report_figures.h"
@@ -103,6 +104,52 @@ TEST(ReportFigures, EpisodeFigureRenders) {
   EpisodeTrace empty;
   EXPECT_FALSE(
       widgets::saveEpisodeFigure(empty, QString::fromStdString((d / "e").string()), &error));
+}
+
+// The map panel is shaped like the home and spans it with equal metres per pixel both ways
+// (it used to squeeze an 8 m deep home into a 27 m tall axis).
+TEST(ReportFigures, EpisodeMapPanelFitsTheHomeWithEqualAxes) {
+  widgets::ensureGuiApplication();
+  const fs::path d = outDir("episode_fit");
+  for (const auto& [cols, rows] :
+       {std::pair{40, 30}, std::pair{80, 30}, std::pair{120, 20}, std::pair{20, 60}}) {
+    EpisodeTrace t;
+    t.rgbWidth = t.rgbHeight = 16;
+    t.rgb.assign(16 * 16 * 3, 128);
+    t.planWidth = cols;
+    t.planHeight = rows;
+    t.plan.assign(std::size_t(cols) * rows, 255);
+    t.planOriginX = 2;
+    t.planOriginZ = -3;
+    t.planCellSize = 0.1;
+    for (int s = 0; s < 10; ++s) {
+      t.trueWorld.emplace_back(2.5 + 0.1 * s, -2.5, 0.0);
+      t.estWorld.emplace_back(2.5 + 0.1 * s, -2.4, 0.0);
+      t.posError.push_back(0.1);
+      t.yawErrorDeg.push_back(0);
+    }
+    widgets::EpisodeFigureLayout l;
+    QString error;
+    ASSERT_TRUE(widgets::saveEpisodeFigure(
+        t, QString::fromStdString((d / ("e" + std::to_string(cols))).string()), &error, &l))
+        << error.toStdString();
+    const double w = 0.1 * cols, h = 0.1 * rows;
+    const double spanX = l.mapX1 - l.mapX0, spanZ = l.mapZ1 - l.mapZ0;
+    SCOPED_TRACE(std::to_string(cols) + "x" + std::to_string(rows));
+    EXPECT_NEAR(spanX / l.mapWidthPx, spanZ / l.mapHeightPx, 0.01 * spanX / l.mapWidthPx);
+    EXPECT_GE(spanX, w - 1e-9);
+    EXPECT_GE(spanZ, h - 1e-9);
+    // The home fills the panel: the longer-than-needed axis is at most a few percent longer
+    // (pixel rounding), unless the panel width hit its bounds.
+    const double wanted = l.mapHeightPx * w / h;
+    const bool bounded = wanted < widgets::kMinMapPanelWidth || wanted > widgets::kMaxMapPanelWidth;
+    if (!bounded) {
+      EXPECT_LE(spanX, 1.05 * w);
+      EXPECT_LE(spanZ, 1.05 * h);
+    }
+    EXPECT_LE(l.mapX0, 2 + 1e-9);
+    EXPECT_GE(l.mapX1, 2 + w - 1e-9);
+  }
 }
 
 TEST(ReportFigures, LearningCurveFigureRenders) {

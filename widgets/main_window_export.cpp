@@ -1,0 +1,77 @@
+// The File ▸ Export menu of MainWindow: every dock as PNG or PDF, the episode as CSV and as the
+// paper's single-episode figure, or all of them into one folder (widgets/episode_export).
+#include <qcustomplot.h>
+
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QMenu>
+#include <QStatusBar>
+
+#include "widgets/drift_plots.h"
+#include "widgets/main_window.h"
+#include "widgets/map_view.h"
+#include "widgets/onboard_view.h"
+#include "widgets/report_figures.h"
+
+namespace toponav::widgets {
+
+void MainWindow::buildExportMenu(QMenu* file) {
+  QMenu* m = file->addMenu(tr("&Export"));
+  m->addAction(tr("&All to folder…"), QKeySequence(Qt::CTRL | Qt::Key_E), this, [this] {
+    const QString dir = QFileDialog::getExistingDirectory(this, tr("Export into folder"));
+    if (!dir.isEmpty()) exportAllTo(dir);
+  });
+  m->addSeparator();
+  for (const char* what : {"Onboard view", "Map", "Position drift", "Heading error", "Matches",
+                           "Consistency", "Episode figure", "Episode CSV"})
+    m->addAction(tr(what) + tr("…"), this, [this, what] { exportOne(what); });
+}
+
+bool MainWindow::exportAllTo(const QString& dir) {
+  QStringList written;
+  QString error;
+  if (!exportAll(*this, dir, &written, &error)) {
+    showError(tr("Export: %1").arg(error));
+    return false;
+  }
+  statusBar()->showMessage(tr("exported %1 files into %2").arg(written.size()).arg(dir));
+  return true;
+}
+
+void MainWindow::exportOne(const QString& what) {
+  if (!last_ || history_.steps().empty()) {
+    showError(tr("Export: nothing to export: no episode yet"));
+    return;
+  }
+  const bool csv = what == QLatin1String("Episode CSV");
+  const QString path =
+      QFileDialog::getSaveFileName(this, tr("Export %1").arg(what), QString(),
+                                   csv ? tr("CSV (*.csv)") : tr("PNG image (*.png);;PDF (*.pdf)"));
+  if (path.isEmpty()) return;
+  QString error;
+  bool ok = false;
+  if (csv) {
+    ok = saveEpisodeCsv(history_.steps(), path, &error);
+  } else if (what == QLatin1String("Onboard view")) {
+    ok = saveImage(onboard_->frame(), path, &error);
+  } else if (what == QLatin1String("Map")) {
+    ok = saveWidget(*map_, path, &error);
+  } else if (what == QLatin1String("Episode figure")) {
+    // The figure writer always makes both files from one base name.
+    const QFileInfo fi(path);
+    ok = saveEpisodeFigure(traceOf(*last_, history_.steps()),
+                           fi.absolutePath() + "/" + fi.completeBaseName(), &error);
+  } else {
+    const DriftPlots::Row row = what == QLatin1String("Position drift")  ? DriftPlots::PositionRow
+                                : what == QLatin1String("Heading error") ? DriftPlots::HeadingRow
+                                : what == QLatin1String("Matches")       ? DriftPlots::MatchesRow
+                                                                   : DriftPlots::ConsistencyRow;
+    ok = savePlot(*plots_->plot(row), path, &error);
+  }
+  if (!ok)
+    showError(tr("Export: %1").arg(error));
+  else
+    statusBar()->showMessage(tr("exported %1").arg(path));
+}
+
+}  // namespace toponav::widgets
