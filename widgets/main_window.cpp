@@ -99,6 +99,9 @@ MainWindow::MainWindow(QWidget* parent, Preferences prefs) : QMainWindow(parent)
   connect(worker_, &SimWorker::snapshotAvailable, this, &MainWindow::takeSnapshot);
   connect(worker_, &SimWorker::failed, this, &MainWindow::showError);
   connect(worker_, &SimWorker::runningChanged, this, &MainWindow::setRunning);
+  connect(this, &MainWindow::recordRequested, worker_, &SimWorker::startRecording);
+  connect(this, &MainWindow::stopRecordingRequested, worker_, &SimWorker::stopRecording);
+  connect(worker_, &SimWorker::recordingChanged, this, &MainWindow::showRecording);
   thread_.start();
 
   buildToolBar();
@@ -181,16 +184,18 @@ MainWindow::~MainWindow() { stopWorker(); }
 QString MainWindow::shortcutsText() const {
   // Read from the menus themselves, so the list cannot fall behind them.
   QString rows;
-  for (QAction* top : menuBar()->actions()) {
-    if (!top->menu()) continue;
-    const QString menu = top->text().remove('&');
-    for (QAction* a : top->menu()->actions()) {
+  std::function<void(const QMenu*, const QString&)> list = [&](const QMenu* m,
+                                                               const QString& where) {
+    for (QAction* a : m->actions()) {
+      if (a->menu()) list(a->menu(), where + " ▸ " + a->text().remove('&'));
       if (a->shortcut().isEmpty()) continue;
       rows += QStringLiteral("<tr><td><b>%1</b></td><td>%2 ▸ %3</td></tr>")
-                  .arg(a->shortcut().toString(QKeySequence::NativeText).toHtmlEscaped(), menu,
+                  .arg(a->shortcut().toString(QKeySequence::NativeText).toHtmlEscaped(), where,
                        a->text().remove('&').toHtmlEscaped());
     }
-  }
+  };
+  for (QAction* top : menuBar()->actions())
+    if (top->menu()) list(top->menu(), top->text().remove('&'));
   rows +=
       tr("<tr><td><b>wheel, drag</b></td><td>map: zoom, pan</td></tr>"
          "<tr><td><b>click, right click</b></td><td>plots: move the time cursor, follow the "
@@ -219,6 +224,8 @@ TuneDialog* MainWindow::openTuneDialog() {
 void MainWindow::stopWorker() {
   if (!thread_.isRunning()) return;
   worker_->requestStop();  // ends a running macro or run at its next step
+  // Closing finishes a recording (the worker waits for its current command to end).
+  QMetaObject::invokeMethod(worker_, &SimWorker::stopRecording, Qt::BlockingQueuedConnection);
   thread_.quit();
   thread_.wait();
 }

@@ -89,6 +89,14 @@ class MainWindow : public QMainWindow {
   /// File ▸ Export all: every dock and the episode into `dir` (docs/workbench.md); an error is
   /// shown and returned as false.
   bool exportAllTo(const QString& dir);
+  /// File ▸ Record (Ctrl+R, also on the toolbar): records the current episode into a new SQLite
+  /// recording at `path` (empty: asks), from its start; it ends with the episode, at
+  /// stopRecording(), when another run starts, or when the window closes. Asynchronous: the
+  /// title and recordingPath() follow once the worker has opened it (or errorShown()).
+  void startRecording(const QString& path = {});
+  void stopRecording() { emit stopRecordingRequested(); }
+  /// The recording being written (empty: none), as the worker last reported it.
+  QString recordingPath() const { return recording_; }
   OnboardView* onboardView() const { return onboard_; }
   TuningPanel* tuningPanel() const { return tuning_; }
   TimelineBar* timeline() const { return timeline_; }
@@ -119,6 +127,9 @@ class MainWindow : public QMainWindow {
   void openSessionRequested(const QString& path);
   void sessionFileRequested(const QString& path);
   void branchRequested(int step);
+  void recordRequested(const QString& path);
+  void stopRecordingRequested();
+  void recordingChanged(const QString& path);
 
  protected:
   void closeEvent(QCloseEvent* e) override;
@@ -144,6 +155,8 @@ class MainWindow : public QMainWindow {
   void rebuildRecentMenu();
   void showHistoryStep(int step);
   void buildExportMenu(QMenu* file);
+  void buildRecordAction(QMenu* file);
+  void showRecording(const QString& path);
   void exportOne(const QString& what);
 
   QThread thread_;
@@ -164,6 +177,8 @@ class MainWindow : public QMainWindow {
   int loadedSize_ = 0;
   SnapshotPtr last_;
   EpisodeHistory history_;
+  QAction* recordAction_ = nullptr;
+  QString recording_;
   bool running_ = false;
   QString sessionFile_;
   QString sessionName_;

@@ -1,11 +1,13 @@
-// The File ▸ Export menu of MainWindow: every dock as PNG or PDF, the episode as CSV and as the
-// paper's single-episode figure, or all of them into one folder (widgets/episode_export).
+// What MainWindow's File menu keeps of a run: Record (the live run into a SQLite recording, in
+// the worker) and Export (every dock as PNG or PDF, the episode as CSV and as the paper's
+// single-episode figure, or all of them into one folder: widgets/episode_export).
 #include <qcustomplot.h>
 
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QMenu>
 #include <QStatusBar>
+#include <QToolBar>
 
 #include "widgets/drift_plots.h"
 #include "widgets/main_window.h"
@@ -14,6 +16,42 @@
 #include "widgets/report_figures.h"
 
 namespace toponav::widgets {
+
+void MainWindow::buildRecordAction(QMenu* file) {
+  recordAction_ = file->addAction(tr("&Record"), QKeySequence(Qt::CTRL | Qt::Key_R), this, [this] {
+    // The check mark follows the worker (showRecording), not the click.
+    recordAction_->setChecked(!recording_.isEmpty());
+    if (recording_.isEmpty())
+      startRecording();
+    else
+      stopRecording();
+  });
+  recordAction_->setCheckable(true);
+  recordAction_->setToolTip(tr("Record the current episode from its start (Ctrl+R)"));
+  if (auto* bar = findChild<QToolBar*>("episodeToolBar")) bar->addAction(recordAction_);
+}
+
+void MainWindow::startRecording(const QString& path) {
+  if (!last_) {
+    showError(tr("Record: load a scene or open a session first"));
+    return;
+  }
+  QString file = path;
+  if (file.isEmpty())
+    file = QFileDialog::getSaveFileName(this, tr("Record into"), QString(),
+                                        tr("Recordings (*.sqlite)"));
+  if (!file.isEmpty()) emit recordRequested(file);
+}
+
+void MainWindow::showRecording(const QString& path) {
+  const bool stopped = path.isEmpty() && !recording_.isEmpty();
+  if (stopped) statusBar()->showMessage(tr("Recorded %1").arg(recording_));
+  recording_ = path;
+  if (recordAction_) recordAction_->setChecked(!path.isEmpty());
+  if (!path.isEmpty()) statusBar()->showMessage(tr("Recording into %1").arg(path));
+  updateTitle();
+  emit recordingChanged(path);
+}
 
 void MainWindow::buildExportMenu(QMenu* file) {
   QMenu* m = file->addMenu(tr("&Export"));

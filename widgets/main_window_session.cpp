@@ -50,6 +50,7 @@ void MainWindow::buildFileMenu() {
   m->addAction(tr("Save session &as…"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S), this,
                [this] { saveSessionAs(); });
   m->addSeparator();
+  buildRecordAction(m);
   buildExportMenu(m);
   m->addSeparator();
   m->addAction(tr("&Quit"), QKeySequence(Qt::CTRL | Qt::Key_Q), this, &QWidget::close);
@@ -171,7 +172,10 @@ void MainWindow::updateTitle() {
   QString name = sessionName_;
   if (name.isEmpty())
     name = sessionFile_.isEmpty() ? tr("untitled") : QFileInfo(sessionFile_).completeBaseName();
-  setWindowTitle(tr("%1[*] — toponav workbench").arg(name));
+  const QString rec = recording_.isEmpty()
+                          ? QString()
+                          : tr(" ● recording %1").arg(QFileInfo(recording_).fileName());
+  setWindowTitle(tr("%1[*]%2 — toponav workbench").arg(name, rec));
 }
 
 void MainWindow::addRecent(const QString& file) {

@@ -168,7 +168,9 @@ bool SimWorker::start(const session::Session& s, const QString& file, int upTo,
     emit failed(QStringLiteral("%1: %2").arg(what, QString::fromUtf8(ex.what())));
     return false;
   }
+  endRecording(false, QStringLiteral("another run started"));
   run_ = std::move(run);
+  records_.assign(1, run_->last());
   plan_ = makePlan(run_->simulator().navGrid());
   session_ = s;
   file_ = file;
@@ -318,6 +320,14 @@ void SimWorker::setTuning(const Tuning& t) {
   // The run dropped this episode's later events: it has branched.
   session_.tuning = run_->session().tuning;
   session_.recording.clear();
+  if (recorder_ && !session_.tuning.empty()) {
+    try {
+      recorder_->appendTuning(session_.tuning.back());
+    } catch (const std::exception& ex) {
+      emit failed(QStringLiteral("Recording stopped: %1").arg(ex.what()));
+      endRecording(false, {});
+    }
+  }
   nextEvent_ = session_.tuning.size();
   shared_.reset();
   marks_.push_back({run_->last().step + 1, joined(changes)});
@@ -342,6 +352,7 @@ bool SimWorker::ready() {
 
 bool SimWorker::advance() {
   if (stop_ || !run_->step()) return false;
+  recordStep();
   playedEvents();
   sample();
   return true;
@@ -541,6 +552,7 @@ void SimWorker::publish() {
   snap->sessionOpened = opened_;
   snap->tuning = tuning_;
   snap->tuningFromSession = tuningFromSession_;
+  snap->recording = recordingPath_;
   snap->samples = std::move(unsent_);
   unsent_.clear();
   if (mailbox_.put(std::move(snap))) emit snapshotAvailable();

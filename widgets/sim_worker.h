@@ -25,8 +25,10 @@
 class QTimer;
 
 namespace toponav::session {
+class RecordingWriter;
 class SessionRun;
-}
+struct StepRecord;
+}  // namespace toponav::session
 
 namespace toponav::widgets {
 
@@ -67,11 +69,19 @@ class SimWorker : public QObject {
   /// Steps at `stepsPerSecond` (<= 0: as fast as possible) until pause() or the end.
   void run(double stepsPerSecond);
   void pause();
+  /// Records the current episode into a new SQLite recording at `path` (core/session/
+  /// recording): its steps so far at once, then every step and tuning change as it happens.
+  /// It ends with the episode, at stopRecording(), or when another run starts (a new episode,
+  /// a session, a branch); the session then names it, so that saving and reopening scrubs it.
+  void startRecording(const QString& path);
+  void stopRecording();
 
  signals:
   void snapshotAvailable();
   void failed(const QString& message);
   void runningChanged(bool running);
+  /// The recording now being written; empty when none.
+  void recordingChanged(const QString& path);
 
  private:
   bool ready();
@@ -85,6 +95,9 @@ class SimWorker : public QObject {
   void sample();
   void publish();
   void stopRun();
+  void recordStep();  ///< after a step: into records_, and into the recording if one is open
+  /// Closes the recording; `keep`: the session names it (it describes the current run).
+  void endRecording(bool keep, const QString& why);
 
   std::unique_ptr<session::SessionRun> run_;
   std::shared_ptr<const FloorPlan> plan_;
@@ -109,6 +122,9 @@ class SimWorker : public QObject {
   double stepsPerSecond_ = 0;
   double owed_ = 0;  ///< steps due but not yet made while running
   std::atomic<bool> stop_{false};
+  std::vector<session::StepRecord> records_;  ///< every step of the current run, for recording
+  std::unique_ptr<session::RecordingWriter> recorder_;
+  QString recordingPath_;
 };
 
 }  // namespace toponav::widgets

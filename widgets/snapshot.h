@@ -142,6 +142,7 @@ struct FrameSnapshot {
   int sessionOpened = 0;      ///< increments with every session opened from a file
   Tuning tuning;              ///< in effect now (the panel's, or a session event's)
   int tuningFromSession = 0;  ///< increments when a session event (not the panel) set `tuning`
+  QString recording;          ///< the recording being written (empty: none)
 };
 using SnapshotPtr = std::shared_ptr<const FrameSnapshot>;
 

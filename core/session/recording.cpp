@@ -127,7 +127,9 @@ RecordingWriter::RecordingWriter(const std::string& path, const Session& session
       {"format", "toponav recording"},
       {"schema", std::to_string(kRecordingSchema)},
       {"session", sessionToJson(session).dump()},
-      {"session_file", fs::absolute(sessionFile).lexically_normal().string()}};
+      {"session_file", sessionFile.empty()
+                           ? std::string()
+                           : fs::absolute(sessionFile).lexically_normal().string()}};
   for (const auto& [k, v] : rows) {
     sqlite3_reset(st.get());
     st.bind(1, k);

@@ -21,7 +21,8 @@ namespace toponav::session {
 class RecordingWriter {
  public:
   /// Creates the recording at `path` holding `session` (its JSON as run) and `sessionFile` (so
-  /// that its relative paths resolve on replay). LoadError if `path` exists or cannot be made.
+  /// that its relative paths resolve on replay; empty for a session never saved, as in the
+  /// workbench). LoadError if `path` exists or cannot be made.
   RecordingWriter(const std::string& path, const Session& session, const std::string& sessionFile);
   ~RecordingWriter();
   RecordingWriter(const RecordingWriter&) = delete;

@@ -1,15 +1,18 @@
-// File ▸ Export on a real episode: every file is written, the onboard image has the camera's
-// size, and the CSV's columns agree with each other and with the snapshot the window shows.
+// File ▸ Export and Record on a real episode: every file is written, the onboard image has the
+// camera's size, and the CSV's columns agree with each other and with the snapshot the window
+// shows.
 #include <gtest/gtest.h>
 
 #include <QFile>
 #include <QFileInfo>
 #include <QImage>
+#include <QSignalSpy>
 #include <QStringList>
 #include <QTemporaryDir>
 #include <QTextStream>
 #include <cmath>
 
+#include "core/session/recording.h"
 #include "tests/widgets/workbench_test_support.h"
 #include "widgets/episode_export.h"
 #include "widgets/main_window.h"
@@ -107,6 +110,55 @@ TEST(Export, EveryDockAndTheEpisodeAgreeWithTheShownRun) {
   QFile again(dir.filePath("file"));
   ASSERT_TRUE(again.open(QIODevice::ReadOnly));
   EXPECT_EQ(again.readAll(), QByteArray("keep"));
+}
+
+// Record mid-episode: the recording holds every step from 0 (and the tuning change made while
+// it ran), replays identically, and the session names it; an existing file is never replaced.
+TEST(Record, TheLiveRunIsRecordedFromItsStartAndReplaysIdentically) {
+  if (!haveData()) GTEST_SKIP() << "no Sweet Home 3D data";
+  MainWindow w(nullptr, MainWindow::Preferences::Ignore);
+  w.show();
+  w.openScene("2BedroomApartment", 32, 1001);
+  ASSERT_TRUE(waitFor(w, [](const auto& s) { return s.step == 0; }));
+  emit w.stepManyRequested(15);
+  ASSERT_TRUE(waitFor(w, [](const auto& s) { return s.step >= 15 || s.finished; }));
+  QTemporaryDir dir;
+  const QString path = dir.filePath("live.sqlite");
+  QSignalSpy changed(&w, &MainWindow::recordingChanged);
+  w.startRecording(path);
+  ASSERT_TRUE(changed.wait(20000));
+  EXPECT_EQ(w.recordingPath(), QFileInfo(path).absoluteFilePath());
+  EXPECT_NE(w.windowTitle().indexOf("recording live.sqlite"), -1) << w.windowTitle().toStdString();
+
+  toponav::widgets::Tuning t = w.lastSnapshot()->tuning;
+  t.ekf.forwardSd *= 3;
+  w.setTuning(t);
+  const int before = w.lastSnapshot()->step;
+  emit w.stepManyRequested(25);
+  ASSERT_TRUE(waitFor(w, [&](const auto& s) { return s.step >= before + 25 || s.finished; }));
+  const int last = w.lastSnapshot()->step;
+  w.stopRecording();
+  ASSERT_TRUE(waitFor(w, [](const auto& s) { return s.recording.isEmpty(); }));
+  EXPECT_TRUE(w.recordingPath().isEmpty());
+  EXPECT_EQ(w.lastSnapshot()->session->recording, QFileInfo(path).absoluteFilePath().toStdString());
+
+  const toponav::session::Recording rec = toponav::session::readRecording(path.toStdString());
+  ASSERT_EQ(static_cast<int>(rec.steps.size()), last + 1);
+  for (int i = 0; i <= last; ++i) EXPECT_EQ(rec.steps[i].step, i);
+  ASSERT_EQ(rec.session.tuning.size(), 1u);
+  EXPECT_EQ(rec.session.tuning[0].step, before + 1);
+  const toponav::session::ReplayReport rep = toponav::session::replayCheck(rec);
+  EXPECT_TRUE(rep.identical) << rep.divergence;
+  EXPECT_EQ(rep.steps, last + 1);
+
+  // A second recording into the same file is refused, and the first stays as it was.
+  const qint64 size = QFileInfo(path).size();
+  QSignalSpy errors(&w, &MainWindow::errorShown);
+  w.startRecording(path);
+  ASSERT_TRUE(errors.wait(20000));
+  EXPECT_NE(errors.takeFirst().at(0).toString().indexOf("live.sqlite"), -1);
+  EXPECT_TRUE(w.recordingPath().isEmpty());
+  EXPECT_EQ(QFileInfo(path).size(), size);
 }
 
 int main(int argc, char** argv) {

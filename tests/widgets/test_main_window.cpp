@@ -77,7 +77,9 @@ TEST(MainWindow, HelpShortcutsListsEveryKeyOfEveryMenu) {
     }
   }
   EXPECT_GE(keyed, 12);  // step, macro, run, new, tune, open, save, save as, quit, 1-3, fit, help
-  for (const char* key : {"Space", "Ctrl+T", "Ctrl+O", "wheel"})
+  // Submenus too: File ▸ Export ▸ All to folder.
+  for (const char* key :
+       {"Space", "Ctrl+T", "Ctrl+O", "Ctrl+R", "Ctrl+E", "Export ▸ All to folder", "wheel"})
     EXPECT_TRUE(text.contains(QString::fromUtf8(key))) << key;
 }
 
