@@ -102,9 +102,41 @@ DriftPlots::DriftPlots(QWidget* parent) : QWidget(parent) {
 
 int DriftPlots::pointCount(Row r) const { return plots_[r]->graph(0)->dataCount(); }
 
+void DriftPlots::setPinned(std::shared_ptr<const PinnedRun> run) {
+  for (int r = 0; r < kRows; ++r) {
+    QCustomPlot* p = plots_[r];
+    if (names_[r].isEmpty()) names_[r] = p->graph(0)->name();
+    if (pinnedGraphs_[r]) p->removeGraph(pinnedGraphs_[r]);
+    pinnedGraphs_[r] = nullptr;
+    p->graph(0)->setName(run ? tr("B: ") + names_[r] : names_[r]);
+  }
+  pinnedLast_ = 0;
+  if (run) {
+    const QColor grey(130, 130, 130);
+    for (int r = 0; r < kRows; ++r)
+      pinnedGraphs_[r] =
+          addLine(plots_[r], tr("A: ") + names_[r] + ", " + run->name, grey, Qt::SolidLine);
+    for (const StepSample& m : run->steps) {
+      const double x = m.step;
+      pinnedGraphs_[PositionRow]->addData(x, m.posError);
+      pinnedGraphs_[HeadingRow]->addData(x, m.yawErrorDeg);
+      pinnedGraphs_[MatchesRow]->addData(x, m.matches);
+      pinnedGraphs_[ConsistencyRow]->addData(
+          x, std::isnan(m.nees) ? m.nees : std::clamp(m.nees, 1e-3, 1e7));
+      pinnedLast_ = m.step;
+    }
+  }
+  for (QCustomPlot* p : plots_) {
+    p->xAxis->setRange(0, std::max({10, lastStep_, pinnedLast_}));
+    p->replot(QCustomPlot::rpQueuedReplot);
+  }
+}
+
 void DriftPlots::clear() {
   for (QCustomPlot* p : plots_)
-    for (int g = 0; g < p->graphCount(); ++g) p->graph(g)->data()->clear();
+    for (int g = 0; g < p->graphCount(); ++g)
+      if (std::find(pinnedGraphs_.begin(), pinnedGraphs_.end(), p->graph(g)) == pinnedGraphs_.end())
+        p->graph(g)->data()->clear();
   for (QCPAbstractItem* it : markItems_) it->parentPlot()->removeItem(it);
   markItems_.clear();
   markSteps_.clear();
@@ -203,7 +235,7 @@ void DriftPlots::show(SnapshotPtr s) {
   }
   for (std::size_t i = markSteps_.size(); i < s->marks.size(); ++i) addMark(s->marks[i]);
   for (QCustomPlot* p : plots_) {
-    p->xAxis->setRange(0, std::max(10, lastStep_));
+    p->xAxis->setRange(0, std::max({10, lastStep_, pinnedLast_}));
     if (p == cons) {
       bool found = false;
       QCPRange y(0.1, 20.0);  // the band is always in view

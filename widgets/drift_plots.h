@@ -10,12 +10,14 @@
 #include <QRectF>
 #include <QWidget>
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "widgets/snapshot.h"
 
 class QCustomPlot;
 class QCPAbstractItem;
+class QCPGraph;
 class QCPItemStraightLine;
 class QCPItemText;
 
@@ -37,6 +39,11 @@ class DriftPlots : public QWidget {
   std::vector<QRectF> markLabelRects() const;
   /// Writes the rows as one PNG; false if it cannot.
   bool savePng(const QString& path, int width, int height) const;
+  /// Draws `run`'s position and heading error, matches and NEES beside the current run's, whose
+  /// curves are then named "B: …" (null: none).
+  void setPinned(std::shared_ptr<const PinnedRun> run);
+  /// The pinned run's curve in row `r` (null when none is pinned).
+  QCPGraph* pinnedGraph(Row r) const { return pinnedGraphs_[r]; }
 
  public slots:
   void show(toponav::widgets::SnapshotPtr snapshot);
@@ -54,6 +61,9 @@ class DriftPlots : public QWidget {
 
   std::array<QCustomPlot*, kRows> plots_{};
   std::array<QCPItemStraightLine*, kRows> cursors_{};
+  std::array<QCPGraph*, kRows> pinnedGraphs_{};
+  std::array<QString, kRows> names_;  ///< each row's first curve, unprefixed
+  int pinnedLast_ = 0;                ///< the pinned run's last step
   std::vector<QCPAbstractItem*> markItems_;
   std::vector<int> markSteps_;
   std::vector<QCPItemText*> labels_;  // one per distinct mark step, ascending

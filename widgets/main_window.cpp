@@ -167,6 +167,11 @@ void MainWindow::buildToolBar() {
   agentMenu->addSeparator();
   agentMenu->addAction(tr("&Tune on this session..."), QKeySequence(Qt::CTRL | Qt::Key_T), this,
                        [this] { openTuneDialog(); });
+  agentMenu->addSeparator();
+  agentMenu->addAction(tr("&Pin as A"), QKeySequence(Qt::CTRL | Qt::Key_P), this,
+                       [this] { pinAsA(); });
+  agentMenu->addAction(tr("&Clear A"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_P), this,
+                       [this] { clearPinned(); });
   bar->addSeparator();
   bar->addWidget(new QLabel(tr(" speed "), bar));
   speed_ = new QDoubleSpinBox(bar);

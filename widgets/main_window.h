@@ -95,6 +95,12 @@ class MainWindow : public QMainWindow {
   /// title and recordingPath() follow once the worker has opened it (or errorShown()).
   void startRecording(const QString& path = {});
   void stopRecording() { emit stopRecordingRequested(); }
+  /// Episode ▸ Pin as A (Ctrl+P): the shown run becomes "A", drawn beside every later run ("B":
+  /// a branch, another condition or tuning, an opened recording) on the map, the drift plots
+  /// and the timeline, until Clear A (Ctrl+Shift+P). False (an error shown) before an episode.
+  bool pinAsA();
+  void clearPinned();
+  std::shared_ptr<const PinnedRun> pinned() const { return pinned_; }
   /// The recording being written (empty: none), as the worker last reported it.
   QString recordingPath() const { return recording_; }
   OnboardView* onboardView() const { return onboard_; }
@@ -179,6 +185,7 @@ class MainWindow : public QMainWindow {
   EpisodeHistory history_;
   QAction* recordAction_ = nullptr;
   QString recording_;
+  std::shared_ptr<const PinnedRun> pinned_;
   bool running_ = false;
   QString sessionFile_;
   QString sessionName_;

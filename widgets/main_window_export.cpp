@@ -1,6 +1,6 @@
-// What MainWindow's File menu keeps of a run: Record (the live run into a SQLite recording, in
-// the worker) and Export (every dock as PNG or PDF, the episode as CSV and as the paper's
-// single-episode figure, or all of them into one folder: widgets/episode_export).
+// What MainWindow keeps of a run: Record (the live run into a SQLite recording, in the worker),
+// Export (every dock as PNG or PDF, the episode as CSV and as the paper's single-episode figure,
+// or all of them into one folder: widgets/episode_export) and Pin as A (compare two runs).
 #include <qcustomplot.h>
 
 #include <QFileDialog>
@@ -14,8 +14,35 @@
 #include "widgets/map_view.h"
 #include "widgets/onboard_view.h"
 #include "widgets/report_figures.h"
+#include "widgets/timeline_bar.h"
 
 namespace toponav::widgets {
+
+bool MainWindow::pinAsA() {
+  if (!last_ || history_.steps().empty()) {
+    showError(tr("Pin as A: no episode yet"));
+    return false;
+  }
+  auto run = std::make_shared<PinnedRun>();
+  run->steps = history_.steps();
+  run->name = tr("%1, seed %2, %3 steps")
+                  .arg(QString::fromStdString(last_->settings.condition))
+                  .arg(last_->seed)
+                  .arg(run->steps.back().step);
+  pinned_ = run;
+  map_->setPinned(pinned_);
+  plots_->setPinned(pinned_);
+  timeline_->setPinnedLength(run->steps.back().step);
+  statusBar()->showMessage(tr("Pinned as A: %1").arg(run->name));
+  return true;
+}
+
+void MainWindow::clearPinned() {
+  pinned_.reset();
+  map_->setPinned(nullptr);
+  plots_->setPinned(nullptr);
+  timeline_->setPinnedLength(-1);
+}
 
 void MainWindow::buildRecordAction(QMenu* file) {
   recordAction_ = file->addAction(tr("&Record"), QKeySequence(Qt::CTRL | Qt::Key_R), this, [this] {

@@ -14,6 +14,9 @@ const QColor kTrue(20, 120, 220);
 const QColor kEst(230, 90, 20);
 const QColor kGraph(120, 120, 120);
 const QColor kRoute(40, 170, 60);
+// The pinned run "A": paler, so the current run stays in front.
+const QColor kPinnedTrue(110, 200, 255);
+const QColor kPinnedEst(255, 170, 110);
 // χ²(2, 0.95): the 95 % ellipse of a 2-D Gaussian is at sqrt(5.991) σ.
 constexpr double kChi2_95 = 5.991;
 }  // namespace
@@ -43,6 +46,18 @@ void MapView::show(SnapshotPtr s) {
     estPoses_.push_back(m.estWorld);
   }
   snap_ = std::move(s);
+  update();
+}
+
+void MapView::setPinned(std::shared_ptr<const PinnedRun> run) {
+  pinned_ = std::move(run);
+  pinnedTrue_.clear();
+  pinnedEst_.clear();
+  if (pinned_)
+    for (const StepSample& m : pinned_->steps) {
+      pinnedTrue_.push_back({m.trueWorld.x(), m.trueWorld.z()});
+      pinnedEst_.push_back({m.estWorld.x(), m.estWorld.z()});
+    }
   update();
 }
 
@@ -167,6 +182,12 @@ void MapView::paintEvent(QPaintEvent*) {
   p.setBrush(Qt::NoBrush);
   // A view step draws the paths up to it only.
   const int shown = viewStep_ >= 0 ? indexOf(viewStep_) + 1 : int(truePath_.size());
+  if (pinned_) {
+    p.setPen(QPen(kPinnedTrue, 2));
+    p.drawPolyline(t.map(QPolygonF(pinnedTrue_)));
+    p.setPen(QPen(kPinnedEst, 2, Qt::DashLine));
+    p.drawPolyline(t.map(QPolygonF(pinnedEst_)));
+  }
   p.setPen(QPen(kTrue, 2));
   p.drawPolyline(t.map(QPolygonF(truePath_.mid(0, shown))));
   p.setPen(QPen(kEst, 2, Qt::DashLine));
@@ -216,7 +237,12 @@ void MapView::paintEvent(QPaintEvent*) {
   p.setFont(small);
   const QFontMetrics fm(small);
   const int lh = fm.height() + 2;
-  QRect box(8, 8, 150, 7 * lh + 8);
+  const int rows = pinned_ ? 9 : 7;
+  const QString b = pinned_ ? tr("B: ") : QString();
+  int boxWidth = 150;
+  if (pinned_)
+    boxWidth = std::max(boxWidth, 44 + fm.horizontalAdvance(tr("A: true path, ") + pinned_->name));
+  QRect box(8, 8, boxWidth, rows * lh + 8);
   p.setPen(Qt::NoPen);
   p.setBrush(QColor(255, 255, 255, 215));
   p.drawRoundedRect(box, 4, 4);
@@ -232,13 +258,18 @@ void MapView::paintEvent(QPaintEvent*) {
     p.setPen(Qt::black);
     p.drawText(box.left() + 36, y + fm.ascent() / 2 - 1, label);
   };
-  row(0, QPen(kTrue, 2), tr("true path"), false);
-  row(1, QPen(kEst, 2, Qt::DashLine), tr("estimate"), false);
-  row(2, QPen(kRoute, 3), tr("planned route"), false);
-  row(3, QPen(kGraph, 1), tr("backbone"), false);
-  row(4, QPen(QColor(150, 90, 200), 1), tr("object node"), true);
-  row(5, QPen(QColor(240, 40, 160), 1), tr("object node: a target"), true);
-  row(6, QPen(QColor(255, 200, 0), 1), tr("true target (current)"), true);
+  int r = 0;
+  row(r++, QPen(kTrue, 2), b + tr("true path"), false);
+  row(r++, QPen(kEst, 2, Qt::DashLine), b + tr("estimate"), false);
+  if (pinned_) {
+    row(r++, QPen(kPinnedTrue, 2), tr("A: true path, ") + pinned_->name, false);
+    row(r++, QPen(kPinnedEst, 2, Qt::DashLine), tr("A: estimate"), false);
+  }
+  row(r++, QPen(kRoute, 3), tr("planned route"), false);
+  row(r++, QPen(kGraph, 1), tr("backbone"), false);
+  row(r++, QPen(QColor(150, 90, 200), 1), tr("object node"), true);
+  row(r++, QPen(QColor(240, 40, 160), 1), tr("object node: a target"), true);
+  row(r++, QPen(QColor(255, 200, 0), 1), tr("true target (current)"), true);
 }
 
 void MapView::wheelEvent(QWheelEvent* e) {

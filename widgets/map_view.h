@@ -9,6 +9,7 @@
 #include <QPointF>
 #include <QVector>
 #include <QWidget>
+#include <memory>
 
 #include "widgets/snapshot.h"
 
@@ -20,6 +21,8 @@ class MapView : public QWidget {
   explicit MapView(QWidget* parent = nullptr);
   int truePathSize() const { return static_cast<int>(truePath_.size()); }
   int estimatedPathSize() const { return static_cast<int>(estPath_.size()); }
+  /// Points of the pinned run's path (0: none pinned).
+  int pinnedPathSize() const { return static_cast<int>(pinnedTrue_.size()); }
   /// Zoom factor over the fitted view (1 = whole plan).
   double zoom() const { return zoom_; }
   /// The step shown by the timeline (-1: live).
@@ -35,6 +38,8 @@ class MapView : public QWidget {
   /// Shows step `step` of the history (-1 or a step not held: live).
   void setViewStep(int step);
   void fit();
+  /// Draws `run`'s true and estimated path beside the current one (null: none).
+  void setPinned(std::shared_ptr<const PinnedRun> run);
 
  protected:
   void paintEvent(QPaintEvent*) override;
@@ -50,6 +55,8 @@ class MapView : public QWidget {
   int indexOf(int step) const;  ///< into the paths, or -1
 
   SnapshotPtr snap_;
+  std::shared_ptr<const PinnedRun> pinned_;
+  QVector<QPointF> pinnedTrue_, pinnedEst_;
   int episode_ = -1;
   QVector<QPointF> truePath_, estPath_;      ///< world metres (x, z)
   QVector<int> steps_;                       ///< step of each path point

@@ -52,6 +52,13 @@ struct StepSample {
   char action = '-';          ///< commanded action ('-' at the start)
 };
 
+/// A run pinned as "A" for comparison (Episode ▸ Pin as A): its name and every step; the views
+/// draw it beside the current run, which is then "B".
+struct PinnedRun {
+  QString name;  ///< "full, seed 1000, 2BedroomApartment"
+  std::vector<StepSample> steps;
+};
+
 /// A live tuning change, drawn as a vertical marker in the plots.
 struct TuningMark {
   int step = 0;  ///< the first step that ran with the new values

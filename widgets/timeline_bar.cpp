@@ -52,6 +52,11 @@ TimelineBar::TimelineBar(QWidget* parent) : QWidget(parent) {
 
 int TimelineBar::step() const { return slider_->value(); }
 
+void TimelineBar::setPinnedLength(int steps) {
+  pinned_ = steps;
+  updateState();
+}
+
 void TimelineBar::setLastStep(int last, bool follow) {
   follow = follow || live() || running_;
   last_ = std::max(0, last);
@@ -78,7 +83,9 @@ void TimelineBar::updateState() {
   back_->setEnabled(!running_ && k > 0);
   forward_->setEnabled(!running_ && k < last_);
   branch_->setEnabled(!running_ && k < last_);
-  label_->setText(k == last_ ? tr("step %1 (live)").arg(k) : tr("step %1 of %2").arg(k).arg(last_));
+  QString text = k == last_ ? tr("step %1 (live)").arg(k) : tr("step %1 of %2").arg(k).arg(last_);
+  if (pinned_ >= 0) text = tr("B: %1 · A: %2 steps").arg(text).arg(pinned_);
+  label_->setText(text);
 }
 
 }  // namespace toponav::widgets

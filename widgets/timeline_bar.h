@@ -32,6 +32,8 @@ class TimelineBar : public QWidget {
   void setRunning(bool running);
   /// Shows step `k` (clamped to 0..N) as if the user had chosen it.
   void showStep(int k);
+  /// The pinned run's length beside the current one (-1: none pinned).
+  void setPinnedLength(int steps);
 
  signals:
   void stepChosen(int step);
@@ -46,6 +48,7 @@ class TimelineBar : public QWidget {
   QLabel* label_ = nullptr;
   QPushButton* branch_ = nullptr;
   int last_ = 0;
+  int pinned_ = -1;
   bool running_ = false;
 };
 

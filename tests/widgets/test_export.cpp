@@ -1,11 +1,13 @@
-// File ▸ Export and Record on a real episode: every file is written, the onboard image has the
-// camera's size, and the CSV's columns agree with each other and with the snapshot the window
-// shows.
+// File ▸ Export, Record and Pin as A on a real episode: every file is written, the onboard image
+// has the camera's size, and the CSV's columns agree with each other and with the snapshot the
+// window shows.
 #include <gtest/gtest.h>
+#include <qcustomplot.h>
 
 #include <QFile>
 #include <QFileInfo>
 #include <QImage>
+#include <QLabel>
 #include <QSignalSpy>
 #include <QStringList>
 #include <QTemporaryDir>
@@ -14,13 +16,16 @@
 
 #include "core/session/recording.h"
 #include "tests/widgets/workbench_test_support.h"
+#include "widgets/drift_plots.h"
 #include "widgets/episode_export.h"
 #include "widgets/main_window.h"
 #include "widgets/map_view.h"
+#include "widgets/timeline_bar.h"
 
 namespace {
 using toponav::test::haveData;
 using toponav::test::waitFor;
+using toponav::widgets::DriftPlots;
 using toponav::widgets::MainWindow;
 
 double wrapDeg(double d) {
@@ -159,6 +164,44 @@ TEST(Record, TheLiveRunIsRecordedFromItsStartAndReplaysIdentically) {
   EXPECT_NE(errors.takeFirst().at(0).toString().indexOf("live.sqlite"), -1);
   EXPECT_TRUE(w.recordingPath().isEmpty());
   EXPECT_EQ(QFileInfo(path).size(), size);
+}
+
+// Pin as A, then run another episode: both runs are drawn, named A and B, with A's own steps.
+TEST(Compare, APinnedRunIsDrawnBesideTheNextOne) {
+  if (!haveData()) GTEST_SKIP() << "no Sweet Home 3D data";
+  MainWindow w(nullptr, MainWindow::Preferences::Ignore);
+  EXPECT_FALSE(w.pinAsA());  // nothing to pin yet: an error, no crash
+  w.show();
+  w.openScene("2BedroomApartment", 32, 1002);
+  ASSERT_TRUE(waitFor(w, [](const auto& s) { return s.step == 0; }));
+  emit w.stepManyRequested(20);
+  ASSERT_TRUE(waitFor(w, [](const auto& s) { return s.step >= 20 || s.finished; }));
+  const int stepsA = w.lastSnapshot()->step;
+  const double lastErrorA = w.history().steps().back().posError;
+  ASSERT_TRUE(w.pinAsA());
+  ASSERT_TRUE(w.pinned());
+  EXPECT_NE(w.pinned()->name.indexOf("seed 1002"), -1);
+
+  w.newEpisode();  // seed from the panel: another episode
+  ASSERT_TRUE(waitFor(w, [&](const auto& s) { return s.step == 0 && s.seed != 1002; }));
+  emit w.stepManyRequested(7);
+  ASSERT_TRUE(waitFor(w, [](const auto& s) { return s.step >= 7 || s.finished; }));
+  EXPECT_EQ(w.mapView()->pinnedPathSize(), stepsA + 1);
+  EXPECT_EQ(w.mapView()->truePathSize(), w.lastSnapshot()->step + 1);
+  DriftPlots* plots = w.driftPlots();
+  QCPGraph* a = plots->pinnedGraph(DriftPlots::PositionRow);
+  ASSERT_NE(a, nullptr);
+  EXPECT_EQ(a->dataCount(), stepsA + 1);
+  EXPECT_DOUBLE_EQ((a->data()->constEnd() - 1)->value, lastErrorA);
+  EXPECT_TRUE(a->name().startsWith("A: "));
+  EXPECT_TRUE(plots->plot(DriftPlots::PositionRow)->graph(0)->name().startsWith("B: "));
+  EXPECT_EQ(plots->pointCount(DriftPlots::PositionRow), w.lastSnapshot()->step + 1);
+  EXPECT_NE(w.timeline()->findChild<QLabel*>()->text().indexOf(QString("A: %1").arg(stepsA)), -1);
+
+  w.clearPinned();
+  EXPECT_EQ(plots->pinnedGraph(DriftPlots::PositionRow), nullptr);
+  EXPECT_EQ(w.mapView()->pinnedPathSize(), 0);
+  EXPECT_FALSE(plots->plot(DriftPlots::PositionRow)->graph(0)->name().startsWith("B: "));
 }
 
 int main(int argc, char** argv) {
