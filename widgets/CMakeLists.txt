@@ -2,6 +2,7 @@ set(CMAKE_AUTOMOC ON)
 find_package(QCustomPlotQt6 REQUIRED)
 add_library(toponav_widgets STATIC
   drift_plots.cpp drift_plots.h
+  evaluate_dock.cpp evaluate_dock.h
   episode_export.cpp episode_export.h
   main_window.cpp main_window.h main_window_session.cpp main_window_export.cpp
   map_view.cpp map_view.h
@@ -17,3 +18,5 @@ add_library(toponav::widgets ALIAS toponav_widgets)
 target_include_directories(toponav_widgets PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(toponav_widgets PUBLIC toponav::experiment toponav::session Qt6::Widgets
   QCustomPlotQt6::QCustomPlotQt6)
+# The Evaluate dock's children run the CLI; a test or a build-tree run finds it here.
+target_compile_definitions(toponav_widgets PRIVATE TOPONAV_CLI_BUILD_PATH="$<TARGET_FILE:toponav>")

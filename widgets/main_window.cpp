@@ -18,6 +18,7 @@
 #include "core/common/paths.h"
 #include "core/common/version.h"
 #include "widgets/drift_plots.h"
+#include "widgets/evaluate_dock.h"
 #include "widgets/map_view.h"
 #include "widgets/onboard_view.h"
 #include "widgets/timeline_bar.h"
@@ -70,6 +71,11 @@ MainWindow::MainWindow(QWidget* parent, Preferences prefs) : QMainWindow(parent)
   splitDockWidget(plotDock, tuningDock, Qt::Horizontal);
   resizeDocks({viewDock, mapDock, plotDock, tuningDock}, {320, 440, 370, 370}, Qt::Horizontal);
   resizeDocks({viewDock, summaryDock}, {380, 420}, Qt::Vertical);
+  evaluate_ = new EvaluateDock(this);
+  QDockWidget* evaluateDock = dock(this, tr("Evaluate"), "evaluateDock", evaluate_);
+  tabifyDockWidget(summaryDock, evaluateDock);
+  summaryDock->raise();
+  connectEvaluateDock();
   timeline_ = new TimelineBar(this);
   // A bottom bar, not a dock: it keeps its own height while the docks share the rest.
   auto* timelineBar = new QToolBar(tr("Timeline"), this);
@@ -115,7 +121,7 @@ MainWindow::MainWindow(QWidget* parent, Preferences prefs) : QMainWindow(parent)
                       [this] { onboard_->setChannel(OnboardView::Channel::Ids); });
   viewMenu->addAction(tr("&Fit map"), QKeySequence(Qt::Key_F), map_, &MapView::fit);
   viewMenu->addSeparator();
-  for (QDockWidget* d : {viewDock, summaryDock, mapDock, plotDock, tuningDock})
+  for (QDockWidget* d : {viewDock, summaryDock, evaluateDock, mapDock, plotDock, tuningDock})
     viewMenu->addAction(d->toggleViewAction());
   viewMenu->addAction(timelineBar->toggleViewAction());
   auto* helpMenu = menuBar()->addMenu(tr("&Help"));

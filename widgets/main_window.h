@@ -18,6 +18,7 @@ class QMenu;
 namespace toponav::widgets {
 
 class DriftPlots;
+class EvaluateDock;
 class MapView;
 class OnboardView;
 class TimelineBar;
@@ -106,6 +107,7 @@ class MainWindow : public QMainWindow {
   OnboardView* onboardView() const { return onboard_; }
   TuningPanel* tuningPanel() const { return tuning_; }
   TimelineBar* timeline() const { return timeline_; }
+  EvaluateDock* evaluateDock() const { return evaluate_; }
   /// The worker object (it lives in the worker thread: connect to it, do not call it).
   SimWorker* worker() const { return worker_; }
 
@@ -162,6 +164,7 @@ class MainWindow : public QMainWindow {
   void showHistoryStep(int step);
   void buildExportMenu(QMenu* file);
   void buildRecordAction(QMenu* file);
+  void connectEvaluateDock();
   void showRecording(const QString& path);
   void exportOne(const QString& what);
 
@@ -176,6 +179,7 @@ class MainWindow : public QMainWindow {
   QDoubleSpinBox* speed_ = nullptr;
   TuningPanel* tuning_ = nullptr;
   TimelineBar* timeline_ = nullptr;
+  EvaluateDock* evaluate_ = nullptr;
   QMenu* recentMenu_ = nullptr;
   std::function<UnsavedChoice()> askUnsaved_;
   Preferences prefs_;

@@ -10,11 +10,13 @@
 #include <QToolBar>
 
 #include "widgets/drift_plots.h"
+#include "widgets/evaluate_dock.h"
 #include "widgets/main_window.h"
 #include "widgets/map_view.h"
 #include "widgets/onboard_view.h"
 #include "widgets/report_figures.h"
 #include "widgets/timeline_bar.h"
+#include "widgets/tuning_panel.h"
 
 namespace toponav::widgets {
 
@@ -42,6 +44,26 @@ void MainWindow::clearPinned() {
   map_->setPinned(nullptr);
   plots_->setPinned(nullptr);
   timeline_->setPinnedLength(-1);
+}
+
+void MainWindow::connectEvaluateDock() {
+  // Evaluate runs the shown episode's setting with the panel's tuning.
+  evaluate_->setSettingSource([this] {
+    if (last_ && last_->session)
+      evaluate_->setSetting(*last_->session, last_->sessionFile, tuning_->tuning());
+  });
+  connect(evaluate_, &EvaluateDock::failed, this, &MainWindow::showError);
+  connect(evaluate_, &EvaluateDock::saveRequested, this, [this] {
+    QString f = QFileDialog::getSaveFileName(this, tr("Save the evaluation"), QString(),
+                                             tr("Session and table (*.json)"));
+    if (f.isEmpty()) return;
+    if (f.endsWith(".json")) f.chop(5);
+    QString error;
+    if (evaluate_->save(f, &error))
+      statusBar()->showMessage(tr("Saved %1.json and %1.md").arg(f));
+    else
+      showError(tr("Save the evaluation: %1").arg(error));
+  });
 }
 
 void MainWindow::buildRecordAction(QMenu* file) {

@@ -22,3 +22,8 @@ toponav_test(test_export
   SOURCES test_export.cpp
   DEPS toponav::widgets Qt6::Widgets Qt6::Test
   LABELS gui)
+toponav_test(test_evaluate_dock
+  SOURCES test_evaluate_dock.cpp
+  DEPS toponav::widgets Qt6::Widgets Qt6::Test
+  LABELS gui)
+add_dependencies(test_evaluate_dock toponav)  # the dock's children run the CLI
