@@ -28,7 +28,9 @@ constexpr int kRecentMax = 8;
 QString droppedSession(const QMimeData* m) {
   if (!m || !m->hasUrls()) return {};
   for (const QUrl& u : m->urls())
-    if (u.isLocalFile() && u.toLocalFile().endsWith(QLatin1String(".json"), Qt::CaseInsensitive))
+    if (u.isLocalFile() &&
+        (u.toLocalFile().endsWith(QLatin1String(".json"), Qt::CaseInsensitive) ||
+         u.toLocalFile().endsWith(QLatin1String(".sqlite"), Qt::CaseInsensitive)))
       return u.toLocalFile();
   return {};
 }
@@ -59,7 +61,8 @@ void MainWindow::buildFileMenu() {
 void MainWindow::chooseSession() {
   const QString dir = sessionFile_.isEmpty() ? QString() : QFileInfo(sessionFile_).absolutePath();
   const QString f =
-      QFileDialog::getOpenFileName(this, tr("Open a session"), dir, tr("Sessions (*.json)"));
+      QFileDialog::getOpenFileName(this, tr("Open a session or a recording"), dir,
+                                   tr("Sessions and recordings (*.json *.sqlite);;All files (*)"));
   if (!f.isEmpty()) openSession(f);
 }
 

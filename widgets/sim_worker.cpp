@@ -1,5 +1,6 @@
 #include "widgets/sim_worker.h"
 
+#include <QFile>
 #include <QFileInfo>
 #include <QStringList>
 #include <QTimer>
@@ -20,6 +21,29 @@
 namespace toponav::widgets {
 
 namespace {
+
+/// SQLite's file header: a recording, not a session's JSON.
+bool isRecordingFile(const QString& path) {
+  QFile f(path);
+  return f.open(QIODevice::ReadOnly) && f.read(16) == QByteArray("SQLite format 3\0", 16);
+}
+
+/// The session a recording holds, its relative paths made absolute, naming the recording so
+/// that the run opens at the recording's end.
+session::LoadedSession sessionOfRecording(const std::string& path) {
+  const session::Recording rec = session::readRecording(path);
+  session::LoadedSession l;
+  l.session = rec.session;
+  l.warnings = rec.warnings;
+  auto absolute = [&](std::string& p) {
+    if (!p.empty())
+      p = std::filesystem::absolute(session::resolveSessionPath(rec.sessionFile, p)).string();
+  };
+  if (session::isScenePath(l.session.sim.scene)) absolute(l.session.sim.scene);
+  if (session::isCheckpoint(l.session.policy)) absolute(l.session.policy);
+  l.session.recording = path;
+  return l;
+}
 
 QImage toRgb(const Observation& o) {
   QImage img(o.width(), o.height(), QImage::Format_RGB888);
@@ -229,10 +253,16 @@ void SimWorker::reset(quint64 seed) {
 
 void SimWorker::openSession(const QString& path) {
   stopRun();
-  const QString file = QFileInfo(path).absoluteFilePath();
+  const QString shown = QFileInfo(path).absoluteFilePath();
+  QString file = shown;
   session::LoadedSession l;
   try {
-    l = session::loadSession(file.toStdString());
+    if (isRecordingFile(file)) {
+      l = sessionOfRecording(file.toStdString());
+      file.clear();  // its paths are absolute now: a save asks where (never over the original)
+    } else {
+      l = session::loadSession(file.toStdString());
+    }
   } catch (const std::exception& ex) {
     emit failed(QStringLiteral("Cannot open session: %1").arg(QString::fromUtf8(ex.what())));
     return;
@@ -263,7 +293,7 @@ void SimWorker::openSession(const QString& path) {
       recording.clear();
     }
   }
-  if (!start(s, file, recordedSteps, QStringLiteral("Cannot open session %1").arg(file))) return;
+  if (!start(s, file, recordedSteps, QStringLiteral("Cannot open session %1").arg(shown))) return;
   if (!recording.isEmpty() &&
       (run_->last().step != recordedSteps || run_->last().hash != recordedHash))
     emit failed(QStringLiteral("The re-simulation of %1 diverges from the recording by step %2; "

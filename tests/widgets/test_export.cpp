@@ -156,6 +156,15 @@ TEST(Record, TheLiveRunIsRecordedFromItsStartAndReplaysIdentically) {
   EXPECT_TRUE(rep.identical) << rep.divergence;
   EXPECT_EQ(rep.steps, last + 1);
 
+  // Opened later (File ▸ Open takes the recording itself), it is re-simulated to its end.
+  MainWindow w2(nullptr, MainWindow::Preferences::Ignore);
+  w2.show();
+  w2.openSession(path);
+  ASSERT_TRUE(waitFor(w2, [&](const auto& s) { return s.step == last; }));
+  EXPECT_EQ(w2.history().steps().size(), std::size_t(last + 1));
+  EXPECT_NEAR(w2.lastSnapshot()->trueWorld.x(), w.history().steps()[last].trueWorld.x(), 1e-9);
+  EXPECT_TRUE(w2.sessionFile().isEmpty());  // a save asks where, never over another file
+
   // A second recording into the same file is refused, and the first stays as it was.
   const qint64 size = QFileInfo(path).size();
   QSignalSpy errors(&w, &MainWindow::errorShown);
