@@ -258,12 +258,14 @@ bool EvaluateDock::save(const QString& base, QString* error) const {
     if (error) *error = tr("nothing to save: no evaluation yet");
     return false;
   }
-  const QString json = base + ".json";
-  try {
-    session::Session s = latest_->session;
-    if (!latest_->file.isEmpty())
-      s = session::rebaseSession(s, latest_->file.toStdString(), json.toStdString());
+  auto write = [&](const Result& r, const QString& json) {
+    session::Session s = r.session;
+    if (!r.file.isEmpty()) s = session::rebaseSession(s, r.file.toStdString(), json.toStdString());
     writeJsonFile(json.toStdString(), session::sessionToJson(s));
+  };
+  try {
+    write(*latest_, base + ".json");
+    if (previous_) write(*previous_, base + "_A.json");
   } catch (const std::exception& ex) {
     if (error) *error = QString::fromUtf8(ex.what());
     return false;

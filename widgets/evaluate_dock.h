@@ -48,8 +48,9 @@ class EvaluateDock : public QWidget {
   const experiment::Evaluation* previous() const { return previous_ ? &previous_->eval : nullptr; }
   /// The table shown (markdown): the previous evaluation, the latest and their difference.
   QString tableText() const;
-  /// Writes BASE.json (the latest evaluation's session: K episodes from its first seed) and
-  /// BASE.md (the table); false with *error naming the file if it cannot.
+  /// Writes BASE.json (the latest evaluation's session: K episodes from its first seed), with a
+  /// previous one BASE_A.json (its session), and BASE.md (the table); false with *error naming
+  /// the file if it cannot.
   bool save(const QString& base, QString* error) const;
   /// The toponav executable the children run: $TOPONAV_CLI, else next to this program, else the
   /// build tree's.

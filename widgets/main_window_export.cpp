@@ -60,7 +60,7 @@ void MainWindow::connectEvaluateDock() {
     if (f.endsWith(".json")) f.chop(5);
     QString error;
     if (evaluate_->save(f, &error))
-      statusBar()->showMessage(tr("Saved %1.json and %1.md").arg(f));
+      statusBar()->showMessage(tr("Saved %1.json and %1.md").arg(f), 5000);
     else
       showError(tr("Save the evaluation: %1").arg(error));
   });

@@ -9,6 +9,7 @@
 #include <QTest>
 
 #include "core/experiment/results_table.h"
+#include "core/localization/localizer.h"
 #include "core/session/session.h"
 #include "tests/widgets/workbench_test_support.h"
 #include "widgets/evaluate_dock.h"
@@ -60,6 +61,9 @@ TEST(EvaluateDock, RunsSeedsInChildProcessesAndComparesTwoEvaluations) {
   EXPECT_EQ(loaded.session.episodes, 3);
   EXPECT_EQ(loaded.session.seed, 1000u);
   EXPECT_TRUE(QFile::exists(dir.filePath("eval.md")));
+  const auto a = toponav::session::loadSession(dir.filePath("eval_A.json").toStdString());
+  EXPECT_EQ(a.session.runner.condition, toponav::localization::PoseCondition::GtPose);
+  EXPECT_EQ(loaded.session.runner.condition, toponav::localization::PoseCondition::MotionOnly);
 }
 
 TEST(EvaluateDock, CancelStopsTheChildren) {
