@@ -28,6 +28,31 @@ long cellIndex(double v, double cell) { return static_cast<long>(std::floor(v / 
 using HeapItem = std::pair<double, int>;  // (distance, node): ties go to the lower index
 using MinHeap = std::priority_queue<HeapItem, std::vector<HeapItem>, std::greater<HeapItem>>;
 
+/// Dijkstra over every edge from `from` into `d` (and `prev`, if given); stops once `stop` is
+/// settled (-1: settles every node).
+void dijkstra(const std::vector<BackboneNode>& nodes, int from, int stop, std::vector<double>& d,
+              std::vector<int>* prev) {
+  d.assign(nodes.size(), kInf);
+  if (prev) prev->assign(nodes.size(), -1);
+  MinHeap heap;
+  d[from] = 0.0;
+  heap.push({0.0, from});
+  while (!heap.empty()) {
+    const auto [du, u] = heap.top();
+    heap.pop();
+    if (du > d[u]) continue;
+    if (u == stop) break;
+    for (const Edge& e : nodes[u].edges) {
+      const double nd = du + e.length;
+      if (nd < d[e.to]) {
+        d[e.to] = nd;
+        if (prev) (*prev)[e.to] = u;
+        heap.push({nd, e.to});
+      }
+    }
+  }
+}
+
 }  // namespace
 
 TopologicalMap::TopologicalMap(const MapConfig& config) : config_(config) { clear(); }
@@ -211,25 +236,9 @@ std::vector<int> TopologicalMap::shortestPath(int from, int to, double* length) 
                      nodeCount());
     return {};
   }
-  std::vector<double> d(nodes_.size(), kInf);
-  std::vector<int> prev(nodes_.size(), -1);
-  MinHeap heap;
-  d[from] = 0.0;
-  heap.push({0.0, from});
-  while (!heap.empty()) {
-    const auto [du, u] = heap.top();
-    heap.pop();
-    if (du > d[u]) continue;
-    if (u == to) break;
-    for (const Edge& e : nodes_[u].edges) {
-      const double nd = du + e.length;
-      if (nd < d[e.to]) {
-        d[e.to] = nd;
-        prev[e.to] = u;
-        heap.push({nd, e.to});
-      }
-    }
-  }
+  std::vector<double> d;
+  std::vector<int> prev;
+  dijkstra(nodes_, from, to, d, &prev);
   if (!std::isfinite(d[to])) return {};
   std::vector<int> path;
   for (int v = to; v != -1; v = prev[v]) path.push_back(v);
@@ -244,21 +253,7 @@ std::vector<double> TopologicalMap::distancesFrom(int from) const {
     TOPONAV_LOG_WARN("distancesFrom: node {} is not in a map of {} nodes", from, nodeCount());
     return d;
   }
-  MinHeap heap;
-  d[from] = 0.0;
-  heap.push({0.0, from});
-  while (!heap.empty()) {
-    const auto [du, u] = heap.top();
-    heap.pop();
-    if (du > d[u]) continue;
-    for (const Edge& e : nodes_[u].edges) {
-      const double nd = du + e.length;
-      if (nd < d[e.to]) {
-        d[e.to] = nd;
-        heap.push({nd, e.to});
-      }
-    }
-  }
+  dijkstra(nodes_, from, -1, d, nullptr);
   return d;
 }
 
