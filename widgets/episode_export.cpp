@@ -12,12 +12,14 @@
 #include <QWidget>
 #include <cmath>
 #include <cstring>
+#include <utility>
 
 #include "widgets/drift_plots.h"
 #include "widgets/main_window.h"
 #include "widgets/map_view.h"
 #include "widgets/onboard_view.h"
 #include "widgets/report_figures.h"
+#include "widgets/tuning_panel.h"
 
 namespace toponav::widgets {
 
@@ -155,7 +157,8 @@ bool savePlot(QCustomPlot& plot, const QString& path, QString* error) {
 }
 
 QStringList exportFileNames() {
-  QStringList names{"onboard.png", "onboard.pdf", "map.png", "map.pdf"};
+  QStringList names{"onboard.png", "onboard.pdf", "map.png",    "map.pdf",
+                    "summary.png", "summary.pdf", "tuning.png", "tuning.pdf"};
   for (const char* row : kRowNames)
     names << QStringLiteral("drift_%1.png").arg(row) << QStringLiteral("drift_%1.pdf").arg(row);
   names << "episode.png"
@@ -181,6 +184,13 @@ bool exportAll(MainWindow& w, const QString& dir, QStringList* written, QString*
     const QString map = d.filePath(QStringLiteral("map.%1").arg(ext));
     if (!saveWidget(*w.mapView(), map, error)) return false;
     done(QFileInfo(map).fileName());
+    // The text docks as shown: the episode summary and the tuning in effect.
+    for (const auto& [name, widget] : {std::pair<const char*, QWidget*>{"summary", w.summaryView()},
+                                       {"tuning", w.tuningPanel()}}) {
+      const QString f = d.filePath(QStringLiteral("%1.%2").arg(name, ext));
+      if (!saveWidget(*widget, f, error)) return false;
+      done(QFileInfo(f).fileName());
+    }
   }
   for (int r = 0; r < DriftPlots::kRows; ++r)
     for (const char* ext : {"png", "pdf"}) {

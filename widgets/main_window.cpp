@@ -192,6 +192,8 @@ void MainWindow::buildToolBar() {
 
 MainWindow::~MainWindow() { stopWorker(); }
 
+QWidget* MainWindow::summaryView() const { return summary_; }
+
 QString MainWindow::shortcutsText() const {
   // Read from the menus themselves, so the list cannot fall behind them.
   QString rows;

@@ -106,6 +106,8 @@ class MainWindow : public QMainWindow {
   QString recordingPath() const { return recording_; }
   OnboardView* onboardView() const { return onboard_; }
   TuningPanel* tuningPanel() const { return tuning_; }
+  /// The Episode dock's summary text.
+  QWidget* summaryView() const;
   TimelineBar* timeline() const { return timeline_; }
   EvaluateDock* evaluateDock() const { return evaluate_; }
   /// The worker object (it lives in the worker thread: connect to it, do not call it).
