@@ -156,9 +156,19 @@ bool EvaluateDock::start(int episodes, quint64 first, int jobs) {
       updateProgress();
     });
     connect(p, &QProcess::finished, this, &EvaluateDock::childFinished);
+    // A child that never starts sends no finished(): end the evaluation here instead.
+    connect(p, &QProcess::errorOccurred, this, [this, p](QProcess::ProcessError e) {
+      if (e != QProcess::FailedToStart) return;
+      const QString message =
+          tr("Evaluate: cannot start %1: %2").arg(p->program(), p->errorString());
+      stopAll();
+      eta_->setText(message);
+      emit failed(message);
+    });
     procs_.push_back(p);
     p->start(cliPath(), {"episode", "--session", jobFile, "--out",
                          work_->filePath(QStringLiteral("job%1").arg(j))});
+    if (procs_.empty()) return false;  // it failed to start at once (already reported)
   }
   clock_.start();
   run_->setEnabled(false);

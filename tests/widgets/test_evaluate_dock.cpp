@@ -66,6 +66,20 @@ TEST(EvaluateDock, RunsSeedsInChildProcessesAndComparesTwoEvaluations) {
   EXPECT_EQ(loaded.session.runner.condition, toponav::localization::PoseCondition::MotionOnly);
 }
 
+TEST(EvaluateDock, AMissingExecutableIsAnErrorNotAHang) {
+  EvaluateDock dock;
+  dock.setSetting(smallSetting("gt-pose"), {}, {});
+  qputenv("TOPONAV_CLI", "/no/such/toponav");
+  QSignalSpy failed(&dock, &EvaluateDock::failed);
+  const bool started = dock.start(2, 1000, 2);
+  qunsetenv("TOPONAV_CLI");
+  if (started) ASSERT_TRUE(failed.wait(10000));  // the start failure may arrive at once
+  ASSERT_GE(failed.size(), 1);
+  EXPECT_NE(failed.first().at(0).toString().indexOf("/no/such/toponav"), -1)
+      << failed.first().at(0).toString().toStdString();
+  EXPECT_FALSE(dock.running());
+}
+
 TEST(EvaluateDock, CancelStopsTheChildren) {
   if (!toponav::test::haveData()) GTEST_SKIP() << "no Sweet Home 3D data";
   EvaluateDock dock;
