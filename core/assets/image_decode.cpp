@@ -37,7 +37,7 @@ bool imageHeaderSize(const std::string& b, long& width, long& height) {
     return true;
   }
   if (b.size() >= 4 && static_cast<unsigned char>(b[0]) == 0xFF &&
-      static_cast<unsigned char>(b[1]) == 0xD8) {
+      static_cast<unsigned char>(b[1]) == 0xD8 && static_cast<unsigned char>(b[2]) == 0xFF) {
     // Walk the JPEG markers to the first start-of-frame (SOF0..SOF15 but DHT, JPG, DAC).
     std::size_t i = 2;
     while (i + 9 <= b.size()) {
@@ -67,10 +67,15 @@ bool decodeImage(const std::string& bytes, int maxSize, Texture& out, std::strin
     error = "empty image";
     return false;
   }
-  // Refuse a huge image before decoding it: an 8 KB PNG may declare 12000 × 12000 pixels.
+  // Only the formats Sweet Home 3D writes reach OpenCV: its other decoders (DICOM, JPEG 2000,
+  // TIFF, ...) sniff their own signatures anywhere in the bytes, and GDCM aborts on bad input.
   long w = 0, h = 0;
-  if (imageHeaderSize(bytes, w, h) &&
-      (w > kMaxImageSide || h > kMaxImageSide || static_cast<double>(w) * h > kMaxImagePixels)) {
+  if (!imageHeaderSize(bytes, w, h)) {
+    error = "not a PNG, JPEG or BMP image (no valid header); not decoded";
+    return false;
+  }
+  // Refuse a huge image before decoding it: an 8 KB PNG may declare 12000 × 12000 pixels.
+  if ((w > kMaxImageSide || h > kMaxImageSide || static_cast<double>(w) * h > kMaxImagePixels)) {
     error = "image of " + std::to_string(w) + " x " + std::to_string(h) +
             " pixels, above the limit of " + std::to_string(kMaxImageSide) + " per side and " +
             std::to_string(kMaxImagePixels >> 20) + " megapixels; not decoded";

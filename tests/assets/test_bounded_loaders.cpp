@@ -155,6 +155,23 @@ TEST(BoundedLoaders, ImageDimensionsAreReadFromTheHeaderFirst) {
       << error;
 }
 
+// Found by the image fuzz target: "\xFF\xD8" without a JPEG marker, with "DICM" at offset 128,
+// went to OpenCV's DICOM decoder, whose GDCM aborted the process. Only PNG, JPEG and BMP with a
+// valid header are decoded now; other formats OpenCV could read (TIFF) are refused by name.
+TEST(BoundedLoaders, OnlyPngJpegAndBmpWithAValidHeaderAreDecoded) {
+  std::string dicom =
+      std::string("\xFF\xD8", 2) + std::string(126, '\xB2') + "DICM" + std::string(16, '\0');
+  Texture t;
+  std::string error;
+  EXPECT_FALSE(decodeImage(dicom, 0, t, error));
+  EXPECT_NE(error.find("not a PNG, JPEG or BMP image"), std::string::npos) << error;
+  std::vector<uchar> buf;
+  ASSERT_TRUE(cv::imencode(".tiff", cv::Mat(5, 7, CV_8UC3, cv::Scalar(1, 2, 3)), buf));
+  error.clear();
+  EXPECT_FALSE(decodeImage(std::string(buf.begin(), buf.end()), 0, t, error));
+  EXPECT_NE(error.find("not a PNG, JPEG or BMP image"), std::string::npos) << error;
+}
+
 TEST(BoundedLoaders, AnOversizedObjFaceIsRefusedBeforeTriangulation) {
   std::string obj;
   const int n = 200000;
