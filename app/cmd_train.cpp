@@ -67,18 +67,7 @@ learning::CheckpointInfo provenance(const TrainOpts& o) {
 
 }  // namespace
 
-std::string duration(double s) {
-  if (!std::isfinite(s) || s < 0) return "?";
-  const long long t = static_cast<long long>(s + 0.5);
-  std::ostringstream os;
-  if (t >= 3600)
-    os << t / 3600 << "h" << std::setw(2) << std::setfill('0') << (t / 60) % 60 << "m";
-  else if (t >= 60)
-    os << t / 60 << "m" << std::setw(2) << std::setfill('0') << t % 60 << "s";
-  else
-    os << t << "s";
-  return os.str();
-}
+std::string duration(double s) { return durationText(s); }
 
 Command addTrain(CLI::App& app) {
   auto* sub = app.add_subcommand(

@@ -31,6 +31,9 @@ QCPGraph* addMarks(QCustomPlot* p, const QString& name, const QColor& c,
   return g;
 }
 
+/// NaN leaves a gap; values are clamped into the log axis' range.
+double logSafe(double v) { return std::isnan(v) ? v : std::clamp(v, 1e-3, 1e7); }
+
 }  // namespace
 
 DriftPlots::DriftPlots(QWidget* parent) : QWidget(parent) {
@@ -114,15 +117,13 @@ void DriftPlots::setPinned(std::shared_ptr<const PinnedRun> run) {
   if (run) {
     const QColor grey(130, 130, 130);
     for (int r = 0; r < kRows; ++r)
-      pinnedGraphs_[r] =
-          addLine(plots_[r], tr("A: ") + names_[r] + ", " + run->name, grey, Qt::SolidLine);
+      pinnedGraphs_[r] = addLine(plots_[r], tr("A: ") + names_[r], grey, Qt::SolidLine);
     for (const StepSample& m : run->steps) {
       const double x = m.step;
       pinnedGraphs_[PositionRow]->addData(x, m.posError);
       pinnedGraphs_[HeadingRow]->addData(x, m.yawErrorDeg);
       pinnedGraphs_[MatchesRow]->addData(x, m.matches);
-      pinnedGraphs_[ConsistencyRow]->addData(
-          x, std::isnan(m.nees) ? m.nees : std::clamp(m.nees, 1e-3, 1e7));
+      pinnedGraphs_[ConsistencyRow]->addData(x, logSafe(m.nees));
       pinnedLast_ = m.step;
     }
   }
@@ -226,8 +227,6 @@ void DriftPlots::show(SnapshotPtr s) {
     head->graph(1)->addData(x, m.sigmaYawDeg);
     mat->graph(0)->addData(x, m.matches);
     if (m.measured) mat->graph(m.accepted ? 1 : 2)->addData(x, m.matches);
-    // NaN leaves a gap; values are clamped into the log axis' range.
-    auto logSafe = [](double v) { return std::isnan(v) ? v : std::clamp(v, 1e-3, 1e7); };
     cons->graph(0)->addData(x, logSafe(m.nees));
     if (!std::isnan(m.nis)) cons->graph(m.accepted ? 1 : 2)->addData(x, logSafe(m.nis));
     if (m.recovered) cons->graph(3)->addData(x, logSafe(m.nis));

@@ -39,8 +39,9 @@ class DriftPlots : public QWidget {
   std::vector<QRectF> markLabelRects() const;
   /// Writes the rows as one PNG; false if it cannot.
   bool savePng(const QString& path, int width, int height) const;
-  /// Draws `run`'s position and heading error, matches and NEES beside the current run's, whose
-  /// curves are then named "B: …" (null: none).
+  /// Draws `run`'s position and heading error, matches and NEES beside the current run's, as
+  /// "A: …" curves, and names the current run's "B: …" (null: none). The map's legend and the
+  /// timeline carry the runs' full names.
   void setPinned(std::shared_ptr<const PinnedRun> run);
   /// The pinned run's curve in row `r` (null when none is pinned).
   QCPGraph* pinnedGraph(Row r) const { return pinnedGraphs_[r]; }

@@ -57,8 +57,6 @@ QString real(double v, int digits) {
   return std::isfinite(v) ? QString::number(v, 'f', digits) : QString();
 }
 
-double deg(double rad) { return rad * 180.0 / M_PI; }
-
 }  // namespace
 
 void EpisodeHistory::add(const FrameSnapshot& s) {
@@ -77,9 +75,9 @@ QString episodeCsv(const std::vector<StepSample>& steps) {
        "yaw_error_deg,sigma_pos_m,sigma_yaw_deg,matches,measured,accepted,recovered,nees,nis\n";
   for (const StepSample& m : steps)
     t << m.step << ',' << QChar(m.action) << ',' << real(m.trueWorld.x(), 4) << ','
-      << real(m.trueWorld.z(), 4) << ',' << real(deg(m.trueWorld.yaw()), 3) << ','
+      << real(m.trueWorld.z(), 4) << ',' << real(rad2deg(m.trueWorld.yaw()), 3) << ','
       << real(m.estWorld.x(), 4) << ',' << real(m.estWorld.z(), 4) << ','
-      << real(deg(m.estWorld.yaw()), 3) << ',' << real(m.posError, 4) << ','
+      << real(rad2deg(m.estWorld.yaw()), 3) << ',' << real(m.posError, 4) << ','
       << real(m.yawErrorDeg, 3) << ',' << real(m.sigmaPos, 4) << ',' << real(m.sigmaYawDeg, 3)
       << ',' << m.matches << ',' << int(m.measured) << ',' << int(m.accepted) << ','
       << int(m.recovered) << ',' << real(m.nees, 4) << ',' << real(m.nis, 4) << '\n';

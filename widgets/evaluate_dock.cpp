@@ -20,18 +20,14 @@
 #include <limits>
 
 #include "core/common/json_util.h"
+#include "core/common/stopwatch.h"
 #include "core/experiment/results_table.h"
 
 namespace toponav::widgets {
 
 namespace {
 
-QString duration(double s) {
-  if (!(s >= 0)) return QStringLiteral("?");
-  const int t = static_cast<int>(s + 0.5);
-  return t >= 60 ? QStringLiteral("%1m%2s").arg(t / 60).arg(t % 60, 2, 10, QLatin1Char('0'))
-                 : QStringLiteral("%1s").arg(t);
-}
+QString duration(double s) { return QString::fromStdString(durationText(s)); }
 
 }  // namespace
 

@@ -168,7 +168,9 @@ class MainWindow : public QMainWindow {
   void buildRecordAction(QMenu* file);
   void connectEvaluateDock();
   void showRecording(const QString& path);
-  void exportOne(const QString& what);
+  /// Asks for a file (`filter`) and writes it with `write`; an error is shown.
+  void exportOne(const QString& what, const QString& filter,
+                 const std::function<bool(const QString&, QString*)>& write);
 
   QThread thread_;
   SimWorker* worker_ = nullptr;

@@ -109,9 +109,33 @@ void MainWindow::buildExportMenu(QMenu* file) {
     if (!dir.isEmpty()) exportAllTo(dir);
   });
   m->addSeparator();
-  for (const char* what : {"Onboard view", "Map", "Position drift", "Heading error", "Matches",
-                           "Consistency", "Episode figure", "Episode CSV"})
-    m->addAction(tr(what) + tr("…"), this, [this, what] { exportOne(what); });
+  // Each item: its name and how it writes the chosen file (PNG or PDF by the suffix).
+  using Write = std::function<bool(const QString&, QString*)>;
+  auto item = [&](const QString& what, const QString& filter, Write write) {
+    m->addAction(what + tr("…"), this,
+                 [this, what, filter, write] { exportOne(what, filter, write); });
+  };
+  const QString image = tr("PNG image (*.png);;PDF (*.pdf)");
+  item(tr("Onboard view"), image,
+       [this](const QString& f, QString* e) { return saveImage(onboard_->frame(), f, e); });
+  item(tr("Map"), image, [this](const QString& f, QString* e) { return saveWidget(*map_, f, e); });
+  const std::pair<QString, DriftPlots::Row> rows[] = {
+      {tr("Position drift"), DriftPlots::PositionRow},
+      {tr("Heading error"), DriftPlots::HeadingRow},
+      {tr("Matches"), DriftPlots::MatchesRow},
+      {tr("Consistency"), DriftPlots::ConsistencyRow}};
+  for (const auto& [what, row] : rows)
+    item(what, image, [this, row = row](const QString& f, QString* e) {
+      return savePlot(*plots_->plot(row), f, e);
+    });
+  item(tr("Episode figure"), image, [this](const QString& f, QString* e) {
+    // The figure writer always makes both files from one base name.
+    const QFileInfo fi(f);
+    return saveEpisodeFigure(traceOf(*last_, history_.steps()),
+                             fi.absolutePath() + "/" + fi.completeBaseName(), e);
+  });
+  item(tr("Episode CSV"), tr("CSV (*.csv)"),
+       [this](const QString& f, QString* e) { return saveEpisodeCsv(history_.steps(), f, e); });
 }
 
 bool MainWindow::exportAllTo(const QString& dir) {
@@ -125,40 +149,20 @@ bool MainWindow::exportAllTo(const QString& dir) {
   return true;
 }
 
-void MainWindow::exportOne(const QString& what) {
+void MainWindow::exportOne(const QString& what, const QString& filter,
+                           const std::function<bool(const QString&, QString*)>& write) {
   if (!last_ || history_.steps().empty()) {
     showError(tr("Export: nothing to export: no episode yet"));
     return;
   }
-  const bool csv = what == QLatin1String("Episode CSV");
   const QString path =
-      QFileDialog::getSaveFileName(this, tr("Export %1").arg(what), QString(),
-                                   csv ? tr("CSV (*.csv)") : tr("PNG image (*.png);;PDF (*.pdf)"));
+      QFileDialog::getSaveFileName(this, tr("Export %1").arg(what), QString(), filter);
   if (path.isEmpty()) return;
   QString error;
-  bool ok = false;
-  if (csv) {
-    ok = saveEpisodeCsv(history_.steps(), path, &error);
-  } else if (what == QLatin1String("Onboard view")) {
-    ok = saveImage(onboard_->frame(), path, &error);
-  } else if (what == QLatin1String("Map")) {
-    ok = saveWidget(*map_, path, &error);
-  } else if (what == QLatin1String("Episode figure")) {
-    // The figure writer always makes both files from one base name.
-    const QFileInfo fi(path);
-    ok = saveEpisodeFigure(traceOf(*last_, history_.steps()),
-                           fi.absolutePath() + "/" + fi.completeBaseName(), &error);
-  } else {
-    const DriftPlots::Row row = what == QLatin1String("Position drift")  ? DriftPlots::PositionRow
-                                : what == QLatin1String("Heading error") ? DriftPlots::HeadingRow
-                                : what == QLatin1String("Matches")       ? DriftPlots::MatchesRow
-                                                                   : DriftPlots::ConsistencyRow;
-    ok = savePlot(*plots_->plot(row), path, &error);
-  }
-  if (!ok)
-    showError(tr("Export: %1").arg(error));
-  else
+  if (write(path, &error))
     statusBar()->showMessage(tr("exported %1").arg(path));
+  else
+    showError(tr("Export: %1").arg(error));
 }
 
 }  // namespace toponav::widgets

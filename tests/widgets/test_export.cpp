@@ -34,6 +34,20 @@ double wrapDeg(double d) {
   return d;
 }
 
+/// `n` more steps of the shown episode (fewer if it ends).
+bool stepBy(MainWindow& w, int n) {
+  const int from = w.lastSnapshot()->step;
+  emit w.stepManyRequested(n);
+  return waitFor(w, [&](const auto& s) { return s.step >= from + n || s.finished; });
+}
+
+/// The default apartment at `size`², episode `seed`, after `steps` steps.
+bool openAndStep(MainWindow& w, std::uint64_t seed, int size, int steps) {
+  w.show();
+  w.openScene("2BedroomApartment", size, seed);
+  return waitFor(w, [](const auto& s) { return s.step == 0; }) && stepBy(w, steps);
+}
+
 QList<QStringList> readCsv(const QString& path) {
   QFile f(path);
   EXPECT_TRUE(f.open(QIODevice::ReadOnly | QIODevice::Text));
@@ -58,12 +72,7 @@ TEST(Export, NothingToExportBeforeAnEpisode) {
 TEST(Export, EveryDockAndTheEpisodeAgreeWithTheShownRun) {
   if (!haveData()) GTEST_SKIP() << "no Sweet Home 3D data";
   MainWindow w(nullptr, MainWindow::Preferences::Ignore);
-  w.show();
-  w.openScene("2BedroomApartment", 64, 1000);
-  ASSERT_TRUE(waitFor(w, [](const auto& s) { return s.step == 0; }));
-  const int steps = 40;
-  emit w.stepManyRequested(steps);
-  ASSERT_TRUE(waitFor(w, [&](const auto& s) { return s.step >= steps || s.finished; }));
+  ASSERT_TRUE(openAndStep(w, 1000, 64, 40));
   const auto snap = w.lastSnapshot();
 
   QTemporaryDir dir;
@@ -122,11 +131,7 @@ TEST(Export, EveryDockAndTheEpisodeAgreeWithTheShownRun) {
 TEST(Record, TheLiveRunIsRecordedFromItsStartAndReplaysIdentically) {
   if (!haveData()) GTEST_SKIP() << "no Sweet Home 3D data";
   MainWindow w(nullptr, MainWindow::Preferences::Ignore);
-  w.show();
-  w.openScene("2BedroomApartment", 32, 1001);
-  ASSERT_TRUE(waitFor(w, [](const auto& s) { return s.step == 0; }));
-  emit w.stepManyRequested(15);
-  ASSERT_TRUE(waitFor(w, [](const auto& s) { return s.step >= 15 || s.finished; }));
+  ASSERT_TRUE(openAndStep(w, 1001, 32, 15));
   QTemporaryDir dir;
   const QString path = dir.filePath("live.sqlite");
   QSignalSpy changed(&w, &MainWindow::recordingChanged);
@@ -139,8 +144,7 @@ TEST(Record, TheLiveRunIsRecordedFromItsStartAndReplaysIdentically) {
   t.ekf.forwardSd *= 3;
   w.setTuning(t);
   const int before = w.lastSnapshot()->step;
-  emit w.stepManyRequested(25);
-  ASSERT_TRUE(waitFor(w, [&](const auto& s) { return s.step >= before + 25 || s.finished; }));
+  ASSERT_TRUE(stepBy(w, 25));
   const int last = w.lastSnapshot()->step;
   w.stopRecording();
   ASSERT_TRUE(waitFor(w, [](const auto& s) { return s.recording.isEmpty(); }));
@@ -180,11 +184,7 @@ TEST(Compare, APinnedRunIsDrawnBesideTheNextOne) {
   if (!haveData()) GTEST_SKIP() << "no Sweet Home 3D data";
   MainWindow w(nullptr, MainWindow::Preferences::Ignore);
   EXPECT_FALSE(w.pinAsA());  // nothing to pin yet: an error, no crash
-  w.show();
-  w.openScene("2BedroomApartment", 32, 1002);
-  ASSERT_TRUE(waitFor(w, [](const auto& s) { return s.step == 0; }));
-  emit w.stepManyRequested(20);
-  ASSERT_TRUE(waitFor(w, [](const auto& s) { return s.step >= 20 || s.finished; }));
+  ASSERT_TRUE(openAndStep(w, 1002, 32, 20));
   const int stepsA = w.lastSnapshot()->step;
   const double lastErrorA = w.history().steps().back().posError;
   ASSERT_TRUE(w.pinAsA());
@@ -193,8 +193,7 @@ TEST(Compare, APinnedRunIsDrawnBesideTheNextOne) {
 
   w.newEpisode();  // seed from the panel: another episode
   ASSERT_TRUE(waitFor(w, [&](const auto& s) { return s.step == 0 && s.seed != 1002; }));
-  emit w.stepManyRequested(7);
-  ASSERT_TRUE(waitFor(w, [](const auto& s) { return s.step >= 7 || s.finished; }));
+  ASSERT_TRUE(stepBy(w, 7));
   EXPECT_EQ(w.mapView()->pinnedPathSize(), stepsA + 1);
   EXPECT_EQ(w.mapView()->truePathSize(), w.lastSnapshot()->step + 1);
   DriftPlots* plots = w.driftPlots();
