@@ -1,5 +1,6 @@
 // toponav episode: whole episodes of a task under a pose condition and a policy; one JSON line
 // per episode and a summary table. toponav bench episode: the cost of each stage per step.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -19,9 +20,9 @@ namespace fs = std::filesystem;
 
 void addEpisodeSetupOptions(CLI::App* sub, EpisodeSetup& o) {
   sub->add_option("--scene", o.scene, "example home name or path")->capture_default_str();
-  sub->add_option("--task", o.task, "1, 2-immediate, 2-terminal, 3-immediate or 3-terminal")
+  sub->add_option("--task", o.task, choiceText(enumNames<experiment::TaskType>()))
       ->capture_default_str()
-      ->check(CLI::IsMember({"1", "2-immediate", "2-terminal", "3-immediate", "3-terminal"}));
+      ->check(CLI::IsMember(enumNames<experiment::TaskType>()));
   sub->add_option("--size", o.size, "image size, pixels")
       ->capture_default_str()
       ->check(CLI::Range(32, 1024));
@@ -102,7 +103,8 @@ void printSummary(std::ostream& os, const EpisodeOpts& o, const experiment::Summ
 void writeTrace(experiment::EpisodeRunner& runner, std::uint64_t seed, control::Policy& policy,
                 std::ostream& csv) {
   csv << "step,action,phase,macro_target,current_target,progress,true_x,true_z,true_yaw_deg,est_x,"
-         "est_z,est_yaw_deg,node,nodes,objects,collided\n"
+         "est_z,est_yaw_deg,node,nodes,objects,collided,measured,accepted,recovered,matches,"
+         "matched_objects,meas_x,meas_z,meas_yaw_deg,nis,pos_sd\n"
       << std::setprecision(5);
   runner.begin(seed, policy);
   while (runner.step()) {
@@ -112,7 +114,15 @@ void writeTrace(experiment::EpisodeRunner& runner, std::uint64_t seed, control::
         << runner.currentTargetId() << ',' << runner.progressIndex() << ',' << t.x() << ',' << t.z()
         << ',' << rad2deg(t.yaw()) << ',' << e.x() << ',' << e.z() << ',' << rad2deg(e.yaw()) << ','
         << runner.map().currentNode() << ',' << runner.map().nodeCount() << ','
-        << runner.map().objects().size() << ',' << runner.collidedLast() << '\n';
+        << runner.map().objects().size() << ',' << runner.collidedLast() << ',';
+    // The step's Kabsch fit, for telling a lost filter from bad measurements
+    // (docs/localization.md).
+    const localization::LocalizationStep& l = runner.localizer().last();
+    const Pose2 z = l.measured ? l.measurement : Pose2();
+    csv << l.measured << ',' << l.accepted << ',' << l.recovered << ',' << l.matches << ','
+        << l.objectsMatched << ',' << z.x() << ',' << z.z() << ',' << rad2deg(z.yaw()) << ','
+        << (l.measured ? l.mahalanobis2 : 0.0) << ','
+        << std::sqrt(std::max(0.0, l.covariance(0, 0) + l.covariance(1, 1))) << '\n';
   }
 }
 
@@ -215,8 +225,8 @@ Command addBenchEpisode(CLI::App& bench) {
   sub->add_option("--episodes", o->episodes, "episodes per condition")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
-  auto conditions = std::make_shared<std::vector<std::string>>(
-      std::vector<std::string>{"gt-pose", "full", "no-ekf", "motion-only", "full-plus"});
+  auto conditions =
+      std::make_shared<std::vector<std::string>>(enumNames<localization::PoseCondition>());
   sub->add_option("--conditions", *conditions, "conditions to run")
       ->delimiter(',')
       ->capture_default_str()
