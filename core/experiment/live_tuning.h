@@ -5,7 +5,7 @@
 // so the defaults live in one place.
 
 #include "core/common/json_util.h"
-#include "core/localization/ekf.h"
+#include "core/localization/ekf_config.h"
 #include "core/localization/kabsch.h"
 #include "core/localization/map_write_gate.h"
 #include "core/sim/agent.h"

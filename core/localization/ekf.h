@@ -7,68 +7,33 @@
 
 #include "core/common/json_util.h"
 #include "core/common/pose2.h"
+#include "core/localization/pose_filter.h"
 
 namespace toponav::localization {
 
 /// Named state indices.
 enum StateIndex { kX = 0, kZ = 1, kYaw = 2 };
 
-/// The commanded motion of one elementary action, as the agent believes it.
-struct Motion {
-  double forward = 0.0;  ///< metres along the heading
-  double turn = 0.0;     ///< radians, + = left
-};
-
-struct EkfConfig {
-  double forwardSd = 0.01;           ///< metres per forward step, along the heading
-  double slipSd = 0.005;             ///< metres per forward step, sideways
-  double turnSd = 0.01745;           ///< radians per turn step (1°)
-  double forwardYawSd = 0.0;         ///< radians of heading noise per forward step
-  double noiseInflation = 1.5;       ///< process noise sd × this (model mismatch margin)
-  double gateChi2 = 11.34;           ///< Mahalanobis d² threshold, χ²(3 dof, 0.99)
-  double initialSd = 0.0;            ///< metres and radians: the start pose defines the map frame
-  bool bumpSensor = false;           ///< feed `collided` to the prediction
-  double bumpForwardFraction = 0.5;  ///< predicted share of a blocked step (with bumpSensor)
-};
-template <class V>
-void describe(V& v, EkfConfig& c) {
-  v("forwardSd", c.forwardSd, Range::within(0, 10));
-  v("slipSd", c.slipSd, Range::within(0, 10));
-  v("turnSd", c.turnSd, Range::within(0, 3.2));
-  v("forwardYawSd", c.forwardYawSd, Range::within(0, 3.2));
-  v("noiseInflation", c.noiseInflation, Range::within(0, 100));
-  v("gateChi2", c.gateChi2, Range::aboveUpTo(0, 1e6));
-  v("initialSd", c.initialSd, Range::within(0, 10));
-  v("bumpSensor", c.bumpSensor);
-  v("bumpForwardFraction", c.bumpForwardFraction, Range::within(0, 1));
-}
-
-struct UpdateResult {
-  bool accepted = false;
-  double mahalanobis2 = 0.0;  ///< d² of the innovation
-  Eigen::Vector3d innovation = Eigen::Vector3d::Zero();
-};
-
-class Ekf {
+class Ekf : public PoseFilter {
  public:
   explicit Ekf(const EkfConfig& config = {});
 
-  void reset(const Pose2& pose);
+  void reset(const Pose2& pose) override;
   /// Re-initialises at a pose with its covariance (Full-Plus recovery).
-  void reset(const Pose2& pose, const Eigen::Matrix3d& covariance);
-  void setConfig(const EkfConfig& c) { config_ = c; }
-  const EkfConfig& config() const { return config_; }
+  void reset(const Pose2& pose, const Eigen::Matrix3d& covariance) override;
+  void setConfig(const EkfConfig& c) override { config_ = c; }
+  const EkfConfig& config() const override { return config_; }
 
   /// Motion-model prediction for one commanded action. `collided` is used only with bumpSensor.
-  void predict(const Motion& m, bool collided = false);
+  void predict(const Motion& m, bool collided = false) override;
   /// Gated update with a direct pose measurement with covariance R.
-  UpdateResult update(const Pose2& measured, const Eigen::Matrix3d& R);
+  UpdateResult update(const Pose2& measured, const Eigen::Matrix3d& R) override;
   /// The innovation test alone, without changing the state.
-  UpdateResult test(const Pose2& measured, const Eigen::Matrix3d& R) const;
+  UpdateResult test(const Pose2& measured, const Eigen::Matrix3d& R) const override;
 
-  Pose2 pose() const { return Pose2(s_(kX), s_(kZ), s_(kYaw)); }
+  Pose2 pose() const override { return Pose2(s_(kX), s_(kZ), s_(kYaw)); }
   const Eigen::Vector3d& state() const { return s_; }
-  const Eigen::Matrix3d& covariance() const { return P_; }
+  Eigen::Matrix3d covariance() const override { return P_; }
 
   /// Motion model g(s, m) and its Jacobian ∂g/∂s (checked numerically in the tests).
   static Eigen::Vector3d motionModel(const Eigen::Vector3d& s, const Motion& m);

@@ -47,7 +47,7 @@ const LocalizerConfig& checked(const LocalizerConfig& c) {
 
 Localizer::Localizer(const LocalizerConfig& config)
     : config_(checked(config)),
-      ekf_(effectiveEkf(config)),
+      filter_(makePoseFilter(config.filter, effectiveEkf(config))),
       orb_(config.orb),
       bank_(config.orb),
       gate_(config.gate),
@@ -60,8 +60,13 @@ Localizer::~Localizer() = default;
 
 void Localizer::setConfig(const LocalizerConfig& c) {
   checkRanges(c, "localizer");
+  if (c.filter != config_.filter) {  // a new kind of filter takes over the belief
+    auto f = makePoseFilter(c.filter, effectiveEkf(c));
+    f->reset(filter_->pose(), filter_->covariance());
+    filter_ = std::move(f);
+  }
   config_ = c;
-  ekf_.setConfig(effectiveEkf(c));
+  filter_->setConfig(effectiveEkf(c));
   recovery_.setConfig(c.recovery);
   MapWriteGateConfig g = c.gate;
   g.alwaysOpen = g.alwaysOpen || !usesVision(c.condition);
@@ -69,7 +74,7 @@ void Localizer::setConfig(const LocalizerConfig& c) {
 }
 
 void Localizer::reset() {
-  ekf_.reset(Pose2());
+  filter_->reset(Pose2());
   bank_.clear();
   gate_.reset();
   recovery_.reset();
@@ -98,9 +103,9 @@ const LocalizationStep& Localizer::step(Action commanded, const Observation& obs
     case PoseCondition::MotionOnly:
     case PoseCondition::Full:
     case PoseCondition::FullPlus:
-      if (commanded != Action::Found) ekf_.predict(m, obs.collided);
-      s.estimate = ekf_.pose();
-      s.covariance = ekf_.covariance();
+      if (commanded != Action::Found) filter_->predict(m, obs.collided);
+      s.estimate = filter_->pose();
+      s.covariance = filter_->covariance();
       break;
     case PoseCondition::NoEkf:
       s.estimate = held_;
@@ -155,9 +160,9 @@ void Localizer::measure(const Observation& obs) {
     last_.measurement = k.pose;
     last_.rmsResidual = k.rmsResidual;
     if (usesFilterUpdate(config_.condition)) {
-      const Pose2 before = ekf_.pose();
-      const Eigen::Matrix3d beforeCov = ekf_.covariance();
-      const UpdateResult u = ekf_.update(k.pose, k.covariance);
+      const Pose2 before = filter_->pose();
+      const Eigen::Matrix3d beforeCov = filter_->covariance();
+      const UpdateResult u = filter_->update(k.pose, k.covariance);
       last_.accepted = u.accepted;
       last_.mahalanobis2 = u.mahalanobis2;
       if (config_.condition == PoseCondition::FullPlus) {
@@ -165,12 +170,12 @@ void Localizer::measure(const Observation& obs) {
           recovery_.accepted();
         } else if (recovery_.rejected({frame_, before, beforeCov, k.pose, k.covariance, k.matches,
                                        last_.objectsMatched})) {
-          ekf_.reset(k.pose, k.covariance);
+          filter_->reset(k.pose, k.covariance);
           last_.recovered = true;
         }
       }
-      last_.estimate = ekf_.pose();
-      last_.covariance = ekf_.covariance();
+      last_.estimate = filter_->pose();
+      last_.covariance = filter_->covariance();
     } else {  // No-EKF: the raw measurement is the pose, no gate
       held_ = k.pose;
       last_.accepted = true;

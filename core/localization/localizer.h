@@ -17,10 +17,11 @@
 #include "core/common/json_util.h"
 #include "core/common/observation.h"
 #include "core/common/pose2.h"
-#include "core/localization/ekf.h"
+#include "core/localization/ekf_config.h"
 #include "core/localization/kabsch.h"
 #include "core/localization/landmark_bank.h"
 #include "core/localization/map_write_gate.h"
+#include "core/localization/pose_filter.h"
 #include "core/localization/recovery.h"
 
 namespace toponav::localization {
@@ -34,18 +35,20 @@ inline bool usesFilterUpdate(PoseCondition c) {
 
 struct LocalizerConfig {
   PoseCondition condition = PoseCondition::Full;
+  FilterKind filter = FilterKind::Ekf;  ///< the pose filter of Full, Full-Plus and Motion-Only
   double forwardStep = 0.25;   ///< metres, the commanded forward step the motion model assumes
   double turnDeg = 10.0;       ///< degrees, the commanded turn
   double cameraHeight = 1.25;  ///< metres, for the anchors' height
   OrbConfig orb;
   KabschConfig kabsch;
-  EkfConfig ekf;  ///< Full-Plus turns bumpSensor on
+  EkfConfig ekf;  ///< the filter's noise and gate; Full-Plus turns bumpSensor on
   MapWriteGateConfig gate;
   RecoveryConfig recovery;  ///< Full-Plus only
 };
 template <class V>
 void describe(V& v, LocalizerConfig& c) {
   v("condition", c.condition);
+  v("filter", c.filter);
   v("forwardStep", c.forwardStep, Range::aboveUpTo(0, 10));
   v("turnDeg", c.turnDeg, Range::aboveUpTo(0, 180));
   v("cameraHeight", c.cameraHeight, Range::aboveUpTo(0, 10));
@@ -106,7 +109,7 @@ class Localizer {
   void extendBanks();
 
   LocalizerConfig config_;
-  Ekf ekf_;
+  std::unique_ptr<PoseFilter> filter_;
   OrbExtractor orb_;
   LandmarkBank bank_;
   MapWriteGate gate_;
