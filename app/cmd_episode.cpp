@@ -51,7 +51,7 @@ namespace {
 struct EpisodeOpts : EpisodeSetup {
   std::string condition = "full", policy = "random", candidates = "not-arrived";
   int giveUpLimit = 2;
-  std::string out, session, record;
+  std::string out, session, record, localizer;
   bool trace = false;
   std::uint64_t seed = 0;
   int episodes = 1;
@@ -157,13 +157,16 @@ Command addEpisode(CLI::App& app) {
                   "run this session file's episodes instead (its configs, seed and policy)");
   sub->add_option("--record", o->record,
                   "with --session: record every step into this new SQLite file");
+  sub->add_option("--localizer", o->localizer,
+                  "JSON file with LocalizerConfig fields to change, e.g. {\"recovery\": "
+                  "{\"maxGapSteps\": 300}} (the condition comes from --condition)");
   sub->add_flag("--trace", o->trace,
                 "also write trace-<seed>.csv per episode: phase, action and poses per step");
   return {sub, [o, sub] {
             if (!o->session.empty()) {
               for (const char* flag :
                    {"--scene", "--task", "--condition", "--policy", "--seed", "--size", "--budget",
-                    "--episodes", "--trace", "--candidates", "--give-up-limit"})
+                    "--episodes", "--trace", "--candidates", "--give-up-limit", "--localizer"})
                 if (sub->count(flag) > 0)
                   throw LoadError(o->session, flag,
                                   "comes from the session file; do not combine it with --session");
@@ -175,8 +178,14 @@ Command addEpisode(CLI::App& app) {
             if (o->policy != "random" && o->policy != "oracle" && !fs::exists(o->policy))
               throw LoadError(o->policy, "--policy",
                               "expected random, oracle or the path of a trained checkpoint");
+            experiment::RunnerConfig rc = runnerConfig(*o, o->condition);
+            if (!o->localizer.empty()) {
+              JsonReadContext ctx{o->localizer, {}};
+              fromJson(readJsonFile(o->localizer), rc.localizer, ctx);
+              for (const auto& w : ctx.warnings) std::cerr << "warning: " << w << "\n";
+            }
             sim::Simulator s(simConfig(*o));
-            experiment::EpisodeRunner runner(s, runnerConfig(*o, o->condition));
+            experiment::EpisodeRunner runner(s, rc);
             control::CandidateConfig cc;
             cc.rule = enumFromName<control::CandidateRule>(o->candidates, "", "--candidates");
             cc.giveUpLimit = o->giveUpLimit;

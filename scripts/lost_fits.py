@@ -5,7 +5,9 @@ above a threshold, from the trace-<seed>.csv files of `toponav episode --trace -
 A fit is "true" when it lies within --near metres and --near-deg degrees of the true pose (a
 filter re-initialised at it would be found again), "with the estimate" when it lies that close to
 the drifted estimate instead (anchors written at the wrong pose: the map now agrees with the
-filter), else "neither". "Usable" fits have the matches and objects recovery asks for.
+filter), else "neither". "Usable" fits have the matches and objects recovery asks for by
+default. Recoveries are counted over all steps; one that leaves the error above --wrong metres
+is "wrong".
 
     python3 scripts/lost_fits.py DIR [DIR ...] [--metres 2] [--near 0.5] [--near-deg 15]
 """
@@ -27,8 +29,9 @@ def classify(path, a):
         for row in csv.DictReader(f):
             tx, tz, ty = float(row["true_x"]), float(row["true_z"]), float(row["true_yaw_deg"])
             ex, ez, ey = float(row["est_x"]), float(row["est_z"]), float(row["est_yaw_deg"])
-            if int(row["recovered"]) and math.hypot(ex - tx, ez - tz) > a.metres:
-                c["recovered_wrong"] += 1
+            if int(row["recovered"]):  # counted wherever they happen
+                c["recovered"] += 1
+                c["recovered_wrong"] += math.hypot(ex - tx, ez - tz) > a.wrong
             if math.hypot(ex - tx, ez - tz) <= a.metres:
                 continue
             if c["first_lost"] < 0:
@@ -41,7 +44,6 @@ def classify(path, a):
             usable = int(row["matches"]) >= a.min_matches and int(row["matched_objects"]) >= 2
             c["usable"] += usable
             c["accepted"] += int(row["accepted"])
-            c["recovered"] += int(row["recovered"])
             if math.hypot(mx - tx, mz - tz) <= a.near and angle_deg(my, ty) <= a.near_deg:
                 c["true"] += 1
                 c["usable_true"] += usable
@@ -59,11 +61,13 @@ def main():
     ap.add_argument("--near", type=float, default=0.5)
     ap.add_argument("--near-deg", type=float, default=15.0)
     ap.add_argument("--min-matches", type=int, default=6)
+    ap.add_argument("--wrong", type=float, default=1.0,
+                    help="a recovery that leaves the error above this many metres is wrong")
     a = ap.parse_args()
     keys = ["lost_steps", "fits", "usable", "accepted", "recovered", "true", "usable_true",
             "with_est", "neither", "recovered_wrong"]
     print("| run | lost episodes | lost steps | fits per 100 lost steps | usable | accepted | "
-          "true | usable & true | with the estimate | neither | recoveries (to a wrong pose) |")
+          "true | usable & true | with the estimate | neither | recoveries, all steps (wrong) |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
     for d in a.dirs:
         traces = sorted(glob.glob(os.path.join(d, "trace-*.csv")))
