@@ -12,6 +12,7 @@
 #include "core/common/check.h"
 #include "core/common/json_util.h"
 #include "core/common/stopwatch.h"
+#include "core/experiment/metrics.h"
 #include "core/localization/consistency.h"
 #include "core/localization/localizer.h"
 #include "core/perception/perception.h"
@@ -109,16 +110,13 @@ Command addLocalize(CLI::App& app) {
 
         localization::Localizer loc(lc);
         ExplorationRoute route(o->seed);
-        double se = 0, syaw = 0;
+        experiment::PoseErrorAccumulator errors;
         int measured = 0, accepted = 0, recoveries = 0;
         localization::ConsistencyCounter consistency;
         auto record = [&](int k, char a) {
           const Pose2 truth = start.between(s.truePose());
           const auto& r = loc.last();
-          const double e = std::hypot(r.estimate.x() - truth.x(), r.estimate.z() - truth.z());
-          const double ey = wrapAngle(r.estimate.yaw() - truth.yaw());
-          se += e * e;
-          syaw += ey * ey;
+          const double e = errors.add(r.estimate, truth).position;
           measured += r.measured;
           accepted += r.accepted;
           recoveries += r.recovered;
@@ -147,13 +145,12 @@ Command addLocalize(CLI::App& app) {
           finalDrift = record(k, actionChar(a));
         }
         if (!csv) throw LoadError(csvPath.string(), "", "cannot write");
-        const int n = o->steps + 1;
         Json summary = {{"scene", o->scene},
                         {"seed", o->seed},
                         {"condition", o->condition},
                         {"steps", o->steps},
-                        {"positionRmse", std::sqrt(se / n)},
-                        {"yawRmseDeg", rad2deg(std::sqrt(syaw / n))},
+                        {"positionRmse", errors.positionRmse()},
+                        {"yawRmseDeg", errors.yawRmseDeg()},
                         {"finalDrift", finalDrift},
                         {"measurements", measured},
                         {"accepted", accepted},

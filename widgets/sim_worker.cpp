@@ -205,8 +205,6 @@ bool SimWorker::start(const session::Session& s, const QString& file, int upTo,
   marks_.clear();
   ++episode_;
   unsent_.clear();
-  sumPos2_ = sumYaw2_ = 0;
-  sampled_ = 0;
   sample();
   try {
     while (run_->last().step < upTo && advance()) {
@@ -459,13 +457,13 @@ void SimWorker::tick() {
 void SimWorker::sample() {
   const experiment::EpisodeRunner& r = run_->runner();
   const auto& ls = r.localizer().last();
-  const Pose2 start = r.spec().start(), truth = r.trueInStartFrame();
+  const Pose2 start = r.spec().start();
   StepSample s;
   s.step = r.steps();
   s.trueWorld = run_->simulator().truePose();
   s.estWorld = start * ls.estimate;
-  s.posError = std::hypot(ls.estimate.x() - truth.x(), ls.estimate.z() - truth.z());
-  s.yawErrorDeg = rad2deg(wrapAngle(ls.estimate.yaw() - truth.yaw()));
+  s.posError = r.poseErrors().last().position;
+  s.yawErrorDeg = r.poseErrors().last().yawDeg;
   const auto& c = ls.covariance;
   s.sigmaPos = std::sqrt(majorVariance(c(0, 0), c(0, 1), c(1, 1)));
   s.sigmaYawDeg = rad2deg(std::sqrt(std::max(0.0, c(2, 2))));
@@ -476,9 +474,6 @@ void SimWorker::sample() {
   s.nees = r.lastNees();
   s.nis = r.lastNis();
   s.action = r.steps() == 0 ? '-' : actionChar(r.lastControl().action);
-  sumPos2_ += s.posError * s.posError;
-  sumYaw2_ += s.yawErrorDeg * s.yawErrorDeg;
-  ++sampled_;
   unsent_.push_back(s);
 }
 
@@ -562,9 +557,8 @@ void SimWorker::publish() {
   snap->success = r.finished() && rec.success;
   snap->genuine = r.finished() && rec.genuine;
   snap->deliberate = r.finished() && rec.deliberate;
-  const double n = std::max(1, sampled_);
-  snap->posRmse = std::sqrt(sumPos2_ / n);
-  snap->yawRmseDeg = std::sqrt(sumYaw2_ / n);
+  snap->posRmse = r.poseErrors().positionRmse();
+  snap->yawRmseDeg = r.poseErrors().yawRmseDeg();
   const auto& kps = r.localizer().keypoints();
   const auto& matched = r.localizer().matchedKeypoints();
   snap->keypoints.reserve(kps.size());

@@ -115,8 +115,6 @@ class SimWorker : public QObject {
   SnapshotMailbox mailbox_;
   int episode_ = 0;
   std::vector<StepSample> unsent_;
-  double sumPos2_ = 0, sumYaw2_ = 0;  ///< over the samples, for the RMSE so far
-  int sampled_ = 0;
   QTimer* timer_ = nullptr;
   QElapsedTimer clock_;
   double stepsPerSecond_ = 0;

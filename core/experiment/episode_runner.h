@@ -111,6 +111,8 @@ class EpisodeRunner {
   int steps() const { return steps_; }
   /// The latest step's NEES (true error against the filter's covariance, start-aligned frame)
   /// and NIS (the measurement's innovation, accepted or not); NaN where undefined.
+  /// The pose error of the latest step and the running RMSE of this episode (as in the record).
+  const PoseErrorAccumulator& poseErrors() const { return errors_; }
   double lastNees() const { return lastNees_; }
   double lastNis() const { return lastNis_; }
   /// The controller's latest command.

@@ -18,8 +18,9 @@ EpisodeTrace traceEpisode(sim::Simulator& sim, EpisodeRunner& runner, std::uint6
     const Pose2 truth = runner.trueInStartFrame(), est = runner.localizer().pose();
     t.trueWorld.push_back(sim.truePose());
     t.estWorld.push_back(start * est);
-    t.posError.push_back(std::hypot(est.x() - truth.x(), est.z() - truth.z()));
-    t.yawErrorDeg.push_back(rad2deg(wrapAngle(est.yaw() - truth.yaw())));
+    const PoseError e = poseError(est, truth);
+    t.posError.push_back(e.position);
+    t.yawErrorDeg.push_back(e.yawDeg);
   };
   sample();
   while (runner.step()) sample();

@@ -6,12 +6,19 @@
 
 namespace toponav::experiment {
 
-void PoseErrorAccumulator::add(const Pose2& estimate, const Pose2& truth) {
+PoseError poseError(const Pose2& estimate, const Pose2& truth) {
+  return {std::hypot(estimate.x() - truth.x(), estimate.z() - truth.z()),
+          rad2deg(wrapAngle(estimate.yaw() - truth.yaw()))};
+}
+
+const PoseError& PoseErrorAccumulator::add(const Pose2& estimate, const Pose2& truth) {
   const double dx = estimate.x() - truth.x(), dz = estimate.z() - truth.z();
   const double dyaw = wrapAngle(estimate.yaw() - truth.yaw());
   sumPos2_ += dx * dx + dz * dz;
   sumYaw2_ += dyaw * dyaw;
   ++n_;
+  last_ = poseError(estimate, truth);
+  return last_;
 }
 
 double PoseErrorAccumulator::positionRmse() const { return n_ ? std::sqrt(sumPos2_ / n_) : 0.0; }

@@ -133,17 +133,26 @@ void describe(V& v, EpisodeRecord& c) {
   v("decisions", c.decisions);
 }
 
+/// One step's pose error, estimate against truth in the start-aligned frame.
+struct PoseError {
+  double position = 0.0;  ///< metres
+  double yawDeg = 0.0;    ///< degrees, estimate − truth, wrapped to (−180, 180]
+};
+PoseError poseError(const Pose2& estimate, const Pose2& truth);
+
 /// Per-step pose errors → per-episode RMSE. Both poses in the start-aligned frame.
 class PoseErrorAccumulator {
  public:
-  void add(const Pose2& estimate, const Pose2& truth);
+  const PoseError& add(const Pose2& estimate, const Pose2& truth);
   int count() const { return n_; }
-  double positionRmse() const;  ///< metres, 0 without samples
-  double yawRmseDeg() const;    ///< degrees, 0 without samples
+  const PoseError& last() const { return last_; }  ///< the latest step's error
+  double positionRmse() const;                     ///< metres, 0 without samples
+  double yawRmseDeg() const;                       ///< degrees, 0 without samples
 
  private:
   double sumPos2_ = 0, sumYaw2_ = 0;
   int n_ = 0;
+  PoseError last_;
 };
 
 /// Sets a FOUND's genuine and deliberate flags from its cause, reached and the target's id.

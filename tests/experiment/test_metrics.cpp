@@ -144,9 +144,13 @@ TEST(Metrics, PoseRmseInTheStartAlignedFrame) {
   // Step 1: estimate off by (0.3, 0.4) m and +10°. Step 2: exact. Step 3: off by -20° only,
   // across the ±180° seam (wrapping must make it 20°, not 340°).
   const Pose2 t1(1.0, 2.0, deg2rad(15)), t3(-0.5, 0.5, deg2rad(175));
-  acc.add(Pose2(1.3, 2.4, deg2rad(25)), start.between(start * t1));
+  const PoseError e1 = acc.add(Pose2(1.3, 2.4, deg2rad(25)), start.between(start * t1));
+  EXPECT_NEAR(e1.position, 0.5, 1e-9);
+  EXPECT_NEAR(e1.yawDeg, 10.0, 1e-9);
   acc.add(Pose2(2, 1, 0.3), start.between(start * Pose2(2, 1, 0.3)));
+  EXPECT_NEAR(acc.last().position, 0.0, 1e-9);
   acc.add(Pose2(-0.5, 0.5, deg2rad(-165)), start.between(start * t3));
+  EXPECT_NEAR(acc.last().yawDeg, 20.0, 1e-6);  // estimate − truth, across the seam
   EXPECT_NEAR(acc.positionRmse(), std::sqrt(0.25 / 3), 1e-9);
   EXPECT_NEAR(acc.yawRmseDeg(), std::sqrt((100.0 + 400.0) / 3), 1e-6);
   EXPECT_EQ(PoseErrorAccumulator().positionRmse(), 0.0);

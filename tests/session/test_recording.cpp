@@ -85,9 +85,13 @@ TEST(Recording, ARecordedRunReplaysWithEqualHashes) {
     EXPECT_EQ(rec.steps[i].newObjects, ran[i].newObjects);
     // NEES / NIS round-trip bit for bit, NaN (undefined) as NaN.
     EXPECT_EQ(std::isnan(rec.steps[i].nees), std::isnan(ran[i].nees)) << i;
-    if (!std::isnan(ran[i].nees)) EXPECT_EQ(rec.steps[i].nees, ran[i].nees) << i;
+    if (!std::isnan(ran[i].nees)) {
+      EXPECT_EQ(rec.steps[i].nees, ran[i].nees) << i;
+    }
     EXPECT_EQ(std::isnan(rec.steps[i].nis), std::isnan(ran[i].nis)) << i;
-    if (!std::isnan(ran[i].nis)) EXPECT_EQ(rec.steps[i].nis, ran[i].nis) << i;
+    if (!std::isnan(ran[i].nis)) {
+      EXPECT_EQ(rec.steps[i].nis, ran[i].nis) << i;
+    }
     EXPECT_EQ(rec.steps[i].nis == rec.steps[i].nis, rec.steps[i].measured) << i;
     if (i > 0 && rec.steps[i].step > 0) {  // the chain is recomputable from the stored fields
       EXPECT_EQ(chainHash(rec.steps[i - 1].hash, rec.steps[i]), rec.steps[i].hash);

@@ -73,7 +73,9 @@ TEST(EvaluateDock, AMissingExecutableIsAnErrorNotAHang) {
   QSignalSpy failed(&dock, &EvaluateDock::failed);
   const bool started = dock.start(2, 1000, 2);
   qunsetenv("TOPONAV_CLI");
-  if (started) ASSERT_TRUE(failed.wait(10000));  // the start failure may arrive at once
+  if (started) {  // the start failure may arrive at once
+    ASSERT_TRUE(failed.wait(10000));
+  }
   ASSERT_GE(failed.size(), 1);
   EXPECT_NE(failed.first().at(0).toString().indexOf("/no/such/toponav"), -1)
       << failed.first().at(0).toString().toStdString();
