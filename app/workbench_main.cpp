@@ -1,45 +1,147 @@
-// toponav-workbench: the Qt desktop workbench. Thin: parse, wire, run.
+// toponav-workbench: the Qt desktop workbench. Thin: parse, wire, run (the headless run is
+// widgets::HeadlessDriver).
 #include <QApplication>
 #include <QCommandLineParser>
-#include <QRegularExpression>
-#include <QTimer>
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
 
 #include "core/common/version.h"
+#include "core/experiment/task.h"
 #include "core/localization/localizer.h"
+#include "widgets/headless_driver.h"
 #include "widgets/main_window.h"
 #include "widgets/tuning_panel.h"
+
+namespace {
+
+using toponav::widgets::MainWindow;
+
+/// Qt takes -session / --session (X11 session management) out of argv before our parser sees
+/// it: take it first. False on a --session without a file.
+bool takeSession(int argc, char** argv, std::vector<char*>& rest, std::string& path, bool& have) {
+  for (int i = 0; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--session") == 0 || std::strcmp(argv[i], "-session") == 0) {
+      if (i + 1 >= argc) return false;
+      path = argv[++i];
+      have = true;
+    } else if (std::strncmp(argv[i], "--session=", 10) == 0) {
+      path = argv[i] + 10;
+      have = true;
+    } else {
+      rest.push_back(argv[i]);
+    }
+  }
+  return true;
+}
+
+template <class E>
+QString choiceList() {
+  QStringList names;
+  for (const std::string& n : toponav::enumNames<E>()) names << QString::fromStdString(n);
+  return names.join(", ");
+}
+
+struct Options {
+  QCommandLineOption offscreen{"offscreen", "Run without a display (Qt offscreen platform)."};
+  QCommandLineOption screenshot{"screenshot", "Write the window image to <png> and exit.", "png"};
+  QCommandLineOption exportDir{
+      "export", "Write every dock (PNG, PDF), the episode figure and CSV into <dir> and exit.",
+      "dir"};
+  QCommandLineOption scene{"scene", "Example home name or .sh3d / Home.xml path.", "scene",
+                           "2BedroomApartment"};
+  QCommandLineOption seed{"seed", "Episode seed.", "n", "0"};
+  QCommandLineOption size{"size", "Camera image size, pixels.", "px", "256"};
+  QCommandLineOption steps{"steps",
+                           "With --screenshot or --export: run this many episode steps "
+                           "first.",
+                           "n", "0"};
+  QCommandLineOption condition{
+      "condition", "One of: " + choiceList<toponav::localization::PoseCondition>() + ".", "name",
+      "full"};
+  QCommandLineOption task{"task", "One of: " + choiceList<toponav::experiment::TaskType>() + ".",
+                          "name", "1"};
+  QCommandLineOption policy{"policy", "oracle, random or a checkpoint directory.", "name",
+                            "oracle"};
+  QCommandLineOption budget{"budget", "Elementary actions per episode.", "n", "10000"};
+  QCommandLineOption session{
+      "session", "Open a session file (instead of --scene and the episode options).", "file"};
+  QCommandLineOption tune{"tune",
+                          "With --screenshot or --export: set a tuning field at a step, e.g. "
+                          "ekf.gateChi2=20@150 (repeatable; fields as in the tuning panel).",
+                          "path=value@step"};
+  void addTo(QCommandLineParser& p) const {
+    p.addOptions({offscreen, screenshot, exportDir, scene, seed, size, steps, condition, task,
+                  policy, budget, session, tune});
+  }
+};
+
+int usageError(const QString& message) {
+  std::fprintf(stderr, "toponav-workbench: %s\n", message.toLocal8Bit().constData());
+  return 2;
+}
+
+/// A bad value names its option and what was expected (not the whole usage text).
+int badValue(const QCommandLineParser& p, const QCommandLineOption& o, const char* expected) {
+  return usageError(QStringLiteral("--%1 '%2': expected %3")
+                        .arg(o.names().first(), p.value(o), QString::fromUtf8(expected)));
+}
+
+/// Opens what the command line asks for (an option given wins over the remembered value).
+/// Returns an exit code, or -1 when the window is open and running.
+int openFromOptions(const QCommandLineParser& p, const Options& o, MainWindow& window) {
+  toponav::widgets::TuningPanel* panel = window.tuningPanel();
+  bool ok = true;
+  const quint64 seed = p.isSet(o.seed) ? p.value(o.seed).toULongLong(&ok) : panel->seed();
+  if (!ok) return badValue(p, o.seed, "a seed, 0 .. 2^64-1");
+  const int size = p.isSet(o.size) ? p.value(o.size).toInt(&ok) : panel->imageSize();
+  if (!ok || size < 16 || size > 2048) return badValue(p, o.size, "pixels, 16 .. 2048");
+  toponav::widgets::EpisodeSettings settings = window.settings();
+  if (p.isSet(o.condition)) settings.condition = p.value(o.condition).toStdString();
+  if (p.isSet(o.task)) settings.task = p.value(o.task).toStdString();
+  if (p.isSet(o.policy)) settings.policy = p.value(o.policy).toStdString();
+  if (p.isSet(o.budget)) settings.stepBudget = p.value(o.budget).toInt(&ok);
+  if (!ok || settings.stepBudget < 1 || settings.stepBudget > 1000000)
+    return badValue(p, o.budget, "actions per episode within 1..1000000");
+  window.setSettings(settings);
+  window.show();
+  window.openScene(p.isSet(o.scene) ? p.value(o.scene) : panel->scene(), size, seed);
+  return -1;
+}
+
+/// Opens a session file. Offscreen without files to write nobody sees an error dialog: a
+/// session that does not open ends the run.
+void openSession(QApplication& app, const QCommandLineParser& p, const Options& o,
+                 MainWindow& window, const std::string& path, bool headless) {
+  for (const QCommandLineOption* x :
+       {&o.scene, &o.seed, &o.size, &o.condition, &o.task, &o.policy, &o.budget})
+    if (p.isSet(*x))
+      std::fprintf(stderr, "toponav-workbench: --%s is ignored with --session\n",
+                   x->names().first().toLocal8Bit().constData());
+  window.show();
+  window.openSession(QString::fromLocal8Bit(path.c_str()));
+  if (headless || QGuiApplication::platformName() != QLatin1String("offscreen")) return;
+  auto opened = std::make_shared<bool>(false);
+  QObject::connect(&window, &MainWindow::snapshotShown, &app, [opened] { *opened = true; });
+  QObject::connect(&window, &MainWindow::errorShown, &app, [&app, opened](const QString& m) {
+    if (*opened) return;
+    std::fprintf(stderr, "toponav-workbench: %s\n", m.toLocal8Bit().constData());
+    app.exit(1);
+  });
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   // --offscreen must take effect before QApplication picks a platform plugin.
   for (int i = 1; i < argc; ++i)
     if (std::strcmp(argv[i], "--offscreen") == 0) qputenv("QT_QPA_PLATFORM", "offscreen");
-
-  // Qt takes -session / --session (X11 session management) out of argv before our parser sees
-  // it: take it first.
   std::string sessionPath;
   bool haveSession = false;
   std::vector<char*> args;
-  for (int i = 0; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--session") == 0 || std::strcmp(argv[i], "-session") == 0) {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "toponav-workbench: --session needs a file\n");
-        return 2;
-      }
-      sessionPath = argv[++i];
-      haveSession = true;
-    } else if (std::strncmp(argv[i], "--session=", 10) == 0) {
-      sessionPath = argv[i] + 10;
-      haveSession = true;
-    } else {
-      args.push_back(argv[i]);
-    }
-  }
+  if (!takeSession(argc, argv, args, sessionPath, haveSession))
+    return usageError("--session needs a file");
   int qargc = static_cast<int>(args.size());
   args.push_back(nullptr);
   QApplication app(qargc, args.data());
@@ -51,202 +153,36 @@ int main(int argc, char** argv) {
   parser.setApplicationDescription("toponav workbench: interactive navigation experiments");
   parser.addHelpOption();
   parser.addVersionOption();
-  QCommandLineOption offscreen("offscreen", "Run without a display (Qt offscreen platform).");
-  QCommandLineOption screenshot("screenshot", "Write the window image to <png> and exit.", "png");
-  QCommandLineOption scene("scene", "Example home name or .sh3d / Home.xml path.", "scene",
-                           "2BedroomApartment");
-  QCommandLineOption seed("seed", "Episode seed.", "n", "0");
-  QCommandLineOption size("size", "Camera image size, pixels.", "px", "256");
-  QCommandLineOption exportDir("export",
-                               "Write every dock (PNG, PDF), the episode figure and CSV into "
-                               "<dir> and exit.",
-                               "dir");
-  QCommandLineOption steps(
-      "steps", "With --screenshot or --export: run this many episode steps first.", "n", "0");
-  QStringList conditionNames;
-  for (const std::string& n : toponav::enumNames<toponav::localization::PoseCondition>())
-    conditionNames << QString::fromStdString(n);
-  QCommandLineOption condition("condition", "One of: " + conditionNames.join(", ") + ".", "name",
-                               "full");
-  QCommandLineOption task("task", "1, 2-immediate, 2-terminal, 3-immediate or 3-terminal.", "name",
-                          "1");
-  QCommandLineOption policy("policy", "oracle, random or a checkpoint directory.", "name",
-                            "oracle");
-  QCommandLineOption budget("budget", "Elementary actions per episode.", "n", "10000");
-  QCommandLineOption sessionFile("session",
-                                 "Open a session file (instead of --scene and the episode "
-                                 "options).",
-                                 "file");
-  QCommandLineOption tune("tune",
-                          "With --screenshot or --export: set a tuning field at a step, e.g. "
-                          "ekf.gateChi2=20@150 (repeatable; fields as in the tuning panel).",
-                          "path=value@step");
-  parser.addOptions({offscreen, screenshot, exportDir, scene, seed, size, steps, condition, task,
-                     policy, budget, sessionFile, tune});
+  const Options o;
+  o.addTo(parser);
   parser.process(app);
 
   // Headless runs are defined by their command line alone: no stored preferences.
-  const bool headless = parser.isSet(screenshot) || parser.isSet(exportDir);
-  toponav::widgets::MainWindow window(
-      nullptr, headless ? toponav::widgets::MainWindow::Preferences::Ignore
-                        : toponav::widgets::MainWindow::Preferences::Remember);
-  toponav::widgets::TuningPanel* panel = window.tuningPanel();
-  // An option given on the command line wins over the remembered value.
-  bool ok = true;
-  // A bad value names its option and what was expected (not the whole usage text).
-  auto bad = [&](const QCommandLineOption& o, const char* expected) {
-    std::fprintf(stderr, "toponav-workbench: --%s '%s': expected %s\n",
-                 o.names().first().toLocal8Bit().constData(),
-                 parser.value(o).toLocal8Bit().constData(), expected);
-    return 2;
-  };
+  const bool headless = parser.isSet(o.screenshot) || parser.isSet(o.exportDir);
+  MainWindow window(nullptr,
+                    headless ? MainWindow::Preferences::Ignore : MainWindow::Preferences::Remember);
   // Without files to write, a headless run of steps would never end.
-  for (const QCommandLineOption* o : {&steps, &tune})
-    if (parser.isSet(*o) && !headless) {
-      std::fprintf(stderr, "toponav-workbench: --%s needs --screenshot or --export\n",
-                   o->names().first().toLocal8Bit().constData());
-      return 2;
-    }
-  const quint64 seedValue =
-      parser.isSet(seed) ? parser.value(seed).toULongLong(&ok) : panel->seed();
-  if (!ok) return bad(seed, "a seed, 0 .. 2^64-1");
-  const int sizeValue = parser.isSet(size) ? parser.value(size).toInt(&ok) : panel->imageSize();
-  if (!ok || sizeValue < 16 || sizeValue > 2048) return bad(size, "pixels, 16 .. 2048");
-  const int stepCount = parser.value(steps).toInt(&ok);
-  if (!ok || stepCount < 0) return bad(steps, "a step count >= 0");
-  toponav::widgets::EpisodeSettings settings = window.settings();
-  if (parser.isSet(condition)) settings.condition = parser.value(condition).toStdString();
-  if (parser.isSet(task)) settings.task = parser.value(task).toStdString();
-  if (parser.isSet(policy)) settings.policy = parser.value(policy).toStdString();
-  if (parser.isSet(budget)) settings.stepBudget = parser.value(budget).toInt(&ok);
-  if (!ok || settings.stepBudget < 1 || settings.stepBudget > 1000000)
-    return bad(budget, "actions per episode within 1..1000000");
-  const QString sceneName = parser.isSet(scene) ? parser.value(scene) : panel->scene();
-  struct Tune {
-    std::string path;  // JSON pointer into Tuning
-    double value;
-    int step;
-  };
-  std::vector<Tune> tunes;
-  const toponav::Json tuningFields = toponav::toJson(toponav::widgets::Tuning{}).flatten();
-  for (const QString& t : parser.values(tune)) {
-    const QRegularExpressionMatch m =
-        QRegularExpression(R"(^([A-Za-z][A-Za-z0-9_.]*)=([-+0-9.eE]+)@(\d+)$)").match(t);
-    Tune x{"/" + m.captured(1).replace('.', '/').toStdString(), m.captured(2).toDouble(&ok),
-           m.captured(3).toInt()};
-    if (!m.hasMatch() || !ok) {
-      std::fprintf(stderr,
-                   "toponav-workbench: --tune '%s': expected PATH=VALUE@STEP, e.g. "
-                   "ekf.gateChi2=20@150\n",
-                   t.toLocal8Bit().data());
-      return 2;
-    }
-    if (!tuningFields.contains(x.path)) {
-      std::string names;
-      for (auto it = tuningFields.begin(); it != tuningFields.end(); ++it) {
-        std::string k = it.key().substr(1);
-        std::replace(k.begin(), k.end(), '/', '.');
-        names += (names.empty() ? "" : ", ") + k;
-      }
-      std::fprintf(stderr, "toponav-workbench: --tune '%s': no tuning field '%s'; fields: %s\n",
-                   t.toLocal8Bit().data(), m.captured(1).toLocal8Bit().data(), names.c_str());
-      return 2;
-    }
-    tunes.push_back(x);
-  }
-  std::sort(tunes.begin(), tunes.end(),
-            [](const Tune& a, const Tune& b) { return a.step < b.step; });
+  for (const QCommandLineOption* x : {&o.steps, &o.tune})
+    if (parser.isSet(*x) && !headless)
+      return usageError(QStringLiteral("--%1 needs --screenshot or --export").arg(x->names()[0]));
+  toponav::widgets::HeadlessDriver::Plan plan;
+  bool ok = true;
+  plan.steps = parser.value(o.steps).toInt(&ok);
+  if (!ok || plan.steps < 0) return badValue(parser, o.steps, "a step count >= 0");
+  const QString tuneError = toponav::widgets::parseTuneItems(parser.values(o.tune), plan.tunes);
+  if (!tuneError.isEmpty()) return usageError(tuneError);
 
-  const bool offscreenRun = QGuiApplication::platformName() == QLatin1String("offscreen");
   if (haveSession) {
-    for (const QCommandLineOption* o : {&scene, &seed, &size, &condition, &task, &policy, &budget})
-      if (parser.isSet(*o))
-        std::fprintf(stderr, "toponav-workbench: --%s is ignored with --session\n",
-                     o->names().first().toLocal8Bit().constData());
-    window.show();
-    window.openSession(QString::fromLocal8Bit(sessionPath.c_str()));
-    if (!headless && offscreenRun) {
-      // Without a display nobody sees the dialog: a session that does not open ends the run.
-      static bool opened = false;
-      QObject::connect(&window, &toponav::widgets::MainWindow::snapshotShown, &app,
-                       [] { opened = true; });
-      QObject::connect(
-          &window, &toponav::widgets::MainWindow::errorShown, &app, [&](const QString& m) {
-            if (opened) return;
-            std::fprintf(stderr, "toponav-workbench: %s\n", m.toLocal8Bit().constData());
-            app.exit(1);
-          });
-    }
-  } else {
-    window.setSettings(settings);
-    window.show();
-    window.openScene(sceneName, sizeValue, seedValue);
+    openSession(app, parser, o, window, sessionPath, headless);
+  } else if (const int rc = openFromOptions(parser, o, window); rc >= 0) {
+    return rc;
   }
-
   if (!headless) return app.exec();
-
-  // Headless: wait for the first view (or an error), run the steps, then write the files.
-  const QString path = parser.value(screenshot);
-  int rc = 0;
-  bool done = false;
-  int waitingFor = -1;  // the step the running command ends at
-  std::size_t nextTune = 0;
-  auto finish = [&](int code) {
-    if (done) return;
-    done = true;
-    rc = code;
-    if (!path.isEmpty()) {  // also after an error: the image shows it
-      rc = window.saveScreenshot(path) ? code : 1;
-      if (rc == 0) std::printf("wrote %s\n", path.toLocal8Bit().constData());
-    }
-    if (rc == 0 && parser.isSet(exportDir)) {
-      rc = window.exportAllTo(parser.value(exportDir)) ? 0 : 1;
-      if (rc == 0)
-        std::printf("exported %lld files into %s\n",
-                    static_cast<long long>(toponav::widgets::exportFileNames().size()),
-                    parser.value(exportDir).toLocal8Bit().constData());
-    }
-    app.exit(rc);
-  };
-  QObject::connect(&window, &toponav::widgets::MainWindow::snapshotShown, &app, [&] {
-    const auto s = window.lastSnapshot();
-    if (done || (waitingFor >= 0 && s->step < waitingFor && !s->finished)) return;
-    while (nextTune < tunes.size() && tunes[nextTune].step <= s->step) {
-      const Tune& x = tunes[nextTune++];
-      toponav::Json j = toponav::toJson(panel->tuning());
-      // Whole numbers as integers: integer fields (steps) accept no fraction.
-      if (x.value == std::floor(x.value))
-        j[toponav::Json::json_pointer(x.path)] = static_cast<long long>(x.value);
-      else
-        j[toponav::Json::json_pointer(x.path)] = x.value;
-      toponav::widgets::Tuning t;
-      toponav::JsonReadContext ctx{"--tune", {}};
-      try {
-        toponav::fromJson(j, t, ctx);
-      } catch (const std::exception& ex) {
-        std::fprintf(stderr, "toponav-workbench: %s\n", ex.what());
-        finish(2);
-        return;
-      }
-      window.setTuning(t);
-    }
-    const int target =
-        nextTune < tunes.size() ? std::min(tunes[nextTune].step, stepCount) : stepCount;
-    if (s->step < target && !s->finished) {
-      waitingFor = target;
-      emit window.stepManyRequested(target - s->step);
-    } else {
-      // Let the docks lay out and repaint before grabbing.
-      QTimer::singleShot(200, &app, [&] { finish(0); });
-    }
-  });
-  QObject::connect(&window, &toponav::widgets::MainWindow::errorShown, &app, [&](const QString& m) {
-    std::fprintf(stderr, "toponav-workbench: %s\n", m.toLocal8Bit().constData());
-    finish(1);
-  });
-  QTimer::singleShot(600000, &app, [&] {
-    std::fprintf(stderr, "toponav-workbench: not done after 600 s\n");
-    finish(1);
-  });
+  plan.screenshot = parser.value(o.screenshot);
+  plan.exportDir = parser.value(o.exportDir);
+  toponav::widgets::HeadlessDriver driver(window, plan);
+  QObject::connect(&driver, &toponav::widgets::HeadlessDriver::finished, &app,
+                   [&app](int rc) { app.exit(rc); });
+  driver.start();
   return app.exec();
 }

@@ -18,6 +18,7 @@
 #include "core/common/paths.h"
 #include "core/common/version.h"
 #include "widgets/drift_plots.h"
+#include "widgets/episode_summary.h"
 #include "widgets/evaluate_dock.h"
 #include "widgets/map_view.h"
 #include "widgets/onboard_view.h"
@@ -375,57 +376,7 @@ void MainWindow::showSnapshot(SnapshotPtr s) {
     map_->setViewStep(-1);
   else
     showHistoryStep(timeline_->step());
-  const StepSample* m = s->samples.empty() ? nullptr : &s->samples.back();
-  const QString measured = !m || !m->measured
-                               ? tr("no measurement")
-                               : (m->accepted ? tr("<font color=green>accepted</font>")
-                                              : tr("<font color=red>rejected by the gate</font>"));
-  const QString kind = s->deliberate ? tr(" (genuine, deliberate)")
-                       : s->genuine  ? tr(" (genuine)")
-                                     : tr(" (won by a give-up)");
-  QString state = s->finished ? (s->success ? tr("<font color=green><b>success</b></font>") + kind
-                                            : tr("<font color=red><b>failed</b></font>"))
-                              : s->phase;
-  summary_->setText(
-      tr("<b>%1</b><br>seed %2 · %3 · task %4 · %5<br><br>"
-         "step <b>%6</b> · %7<br>macro target %8 · current target %9<br>"
-         "progress %10 / %11 · macros %12 · FOUNDs %13 (%14 arrived)<br>%15<br><br>"
-         "<b>true</b> x %16 m, z %17 m, yaw %18°<br><b>estimate</b> x %19 m, z %20 m, yaw %21° "
-         "<i>(start frame)</i><br>error %22 m, %23° · σ %24 m, %25°<br>%26 matches, %27<br>"
-         "RMSE so far %28 m, %29°<br><br>%30 · objects in view %31<br>map: %32 nodes, %33 "
-         "objects")
-          .arg(s->scene)
-          .arg(s->seed)
-          .arg(QString::fromStdString(s->settings.condition),
-               QString::fromStdString(s->settings.task), QString::fromStdString(s->settings.policy))
-          .arg(s->step)
-          .arg(state)
-          .arg(s->macroTarget)
-          .arg(s->currentTarget)
-          .arg(s->progress)
-          .arg(s->numTargets)
-          .arg(s->macros)
-          .arg(s->founds)
-          .arg(s->foundsArrived)
-          .arg(s->lastFound.isEmpty() ? tr("no FOUND yet") : tr("last FOUND: ") + s->lastFound)
-          .arg(s->trueStart.x(), 0, 'f', 2)
-          .arg(s->trueStart.z(), 0, 'f', 2)
-          .arg(rad2deg(s->trueStart.yaw()), 0, 'f', 1)
-          .arg(s->estStart.x(), 0, 'f', 2)
-          .arg(s->estStart.z(), 0, 'f', 2)
-          .arg(rad2deg(s->estStart.yaw()), 0, 'f', 1)
-          .arg(m ? m->posError : 0.0, 0, 'f', 3)
-          .arg(m ? m->yawErrorDeg : 0.0, 0, 'f', 2)
-          .arg(m ? m->sigmaPos : 0.0, 0, 'f', 3)
-          .arg(m ? m->sigmaYawDeg : 0.0, 0, 'f', 2)
-          .arg(m ? m->matches : 0)
-          .arg(measured)
-          .arg(s->posRmse, 0, 'f', 3)
-          .arg(s->yawRmseDeg, 0, 'f', 2)
-          .arg(s->collided ? tr("<font color=red>collided</font>") : tr("free"))
-          .arg(s->visibleObjects)
-          .arg(s->nodes.size())
-          .arg(s->objects.size()));
+  summary_->setText(episodeSummaryHtml(*s));
   statusBar()->showMessage(tr("%1, step %2").arg(s->scene).arg(s->step));
   emit snapshotShown();
 }

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include "core/common/check.h"
+#include "widgets/episode_summary.h"
+#include "widgets/headless_driver.h"
 #include "widgets/snapshot.h"
 
 using namespace toponav::widgets;
@@ -88,4 +90,44 @@ TEST(SnapshotMailbox, ANewEpisodeDropsTheOldSamples) {
   const SnapshotPtr s = box.take();
   EXPECT_EQ(s->episode, 2);
   EXPECT_EQ(steps(s), (std::vector<int>{0}));
+}
+
+TEST(EpisodeSummary, ShowsTheLatestSampleAndTheOutcome) {
+  FrameSnapshot s;
+  s.scene = "Flat";
+  s.step = 42;
+  StepSample m;
+  m.posError = 0.5;
+  m.yawErrorDeg = -12.25;
+  m.measured = m.accepted = false;
+  s.samples.push_back(m);
+  s.posRmse = 0.25;
+  s.finished = true;
+  s.success = s.genuine = true;
+  const QString text = episodeSummaryHtml(s);
+  EXPECT_TRUE(text.contains("<b>Flat</b>"));
+  EXPECT_TRUE(text.contains("step <b>42</b>"));
+  EXPECT_TRUE(text.contains("error 0.500 m, -12.25°"));
+  EXPECT_TRUE(text.contains("RMSE so far 0.250 m"));
+  EXPECT_TRUE(text.contains("no measurement"));
+  EXPECT_TRUE(text.contains("success</b></font> (genuine)"));
+  s.genuine = false;
+  EXPECT_TRUE(episodeSummaryHtml(s).contains("(won by a give-up)"));
+  s.success = false;
+  EXPECT_TRUE(episodeSummaryHtml(s).contains("failed"));
+}
+
+TEST(HeadlessDriver, TuneItemsAreParsedSortedAndCheckedByName) {
+  std::vector<TuneAt> t;
+  EXPECT_TRUE(parseTuneItems({"ekf.gateChi2=20@150", "ekf.forwardSd=0.02@10"}, t).isEmpty());
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t[0].path, "/ekf/forwardSd");
+  EXPECT_EQ(t[0].step, 10);
+  EXPECT_DOUBLE_EQ(t[1].value, 20.0);
+  std::vector<TuneAt> u;
+  EXPECT_TRUE(parseTuneItems({"ekf.gateChi2=20"}, u).contains("expected PATH=VALUE@STEP"));
+  const QString unknown = parseTuneItems({"ekf.noSuchField=1@5"}, u);
+  EXPECT_TRUE(unknown.contains("no tuning field 'ekf.noSuchField'"));
+  EXPECT_TRUE(unknown.contains("ekf.gateChi2"));  // the fields are listed
+  EXPECT_TRUE(u.empty());
 }
