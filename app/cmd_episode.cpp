@@ -126,6 +126,58 @@ void writeTrace(experiment::EpisodeRunner& runner, std::uint64_t seed, control::
   }
 }
 
+/// Episodes of the options' task and condition (not a session's): JSON lines, summary, traces.
+int runEpisodes(const EpisodeOpts& o) {
+  if (o.out.empty()) throw LoadError("", "--out", "required (or give --session)");
+  if (!o.record.empty()) throw LoadError("", "--record", "needs --session");
+  // Before the (slow) scene load: a policy must be a known name or an existing path.
+  if (o.policy != "random" && o.policy != "oracle" && !fs::exists(o.policy))
+    throw LoadError(o.policy, "--policy",
+                    "expected random, oracle or the path of a trained checkpoint");
+  experiment::RunnerConfig rc = runnerConfig(o, o.condition);
+  if (!o.localizer.empty()) {
+    JsonReadContext ctx{o.localizer, {}};
+    fromJson(readJsonFile(o.localizer), rc.localizer, ctx);
+    for (const auto& w : ctx.warnings) std::cerr << "warning: " << w << "\n";
+  }
+  sim::Simulator s(simConfig(o));
+  experiment::EpisodeRunner runner(s, rc);
+  control::CandidateConfig cc;
+  cc.rule = enumFromName<control::CandidateRule>(o.candidates, "", "--candidates");
+  cc.giveUpLimit = o.giveUpLimit;
+  auto policy = session::makePolicy(o.policy, runner, cc);
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  if (ec) throw LoadError(o.out, "", "cannot create directory: " + ec.message());
+  const fs::path linesPath = fs::path(o.out) / "episodes.jsonl";
+  std::ofstream lines(linesPath);
+  if (!lines) throw LoadError(linesPath.string(), "", "cannot write");
+  std::vector<experiment::EpisodeRecord> records;
+  for (int i = 0; i < o.episodes; ++i) {
+    const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(i);
+    if (!o.trace) {
+      runner.run(seed, *policy);
+    } else {
+      std::ofstream csv(fs::path(o.out) / ("trace-" + std::to_string(seed) + ".csv"));
+      writeTrace(runner, seed, *policy, csv);
+    }
+    const auto& r = runner.record();
+    lines << toJson(r).dump() << '\n' << std::flush;
+    records.push_back(r);
+    std::cerr << "episode " << (i + 1) << "/" << o.episodes << " seed " << r.seed << ": "
+              << (r.deliberate ? "deliberate"
+                  : r.genuine  ? "genuine"
+                  : r.success  ? "success"
+                               : "failure")
+              << ", " << r.actions << " actions, " << r.macros << " macros, " << std::fixed
+              << std::setprecision(1) << r.wallSeconds << " s\n";
+  }
+  const auto summary = experiment::summarize(records);
+  printSummary(std::cout, o, summary);
+  std::ofstream table(fs::path(o.out) / "summary.txt");
+  printSummary(table, o, summary);
+  return 0;
+}
 }  // namespace
 
 Command addEpisode(CLI::App& app) {
@@ -172,55 +224,7 @@ Command addEpisode(CLI::App& app) {
                                   "comes from the session file; do not combine it with --session");
               return runSessionEpisodes(o->session, o->out, o->record);
             }
-            if (o->out.empty()) throw LoadError("", "--out", "required (or give --session)");
-            if (!o->record.empty()) throw LoadError("", "--record", "needs --session");
-            // Before the (slow) scene load: a policy must be a known name or an existing path.
-            if (o->policy != "random" && o->policy != "oracle" && !fs::exists(o->policy))
-              throw LoadError(o->policy, "--policy",
-                              "expected random, oracle or the path of a trained checkpoint");
-            experiment::RunnerConfig rc = runnerConfig(*o, o->condition);
-            if (!o->localizer.empty()) {
-              JsonReadContext ctx{o->localizer, {}};
-              fromJson(readJsonFile(o->localizer), rc.localizer, ctx);
-              for (const auto& w : ctx.warnings) std::cerr << "warning: " << w << "\n";
-            }
-            sim::Simulator s(simConfig(*o));
-            experiment::EpisodeRunner runner(s, rc);
-            control::CandidateConfig cc;
-            cc.rule = enumFromName<control::CandidateRule>(o->candidates, "", "--candidates");
-            cc.giveUpLimit = o->giveUpLimit;
-            auto policy = session::makePolicy(o->policy, runner, cc);
-            std::error_code ec;
-            fs::create_directories(o->out, ec);
-            if (ec) throw LoadError(o->out, "", "cannot create directory: " + ec.message());
-            const fs::path linesPath = fs::path(o->out) / "episodes.jsonl";
-            std::ofstream lines(linesPath);
-            if (!lines) throw LoadError(linesPath.string(), "", "cannot write");
-            std::vector<experiment::EpisodeRecord> records;
-            for (int i = 0; i < o->episodes; ++i) {
-              const std::uint64_t seed = o->seed + static_cast<std::uint64_t>(i);
-              if (!o->trace) {
-                runner.run(seed, *policy);
-              } else {
-                std::ofstream csv(fs::path(o->out) / ("trace-" + std::to_string(seed) + ".csv"));
-                writeTrace(runner, seed, *policy, csv);
-              }
-              const auto& r = runner.record();
-              lines << toJson(r).dump() << '\n' << std::flush;
-              records.push_back(r);
-              std::cerr << "episode " << (i + 1) << "/" << o->episodes << " seed " << r.seed << ": "
-                        << (r.deliberate ? "deliberate"
-                            : r.genuine  ? "genuine"
-                            : r.success  ? "success"
-                                         : "failure")
-                        << ", " << r.actions << " actions, " << r.macros << " macros, "
-                        << std::fixed << std::setprecision(1) << r.wallSeconds << " s\n";
-            }
-            const auto summary = experiment::summarize(records);
-            printSummary(std::cout, *o, summary);
-            std::ofstream table(fs::path(o->out) / "summary.txt");
-            printSummary(table, *o, summary);
-            return 0;
+            return runEpisodes(*o);
           }};
 }
 

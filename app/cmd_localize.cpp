@@ -51,15 +51,121 @@ class ExplorationRoute {
 
 using route::ExplorationRoute;
 
+struct LocalizeOpts {
+  std::string scene = "2BedroomApartment", condition = "full", out, localizer;
+  std::uint64_t seed = 0;
+  int steps = 2000, size = 128;
+};
+
+/// steps.csv, one row per step, and the counts the summary reports.
+class LocalizeLog {
+ public:
+  LocalizeLog(const fs::path& path, bool gtPose) : path_(path), csv_(path), gtPose_(gtPose) {
+    csv_ << "step,action,true_x,true_z,true_yaw_deg,est_x,est_z,est_yaw_deg,var_x,var_z,"
+            "var_yaw,keypoints,matches,measured,accepted,mahalanobis2,trustworthy,"
+            "collided,nees,recovered\n"
+         << std::setprecision(6);
+  }
+  /// One step; returns its position error.
+  double record(int k, char a, const Pose2& truth, const localization::LocalizationStep& r,
+                bool collided) {
+    const double e = errors.add(r.estimate, truth).position;
+    measured += r.measured;
+    accepted += r.accepted;
+    recoveries += r.recovered;
+    const double nees =
+        gtPose_ ? std::nan("") : localization::nees(truth, r.estimate, r.covariance);
+    consistency.addNees(nees);
+    csv_ << k << ',' << a << ',' << truth.x() << ',' << truth.z() << ',' << rad2deg(truth.yaw())
+         << ',' << r.estimate.x() << ',' << r.estimate.z() << ',' << rad2deg(r.estimate.yaw())
+         << ',' << r.covariance(0, 0) << ',' << r.covariance(1, 1) << ',' << r.covariance(2, 2)
+         << ',' << r.keypoints << ',' << r.matches << ',' << r.measured << ',' << r.accepted << ','
+         << r.mahalanobis2 << ',' << r.trustworthy << ',' << collided << ','
+         << (std::isnan(nees) ? -1.0 : nees) << ',' << r.recovered << '\n';
+    return e;
+  }
+  void close() {
+    if (!csv_) throw LoadError(path_.string(), "", "cannot write");
+  }
+
+  experiment::PoseErrorAccumulator errors;
+  int measured = 0, accepted = 0, recoveries = 0;
+  localization::ConsistencyCounter consistency;
+
+ private:
+  fs::path path_;
+  std::ofstream csv_;
+  bool gtPose_;
+};
+
+int runLocalize(const LocalizeOpts& o) {
+  localization::LocalizerConfig lc;
+  if (!o.localizer.empty()) {
+    JsonReadContext ctx{o.localizer, {}};
+    fromJson(readJsonFile(o.localizer), lc, ctx);
+    for (const auto& w : ctx.warnings) std::cerr << "warning: " << w << "\n";
+  }
+  lc.condition = enumFromName<localization::PoseCondition>(o.condition, "", "--condition");
+  const bool gtPose = lc.condition == localization::PoseCondition::GtPose;
+  sim::SimConfig sc;
+  sc.scene = o.scene;
+  sc.render.width = sc.render.height = o.size;
+  if (gtPose) sc.actuation = sc.actuation.noiseless();
+  lc.forwardStep = sc.actuation.forwardStep;
+  lc.turnDeg = sc.actuation.turnDeg;
+  lc.cameraHeight = sc.agent.cameraHeight;
+  sim::Simulator s(sc);
+  const sim::EpisodeFactory factory = sim::EpisodeFactory::allTargets();
+  factory.apply(s, factory.sample(s, o.seed));
+  const Pose2 start = s.truePose();
+
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  if (ec) throw LoadError(o.out, "", "cannot create directory: " + ec.message());
+  LocalizeLog log(fs::path(o.out) / "steps.csv", gtPose);
+  localization::Localizer loc(lc);
+  ExplorationRoute route(o.seed);
+  Pose2 t0 = start.between(s.truePose());
+  loc.observeStart(s.observation(), &t0);
+  log.record(0, '-', t0, loc.last(), s.observation().collided);
+  double finalDrift = 0;
+  for (int k = 1; k <= o.steps; ++k) {
+    const Action a = route.next(s.observation().collided);
+    s.step(a);
+    const Pose2 truth = start.between(s.truePose());
+    loc.step(a, s.observation(), &truth);
+    finalDrift = log.record(k, actionChar(a), truth, loc.last(), s.observation().collided);
+  }
+  log.close();
+  const int measured = log.measured, accepted = log.accepted;
+  Json summary = {{"scene", o.scene},
+                  {"seed", o.seed},
+                  {"condition", o.condition},
+                  {"steps", o.steps},
+                  {"positionRmse", log.errors.positionRmse()},
+                  {"yawRmseDeg", log.errors.yawRmseDeg()},
+                  {"finalDrift", finalDrift},
+                  {"measurements", measured},
+                  {"accepted", accepted},
+                  {"acceptanceRate", measured ? double(accepted) / measured : 0.0},
+                  {"anchors", loc.bank().size()},
+                  {"neesInBand", log.consistency.neesShare()},
+                  {"recoveries", log.recoveries}};
+  writeJsonFile((fs::path(o.out) / "summary.json").string(), summary);
+  std::cout << std::fixed << std::setprecision(3) << o.condition << " seed " << o.seed
+            << ": position RMSE " << summary["positionRmse"].get<double>() << " m, yaw RMSE "
+            << std::setprecision(1) << summary["yawRmseDeg"].get<double>() << " deg, final drift "
+            << std::setprecision(3) << finalDrift << " m, accepted " << accepted << "/" << measured
+            << ", NEES in band " << std::setprecision(1)
+            << 100 * std::max(0.0, log.consistency.neesShare()) << " %, recoveries "
+            << log.recoveries << "\n";
+  return 0;
+}
+
 Command addLocalize(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "localize", "Run the localizer along a random exploration route; CSV + summary");
-  struct Opts {
-    std::string scene = "2BedroomApartment", condition = "full", out, localizer;
-    std::uint64_t seed = 0;
-    int steps = 2000, size = 128;
-  };
-  auto o = std::make_shared<Opts>();
+  auto o = std::make_shared<LocalizeOpts>();
   sub->add_option("--scene", o->scene, "example home name or path")->capture_default_str();
   sub->add_option("--seed", o->seed, "episode seed")->check(unsignedText())->capture_default_str();
   sub->add_option("--steps", o->steps, "elementary actions")
@@ -76,98 +182,7 @@ Command addLocalize(CLI::App& app) {
       "JSON file with LocalizerConfig fields to change, e.g. {\"ekf\": {\"bumpSensor\": "
       "true}} (the condition comes from --condition)");
   sub->add_option("--out", o->out, "output directory")->required();
-  return {
-      sub, [o] {
-        localization::LocalizerConfig lc;
-        if (!o->localizer.empty()) {
-          JsonReadContext ctx{o->localizer, {}};
-          fromJson(readJsonFile(o->localizer), lc, ctx);
-          for (const auto& w : ctx.warnings) std::cerr << "warning: " << w << "\n";
-        }
-        lc.condition = enumFromName<localization::PoseCondition>(o->condition, "", "--condition");
-        sim::SimConfig sc;
-        sc.scene = o->scene;
-        sc.render.width = sc.render.height = o->size;
-        if (lc.condition == localization::PoseCondition::GtPose)
-          sc.actuation = sc.actuation.noiseless();
-        lc.forwardStep = sc.actuation.forwardStep;
-        lc.turnDeg = sc.actuation.turnDeg;
-        lc.cameraHeight = sc.agent.cameraHeight;
-        sim::Simulator s(sc);
-        const sim::EpisodeFactory factory = sim::EpisodeFactory::allTargets();
-        factory.apply(s, factory.sample(s, o->seed));
-        const Pose2 start = s.truePose();
-
-        std::error_code ec;
-        fs::create_directories(o->out, ec);
-        if (ec) throw LoadError(o->out, "", "cannot create directory: " + ec.message());
-        const fs::path csvPath = fs::path(o->out) / "steps.csv";
-        std::ofstream csv(csvPath);
-        csv << "step,action,true_x,true_z,true_yaw_deg,est_x,est_z,est_yaw_deg,var_x,var_z,"
-               "var_yaw,keypoints,matches,measured,accepted,mahalanobis2,trustworthy,"
-               "collided,nees,recovered\n"
-            << std::setprecision(6);
-
-        localization::Localizer loc(lc);
-        ExplorationRoute route(o->seed);
-        experiment::PoseErrorAccumulator errors;
-        int measured = 0, accepted = 0, recoveries = 0;
-        localization::ConsistencyCounter consistency;
-        auto record = [&](int k, char a) {
-          const Pose2 truth = start.between(s.truePose());
-          const auto& r = loc.last();
-          const double e = errors.add(r.estimate, truth).position;
-          measured += r.measured;
-          accepted += r.accepted;
-          recoveries += r.recovered;
-          const double nees = lc.condition == localization::PoseCondition::GtPose
-                                  ? std::nan("")
-                                  : localization::nees(truth, r.estimate, r.covariance);
-          consistency.addNees(nees);
-          csv << k << ',' << a << ',' << truth.x() << ',' << truth.z() << ','
-              << rad2deg(truth.yaw()) << ',' << r.estimate.x() << ',' << r.estimate.z() << ','
-              << rad2deg(r.estimate.yaw()) << ',' << r.covariance(0, 0) << ',' << r.covariance(1, 1)
-              << ',' << r.covariance(2, 2) << ',' << r.keypoints << ',' << r.matches << ','
-              << r.measured << ',' << r.accepted << ',' << r.mahalanobis2 << ',' << r.trustworthy
-              << ',' << s.observation().collided << ',' << (std::isnan(nees) ? -1.0 : nees) << ','
-              << r.recovered << '\n';
-          return e;
-        };
-        Pose2 t0 = start.between(s.truePose());
-        loc.observeStart(s.observation(), &t0);
-        record(0, '-');
-        double finalDrift = 0;
-        for (int k = 1; k <= o->steps; ++k) {
-          const Action a = route.next(s.observation().collided);
-          s.step(a);
-          const Pose2 truth = start.between(s.truePose());
-          loc.step(a, s.observation(), &truth);
-          finalDrift = record(k, actionChar(a));
-        }
-        if (!csv) throw LoadError(csvPath.string(), "", "cannot write");
-        Json summary = {{"scene", o->scene},
-                        {"seed", o->seed},
-                        {"condition", o->condition},
-                        {"steps", o->steps},
-                        {"positionRmse", errors.positionRmse()},
-                        {"yawRmseDeg", errors.yawRmseDeg()},
-                        {"finalDrift", finalDrift},
-                        {"measurements", measured},
-                        {"accepted", accepted},
-                        {"acceptanceRate", measured ? double(accepted) / measured : 0.0},
-                        {"anchors", loc.bank().size()},
-                        {"neesInBand", consistency.neesShare()},
-                        {"recoveries", recoveries}};
-        writeJsonFile((fs::path(o->out) / "summary.json").string(), summary);
-        std::cout << std::fixed << std::setprecision(3) << o->condition << " seed " << o->seed
-                  << ": position RMSE " << summary["positionRmse"].get<double>() << " m, yaw RMSE "
-                  << std::setprecision(1) << summary["yawRmseDeg"].get<double>()
-                  << " deg, final drift " << std::setprecision(3) << finalDrift << " m, accepted "
-                  << accepted << "/" << measured << ", NEES in band " << std::setprecision(1)
-                  << 100 * std::max(0.0, consistency.neesShare()) << " %, recoveries " << recoveries
-                  << "\n";
-        return 0;
-      }};
+  return {sub, [o] { return runLocalize(*o); }};
 }
 
 }  // namespace toponav::app
