@@ -25,21 +25,8 @@ const std::vector<TaskType> kTasks = {TaskType::One, TaskType::TwoImmediate, Tas
 const std::vector<Condition>& kConditions = experiment::allConditions();
 
 QColor colour(Condition c) {
-  switch (c) {
-    case Condition::GtPose:
-      return QColor(80, 80, 80);
-    case Condition::Full:
-      return QColor(31, 119, 180);
-    case Condition::NoEkf:
-      return QColor(214, 39, 40);
-    case Condition::MotionOnly:
-      return QColor(255, 127, 14);
-    case Condition::RandomMacro:
-      return QColor(44, 160, 44);
-    case Condition::FullPlus:
-      return QColor(148, 103, 189);
-  }
-  return Qt::black;
+  const std::array<int, 3> rgb = experiment::conditionColour(c);
+  return QColor(rgb[0], rgb[1], rgb[2]);
 }
 
 QColor light(QColor c) {

@@ -1,43 +1,85 @@
 #include "core/experiment/experiment_config.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <set>
 
+#include "core/common/check.h"
+
 namespace toponav::experiment {
 
-bool needsTraining(Condition c) { return c != Condition::RandomMacro; }
+namespace {
 
-localization::PoseCondition poseCondition(Condition c) {
-  switch (c) {
-    case Condition::GtPose:
-      return localization::PoseCondition::GtPose;
-    case Condition::NoEkf:
-      return localization::PoseCondition::NoEkf;
-    case Condition::MotionOnly:
-      return localization::PoseCondition::MotionOnly;
-    case Condition::FullPlus:
-      return localization::PoseCondition::FullPlus;
-    case Condition::Full:
-    case Condition::RandomMacro:
-      break;
-  }
-  return localization::PoseCondition::Full;
+/// One row per condition: everything the code says about it beyond its name. Adding a condition
+/// is one row here, one name in the header's table and, for a new localizer, its PoseCondition.
+struct ConditionInfo {
+  Condition condition;
+  localization::PoseCondition pose;  ///< the localizer it runs (Random-Macro: Full's)
+  bool trained;                      ///< has a policy to train
+  bool paper;                        ///< one of Table 1's five
+  const char* label;                 ///< table and figure label
+  std::array<int, 3> rgb;            ///< figure colour
+};
+
+constexpr ConditionInfo kConditionInfo[] = {
+    {Condition::GtPose,
+     localization::PoseCondition::GtPose,
+     true,
+     true,
+     "GT-Pose (oracle)",
+     {80, 80, 80}},
+    {Condition::Full, localization::PoseCondition::Full, true, true, "Full (ours)", {31, 119, 180}},
+    {Condition::NoEkf, localization::PoseCondition::NoEkf, true, true, "No-EKF", {214, 39, 40}},
+    {Condition::MotionOnly,
+     localization::PoseCondition::MotionOnly,
+     true,
+     true,
+     "Motion-Only",
+     {255, 127, 14}},
+    {Condition::RandomMacro,
+     localization::PoseCondition::Full,
+     false,
+     true,
+     "Random-Macro",
+     {44, 160, 44}},
+    {Condition::FullPlus,
+     localization::PoseCondition::FullPlus,
+     true,
+     false,
+     "Full-Plus (ours, beyond the paper)",
+     {148, 103, 189}},
+};
+
+const ConditionInfo& info(Condition c) {
+  for (const ConditionInfo& i : kConditionInfo)
+    if (i.condition == c) return i;
+  TOPONAV_ASSERT_MSG(false, "a condition without a row in kConditionInfo");
+  return kConditionInfo[0];
 }
 
+std::vector<Condition> conditionsWhere(bool paperOnly) {
+  std::vector<Condition> v;  // in the name table's order (the paper's five first)
+  for (const auto& [c, name] : EnumNames<Condition>::table)
+    if (!paperOnly || info(c).paper) v.push_back(c);
+  return v;
+}
+
+}  // namespace
+
+bool needsTraining(Condition c) { return info(c).trained; }
+localization::PoseCondition poseCondition(Condition c) { return info(c).pose; }
+std::string conditionLabel(Condition c) { return info(c).label; }
+std::array<int, 3> conditionColour(Condition c) { return info(c).rgb; }
+
 const std::vector<Condition>& allConditions() {
-  static const std::vector<Condition> all = [] {
-    std::vector<Condition> v;
-    for (const auto& [c, name] : EnumNames<Condition>::table) v.push_back(c);
-    return v;
-  }();
+  static const std::vector<Condition> all = conditionsWhere(false);
   return all;
 }
 
 const std::vector<Condition>& paperConditions() {
-  static const std::vector<Condition> five = {Condition::GtPose, Condition::Full, Condition::NoEkf,
-                                              Condition::MotionOnly, Condition::RandomMacro};
+  static const std::vector<Condition> five = conditionsWhere(true);
   return five;
 }
 

@@ -26,6 +26,10 @@ enum class Condition { GtPose, Full, NoEkf, MotionOnly, RandomMacro, FullPlus };
 bool needsTraining(Condition c);
 /// The localizer of a condition (Random-Macro: Full).
 localization::PoseCondition poseCondition(Condition c);
+/// The label in tables and figures, e.g. "Full (ours)".
+std::string conditionLabel(Condition c);
+/// The colour in figures, RGB 0–255.
+std::array<int, 3> conditionColour(Condition c);
 /// Every condition in table order (the paper's five first), from the name table.
 const std::vector<Condition>& allConditions();
 /// Table 1's five, in the paper's order.

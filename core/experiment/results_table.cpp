@@ -47,24 +47,6 @@ std::vector<TableRow> tabulate(const std::vector<CellResult>& cells) {
   return rows;
 }
 
-std::string conditionLabel(Condition c) {
-  switch (c) {
-    case Condition::GtPose:
-      return "GT-Pose (oracle)";
-    case Condition::Full:
-      return "Full (ours)";
-    case Condition::NoEkf:
-      return "No-EKF";
-    case Condition::MotionOnly:
-      return "Motion-Only";
-    case Condition::RandomMacro:
-      return "Random-Macro";
-    case Condition::FullPlus:
-      return "Full-Plus (ours, beyond the paper)";
-  }
-  return "?";
-}
-
 std::string taskLabel(TaskType t) {
   switch (t) {
     case TaskType::One:

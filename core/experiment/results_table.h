@@ -39,8 +39,7 @@ struct TableRow {
 /// One row per condition × task present, ordered by task type then condition (Table 1 order).
 std::vector<TableRow> tabulate(const std::vector<CellResult>& cells);
 
-/// Display names as in the paper ("Full (ours)", "2 Targets, immediate reward").
-std::string conditionLabel(Condition c);
+/// Display names as in the paper ("2 Targets, immediate reward"); conditions: conditionLabel.
 std::string taskLabel(TaskType t);
 
 void writeResultsCsv(std::ostream& os, const std::vector<CellResult>& cells);
