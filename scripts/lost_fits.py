@@ -66,7 +66,7 @@ def main():
     a = ap.parse_args()
     keys = ["lost_steps", "fits", "usable", "accepted", "recovered", "true", "usable_true",
             "with_est", "neither", "recovered_wrong"]
-    print("| run | lost episodes | lost steps | fits per 100 lost steps | usable | accepted | "
+    print("| run | episodes ever > --metres off | lost steps | fits per 100 lost steps | usable | accepted | "
           "true | usable & true | with the estimate | neither | recoveries, all steps (wrong) |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
     for d in a.dirs:

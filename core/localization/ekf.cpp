@@ -54,7 +54,11 @@ void Ekf::predict(const Motion& commanded, bool collided) {
     const double lost = m.forward * (1.0 - config_.bumpForwardFraction);
     m.forward *= config_.bumpForwardFraction;
     const Eigen::Vector2d fwd(-std::sin(s_(kYaw)), -std::cos(s_(kYaw)));
-    extra.topLeftCorner<2, 2>() = (lost * lost / 4.0) * fwd * fwd.transpose();
+    const Eigen::Vector2d right(std::cos(s_(kYaw)), -std::sin(s_(kYaw)));
+    // Sliding along the obstacle goes left or right, unknown which.
+    extra.topLeftCorner<2, 2>() =
+        (lost * lost / 4.0) * fwd * fwd.transpose() +
+        config_.bumpSlipSd * config_.bumpSlipSd * right * right.transpose();
   }
   const Eigen::Matrix3d F = motionJacobian(s_, m);
   const Eigen::Matrix3d Q = processNoise(s_(kYaw), m) + extra;

@@ -133,3 +133,21 @@ TEST(Ekf, BumpSensorShortensTheBlockedStep) {
   g.predict({0.25, 0.0}, true);  // by default the collision flag is not seen
   EXPECT_NEAR(g.pose().z(), -0.25, 1e-12);
 }
+
+TEST(Ekf, ABlockedStepAddsItsUnknownsAlongAndAcrossTheHeading) {
+  EkfConfig cfg;
+  cfg.bumpSensor = true;
+  cfg.forwardSd = cfg.slipSd = cfg.forwardYawSd = 0.0;  // only what the bump adds
+  cfg.bumpForwardFraction = 0.25;
+  cfg.bumpSlipSd = 0.06;
+  Ekf f(cfg);
+  f.reset(Pose2(0, 0, deg2rad(90)));  // heading −x: along = x, across = z
+  f.predict({0.25, 0.0}, true);
+  EXPECT_NEAR(f.pose().x(), -0.0625, 1e-12);
+  const double lost = 0.25 * 0.75;
+  EXPECT_NEAR(f.covariance()(kX, kX), lost * lost / 4.0, 1e-12);
+  EXPECT_NEAR(f.covariance()(kZ, kZ), 0.06 * 0.06, 1e-12);
+  EXPECT_NEAR(f.covariance()(kX, kZ), 0.0, 1e-12);
+  f.predict({0.25, 0.0}, false);  // a free step adds nothing here
+  EXPECT_NEAR(f.covariance()(kZ, kZ), 0.06 * 0.06, 1e-12);
+}
