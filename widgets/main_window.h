@@ -109,7 +109,6 @@ class MainWindow : public QMainWindow {
   /// The Episode dock's summary text.
   QWidget* summaryView() const;
   TimelineBar* timeline() const { return timeline_; }
-  EvaluateDock* evaluateDock() const { return evaluate_; }
   /// The worker object (it lives in the worker thread: connect to it, do not call it).
   SimWorker* worker() const { return worker_; }
 

@@ -18,9 +18,7 @@ class OnboardView : public QWidget {
   enum class Channel { Rgb, Depth, Ids };
   explicit OnboardView(QWidget* parent = nullptr);
   void setChannel(Channel c);
-  Channel channel() const { return channel_; }
   void setOverlays(bool on);
-  bool overlays() const { return overlays_; }
   /// The shown channel at the camera's resolution, with the overlays if they are on (null
   /// before the first snapshot): what Export writes.
   QImage frame() const;

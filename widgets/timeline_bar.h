@@ -22,7 +22,6 @@ class TimelineBar : public QWidget {
   int step() const;
   int lastStep() const { return last_; }
   bool live() const { return step() == last_; }
-  QSlider* slider() const { return slider_; }
   QPushButton* branchButton() const { return branch_; }
 
  public slots:

@@ -45,7 +45,6 @@ PatchPtr makePatch(std::vector<std::uint8_t> rgb, int size);
 class StateRecorder {
  public:
   explicit StateRecorder(int patchSize) : patchSize_(patchSize) {}
-  int patchSize() const { return patchSize_; }
   /// A new episode: forgets the remembered patches (they stay alive where captured).
   void reset() { cache_.clear(); }
   StatePtr capture(const control::DecisionInput& input);

@@ -27,7 +27,6 @@ struct Transition {
 class ReplayBuffer {
  public:
   explicit ReplayBuffer(std::size_t capacity);
-  std::size_t capacity() const { return capacity_; }
   std::size_t size() const { return items_.size(); }
   bool empty() const { return items_.empty(); }
   /// Adds a transition; the oldest goes once the buffer is full. Returns its slot.

@@ -34,8 +34,6 @@ class ConsistencyCounter {
   /// Share inside the band; -1 when nothing was counted (GT-Pose, or no measurement).
   double neesShare() const { return nees_ ? double(neesIn_) / nees_ : -1.0; }
   double nisShare() const { return nis_ ? double(nisIn_) / nis_ : -1.0; }
-  int neesCount() const { return nees_; }
-  int nisCount() const { return nis_; }
 
  private:
   static void count(double v, int& n, int& in) {

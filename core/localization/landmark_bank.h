@@ -96,7 +96,6 @@ class LandmarkBank {
   /// Whether the object's bank still accepts anchors in `frame`.
   bool accepting(std::uint32_t object, int frame) const;
   const std::vector<Anchor>& anchors(std::uint32_t object) const;
-  std::size_t objectCount() const { return banks_.size(); }
   std::size_t size() const;
   void clear() {
     banks_.clear();

@@ -40,7 +40,6 @@ class MapWriteGate {
   /// After each localizer step: was a measurement accepted, and the covariance now.
   void update(bool accepted, const Eigen::Matrix3d& covariance);
   bool open() const { return open_; }
-  int stepsSinceAccepted() const { return stepsSinceAccepted_; }
 
  private:
   MapWriteGateConfig config_;

@@ -67,7 +67,6 @@ class SessionRun {
   bool finished() const { return runner_->finished(); }
   /// The latest step (the start after beginEpisode).
   const StepRecord& last() const { return last_; }
-  int episodeIndex() const { return episode_; }
   std::uint64_t episodeSeed() const { return session_.seed + std::uint64_t(episode_); }
 
   /// A live change from the next step on, appended to the session's tuning events (a later

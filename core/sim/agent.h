@@ -69,7 +69,6 @@ class Agent {
   /// Teleports (episode start); no collision check.
   void setPose(const Pose2& p) { pose_ = p; }
   const AgentConfig& config() const { return config_; }
-  const ActuationConfig& actuation() const { return actuation_; }
 
   /// Executes `a` with noise drawn from `noise`: only the components of that action are drawn,
   /// in a fixed order (turn; or forward then slip), so a seed and an action sequence fix the

@@ -84,7 +84,6 @@ class EpisodeFactory {
   /// the CLI and the workbench place when no task is chosen.
   static EpisodeFactory allTargets(TaskConfig task = {});
 
-  const TaskConfig& task() const { return task_; }
   /// A reproducible episode for `seed` in the simulator's scene. Clears the previous episode's
   /// objects first, so the result depends on the home and the seed only. LoadError if the scene
   /// has no room for the targets.

@@ -28,7 +28,6 @@ class OffscreenContext {
   int height() const { return height_; }
   /// GL_VERSION and GL_RENDERER as reported by the driver, e.g. "4.5 (Core Profile) Mesa 22.3.6".
   const std::string& glVersion() const { return version_; }
-  const std::string& glRenderer() const { return renderer_; }
 
  private:
   void* context_ = nullptr;  // OSMesaContext; kept opaque so GL headers stay out of this header

@@ -40,7 +40,6 @@ class RenderMesh {
   float levelError(int level) const { return errors_[std::size_t(level)]; }
   /// The coarsest level whose error is at most `maxError` metres (level 0 at least).
   int levelFor(float maxError) const;
-  std::size_t sourceTriangles() const { return sourceTriangles_; }
   std::size_t triangles(int level = 0) const;
   const assets::Aabb& localBounds() const { return localBounds_; }
 

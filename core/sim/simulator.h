@@ -75,7 +75,6 @@ class Simulator {
   void setEpisodeObjects(const std::vector<assets::SceneObject>& objects,
                          const assets::Scene& materials);
   void clearEpisodeObjects();
-  const std::vector<int>& episodeObjectIds() const { return episodeIds_; }
   /// The first id above the home's objects and the simulator's own (the fence): episode objects
   /// are numbered from here.
   int firstFreeId() const { return firstFreeId_; }
