@@ -197,6 +197,58 @@ void RecordingWriter::endEpisode(int episode, const Json& record) {
   st.run();
 }
 
+namespace {
+
+/// The meta table's schema number, after checking that this is a recording at all.
+int readSchema(const Json& meta, const std::string& path) {
+  if (meta.value("format", "") != "toponav recording")
+    throw LoadError(path, "meta.format", "not a toponav recording");
+  const int schema = std::atoi(meta.value("schema", "0").c_str());
+  if (schema < 1 || schema > kRecordingSchema)
+    throw LoadError(path, "meta.schema",
+                    "recording schema " + meta.value("schema", "?") +
+                        " is not one this toponav reads (" + std::to_string(kRecordingSchema) +
+                        ")");
+  return schema;
+}
+
+/// One row of the steps table, columns in the order writeStep binds them.
+StepRecord readStep(Statement& st, int schema, const std::string& path) {
+  StepRecord r;
+  int c = 0;
+  r.episode = static_cast<int>(st.integer(c++));
+  r.step = static_cast<int>(st.integer(c++));
+  const std::string a = st.text(c++);
+  r.action = a.empty() ? '-' : a[0];
+  for (Pose2* p : {&r.truth, &r.estimate}) {
+    const double x = st.real(c++), z = st.real(c++), yaw = st.real(c++);
+    *p = Pose2(x, z, yaw);
+  }
+  for (double& v : r.covariance) v = st.real(c++);
+  r.measured = st.integer(c++) != 0;
+  r.accepted = st.integer(c++) != 0;
+  r.matches = static_cast<int>(st.integer(c++));
+  r.found = st.text(c++);
+  r.macroTarget = static_cast<std::uint32_t>(st.integer(c++));
+  r.progress = static_cast<int>(st.integer(c++));
+  r.mapNodes = static_cast<int>(st.integer(c++));
+  r.mapObjects = static_cast<int>(st.integer(c++));
+  r.newObjects = st.text(c++);
+  r.collided = st.integer(c++) != 0;
+  r.hash = unhex(st.text(c++), path);
+  if (schema >= 2) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    r.nees = st.isNull(c) ? nan : st.real(c);
+    ++c;
+    r.nis = st.isNull(c) ? nan : st.real(c);
+    ++c;
+    r.recovered = st.integer(c++) != 0;
+  }
+  return r;
+}
+
+}  // namespace
+
 Recording readRecording(const std::string& path) {
   if (!fs::exists(path)) throw LoadError(path, "", "recording not found");
   sqlite3* db = nullptr;
@@ -218,14 +270,7 @@ Recording readRecording(const std::string& path) {
   } catch (const LoadError&) {
     throw LoadError(path, "", "not a toponav recording (no meta table)");
   }
-  if (meta.value("format", "") != "toponav recording")
-    throw LoadError(path, "meta.format", "not a toponav recording");
-  const int schema = std::atoi(meta.value("schema", "0").c_str());
-  if (schema < 1 || schema > kRecordingSchema)
-    throw LoadError(path, "meta.schema",
-                    "recording schema " + meta.value("schema", "?") +
-                        " is not one this toponav reads (" + std::to_string(kRecordingSchema) +
-                        ")");
+  const int schema = readSchema(meta, path);
   rec.sessionFile = meta.value("session_file", "");
   LoadedSession s = parseSession(meta.value("session", ""), rec.sessionFile);
   rec.session = std::move(s.session);
@@ -245,39 +290,7 @@ Recording readRecording(const std::string& path) {
   }
   {
     Statement st(db, "SELECT * FROM steps ORDER BY episode, step;", path);
-    while (st.next()) {
-      StepRecord r;
-      int c = 0;
-      r.episode = static_cast<int>(st.integer(c++));
-      r.step = static_cast<int>(st.integer(c++));
-      const std::string a = st.text(c++);
-      r.action = a.empty() ? '-' : a[0];
-      for (Pose2* p : {&r.truth, &r.estimate}) {
-        const double x = st.real(c++), z = st.real(c++), yaw = st.real(c++);
-        *p = Pose2(x, z, yaw);
-      }
-      for (double& v : r.covariance) v = st.real(c++);
-      r.measured = st.integer(c++) != 0;
-      r.accepted = st.integer(c++) != 0;
-      r.matches = static_cast<int>(st.integer(c++));
-      r.found = st.text(c++);
-      r.macroTarget = static_cast<std::uint32_t>(st.integer(c++));
-      r.progress = static_cast<int>(st.integer(c++));
-      r.mapNodes = static_cast<int>(st.integer(c++));
-      r.mapObjects = static_cast<int>(st.integer(c++));
-      r.newObjects = st.text(c++);
-      r.collided = st.integer(c++) != 0;
-      r.hash = unhex(st.text(c++), path);
-      if (schema >= 2) {
-        const double nan = std::numeric_limits<double>::quiet_NaN();
-        r.nees = st.isNull(c) ? nan : st.real(c);
-        ++c;
-        r.nis = st.isNull(c) ? nan : st.real(c);
-        ++c;
-        r.recovered = st.integer(c++) != 0;
-      }
-      rec.steps.push_back(std::move(r));
-    }
+    while (st.next()) rec.steps.push_back(readStep(st, schema, path));
   }
   {
     Statement st(db, "SELECT episode, record FROM episodes ORDER BY episode;", path);
