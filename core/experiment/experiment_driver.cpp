@@ -146,73 +146,87 @@ void prepareExperimentDir(const ExperimentConfig& config, const std::string& out
   writeJsonFile(file, toJson(config));
 }
 
-DriverReport runExperiment(const ExperimentConfig& config, const std::string& outDir,
-                           const DriverOptions& options) {
-  const auto start = SteadyClock::now();
-  const std::vector<Cell> all = cells(config);
-  DriverReport report;
-  report.total = static_cast<int>(all.size());
+namespace {
+
+/// The cells still to compute (a tampered, truncated or foreign one is computed again).
+std::vector<const Cell*> cellsToRun(const ExperimentConfig& config, const std::vector<Cell>& all,
+                                    const std::string& outDir, int& skipped) {
   std::vector<const Cell*> todo;
   for (const Cell& c : all) {
     const std::string why = unfinishedReason(config, c, outDir);
     if (why.empty()) {
-      ++report.skipped;
+      ++skipped;
       continue;
     }
-    if (why != "no done.json")  // tampered, truncated or another cell's: computed again
-      TOPONAV_LOG_WARN("experiment: {} is recomputed: {}", c.name, why);
+    if (why != "no done.json") TOPONAV_LOG_WARN("experiment: {} is recomputed: {}", c.name, why);
     todo.push_back(&c);
   }
-  if (options.maxCells >= 0 && static_cast<int>(todo.size()) > options.maxCells)
-    todo.resize(static_cast<std::size_t>(options.maxCells));
+  return todo;
+}
 
+/// The report and the status line of one driver run.
+struct DriverProgress {
+  DriverProgress(const std::vector<Cell>& a, const std::string& dir, const DriverOptions& o)
+      : all(a), outDir(dir), options(o) {}
+  const std::vector<Cell>& all;
+  const std::string& outDir;
+  const DriverOptions& options;
+  SteadyClock::time_point start = SteadyClock::now();
+  DriverReport report;
   DriverStatus status;
-  status.total = report.total;
-  status.finished = report.skipped;
-  auto publish = [&] {
+
+  void publish() {
     status.elapsedSeconds = secondsSince(start);
     status.etaSeconds = estimateEta(all, outDir, status.running, options.jobs);
     if (options.onStatus) options.onStatus(status);
-  };
-  auto failCell = [&](const Cell& c, const std::string& why) {
+  }
+  void failed(const Cell& c, const std::string& why) {
     const std::string log =
         options.executable.empty() ? "" : "; log: " + cellLogPath(outDir, c.name);
     report.failed.push_back(c.name + " (" + why + log + ")");
     ++status.failed;
-  };
-
-  if (options.executable.empty()) {
-    for (const Cell* c : todo) {
-      status.running = {{c->name, {}}};
-      publish();
-      try {
-        runCell(config, *c, outDir, {}, options.scene);
-        ++report.ran;
-        ++status.finished;
-      } catch (const std::exception& e) {
-        failCell(*c, e.what());
-      }
-    }
-    status.running.clear();
-    publish();
-    report.wallSeconds = secondsSince(start);
-    return report;
   }
+  void finished() {
+    ++report.ran;
+    ++status.finished;
+  }
+};
 
+void runInProcess(const ExperimentConfig& config, const std::vector<const Cell*>& todo,
+                  DriverProgress& p) {
+  for (const Cell* c : todo) {
+    p.status.running = {{c->name, {}}};
+    p.publish();
+    try {
+      runCell(config, *c, p.outDir, {}, p.options.scene);
+      p.finished();
+    } catch (const std::exception& e) {
+      p.failed(*c, e.what());
+    }
+  }
+}
+
+pid_t startChild(const Cell& c, const DriverProgress& p) {
+  pid_t pid = -1;
+  // A binary being rebuilt cannot be started for a moment (ETXTBSY): try a few times.
+  for (int attempt = 0; attempt < 5 && pid < 0; ++attempt) {
+    if (attempt > 0) std::this_thread::sleep_for(std::chrono::seconds(3));
+    pid = spawnCell({p.options.executable, "experiment", "--cell", c.name, "--out", p.outDir},
+                    cellLogPath(p.outDir, c.name));
+  }
+  return pid;
+}
+
+void runAsChildren(const ExperimentConfig& config, const std::vector<const Cell*>& todo,
+                   DriverProgress& p) {
   std::map<pid_t, const Cell*> children;
   std::size_t next = 0;
   while (next < todo.size() || !children.empty()) {
-    while (next < todo.size() && static_cast<int>(children.size()) < std::max(1, options.jobs)) {
+    while (next < todo.size() && static_cast<int>(children.size()) < std::max(1, p.options.jobs)) {
       const Cell* c = todo[next++];
-      pid_t pid = -1;
-      // A binary being rebuilt cannot be started for a moment (ETXTBSY): try a few times.
-      for (int attempt = 0; attempt < 5 && pid < 0; ++attempt) {
-        if (attempt > 0) std::this_thread::sleep_for(std::chrono::seconds(3));
-        pid = spawnCell({options.executable, "experiment", "--cell", c->name, "--out", outDir},
-                        cellLogPath(outDir, c->name));
-      }
+      const pid_t pid = startChild(*c, p);
       if (pid < 0)
-        failCell(*c, "could not start");
+        p.failed(*c, "could not start");
       else
         children[pid] = c;
     }
@@ -222,29 +236,45 @@ DriverReport runExperiment(const ExperimentConfig& config, const std::string& ou
       const Cell* c = children[pid];
       children.erase(pid);
       const bool ok = WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0;
-      if (ok && cellFinished(config, *c, outDir)) {
-        ++report.ran;
-        ++status.finished;
-      } else {
-        failCell(*c, WIFSIGNALED(wstatus) ? "killed by signal " + std::to_string(WTERMSIG(wstatus))
+      if (ok && cellFinished(config, *c, p.outDir))
+        p.finished();
+      else
+        p.failed(*c, WIFSIGNALED(wstatus) ? "killed by signal " + std::to_string(WTERMSIG(wstatus))
                                           : "exit code " + std::to_string(WEXITSTATUS(wstatus)));
-      }
       continue;  // reap or refill before sleeping
     }
-    status.running.clear();
-    for (const auto& [p, c] : children) {
+    p.status.running.clear();
+    for (const auto& [child, c] : children) {
       RunningCell r;
       r.name = c->name;
-      readCellProgress(outDir, c->name, r.progress);
-      status.running.push_back(r);
+      readCellProgress(p.outDir, c->name, r.progress);
+      p.status.running.push_back(r);
     }
-    publish();
-    std::this_thread::sleep_for(std::chrono::duration<double>(options.pollSeconds));
+    p.publish();
+    std::this_thread::sleep_for(std::chrono::duration<double>(p.options.pollSeconds));
   }
-  status.running.clear();
-  publish();
-  report.wallSeconds = secondsSince(start);
-  return report;
+}
+
+}  // namespace
+
+DriverReport runExperiment(const ExperimentConfig& config, const std::string& outDir,
+                           const DriverOptions& options) {
+  const std::vector<Cell> all = cells(config);
+  DriverProgress p(all, outDir, options);
+  p.report.total = static_cast<int>(all.size());
+  std::vector<const Cell*> todo = cellsToRun(config, all, outDir, p.report.skipped);
+  if (options.maxCells >= 0 && static_cast<int>(todo.size()) > options.maxCells)
+    todo.resize(static_cast<std::size_t>(options.maxCells));
+  p.status.total = p.report.total;
+  p.status.finished = p.report.skipped;
+  if (options.executable.empty())
+    runInProcess(config, todo, p);
+  else
+    runAsChildren(config, todo, p);
+  p.status.running.clear();
+  p.publish();
+  p.report.wallSeconds = secondsSince(p.start);
+  return p.report;
 }
 
 }  // namespace toponav::experiment
