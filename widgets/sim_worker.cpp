@@ -477,6 +477,64 @@ void SimWorker::sample() {
   unsent_.push_back(s);
 }
 
+namespace {
+
+/// The map, the targets and the controller's route and phase, in world coordinates.
+void showMap(FrameSnapshot& snap, const experiment::EpisodeRunner& r, const Pose2& start) {
+  const map::TopologicalMap& m = r.map();
+  snap.nodes.reserve(m.nodes().size());
+  for (const auto& n : m.nodes()) {
+    const Vec2 w = start.transform(n.pose.position());
+    snap.nodes.push_back({w.x, w.z});
+    for (const auto& e : n.edges)
+      if (e.to > n.index) snap.edges.push_back({n.index, e.to});
+  }
+  const control::Controller& ctl = r.controller();
+  snap.macroTarget = ctl.macroTarget();
+  snap.currentTarget = r.currentTargetId();
+  for (const auto& t : r.spec().targets)
+    snap.targets.push_back({static_cast<std::uint32_t>(t.id), t.x, t.z});
+  for (const auto& obj : m.objects()) {
+    const Vec2 w = start.transform({obj.position.x, obj.position.z});
+    ObjectView v{obj.id, w.x, w.z};
+    v.target = std::any_of(snap.targets.begin(), snap.targets.end(),
+                           [&](const TargetTruth& t) { return t.id == obj.id; });
+    v.current = obj.id == snap.currentTarget;
+    v.macroTarget = !ctl.idle() && obj.id == snap.macroTarget;
+    snap.objects.push_back(v);
+  }
+  snap.route = ctl.route();
+  snap.phase = QString::fromUtf8(enumName(ctl.phase()));
+}
+
+/// Progress, FOUNDs and the outcome so far.
+void showProgress(FrameSnapshot& snap, const experiment::EpisodeRunner& r) {
+  const experiment::EpisodeRecord& rec = r.record();
+  snap.progress = r.progressIndex();
+  snap.numTargets = rec.numTargets;
+  snap.macros = rec.macros;
+  snap.founds = static_cast<int>(rec.founds.size());
+  snap.foundsArrived = static_cast<int>(std::count_if(
+      rec.founds.begin(), rec.founds.end(), [](const auto& f) { return f.cause == "arrived"; }));
+  if (!rec.founds.empty()) {
+    const auto& f = rec.founds.back();
+    snap.lastFound = QStringLiteral("step %1: %2%3 on %4, %5 m from target%6")
+                         .arg(f.step)
+                         .arg(QString::fromStdString(f.cause),
+                              f.reason == f.cause
+                                  ? QString()
+                                  : QStringLiteral(" (%1)").arg(QString::fromStdString(f.reason)))
+                         .arg(f.chosen)
+                         .arg(f.distanceToTarget, 0, 'f', 2)
+                         .arg(f.reached ? QStringLiteral(", reached") : QString());
+  }
+  snap.success = r.finished() && rec.success;
+  snap.genuine = r.finished() && rec.genuine;
+  snap.deliberate = r.finished() && rec.deliberate;
+}
+
+}  // namespace
+
 void SimWorker::publish() {
   if (!run_) return;
   const experiment::EpisodeRunner& r = run_->runner();
@@ -511,52 +569,8 @@ void SimWorker::publish() {
   snap->covXzWorld = toWorld(start, c(0, 0), c(0, 1), c(1, 1));
   snap->sigmaYawDeg = rad2deg(std::sqrt(std::max(0.0, c(2, 2))));
 
-  const map::TopologicalMap& m = r.map();
-  snap->nodes.reserve(m.nodes().size());
-  for (const auto& n : m.nodes()) {
-    const Vec2 w = start.transform(n.pose.position());
-    snap->nodes.push_back({w.x, w.z});
-    for (const auto& e : n.edges)
-      if (e.to > n.index) snap->edges.push_back({n.index, e.to});
-  }
-  const control::Controller& ctl = r.controller();
-  snap->macroTarget = ctl.macroTarget();
-  snap->currentTarget = r.currentTargetId();
-  for (const auto& t : r.spec().targets)
-    snap->targets.push_back({static_cast<std::uint32_t>(t.id), t.x, t.z});
-  for (const auto& obj : m.objects()) {
-    const Vec2 w = start.transform({obj.position.x, obj.position.z});
-    ObjectView v{obj.id, w.x, w.z};
-    v.target = std::any_of(snap->targets.begin(), snap->targets.end(),
-                           [&](const TargetTruth& t) { return t.id == obj.id; });
-    v.current = obj.id == snap->currentTarget;
-    v.macroTarget = !ctl.idle() && obj.id == snap->macroTarget;
-    snap->objects.push_back(v);
-  }
-  snap->route = ctl.route();
-  snap->phase = QString::fromUtf8(enumName(ctl.phase()));
-  const experiment::EpisodeRecord& rec = r.record();
-  snap->progress = r.progressIndex();
-  snap->numTargets = rec.numTargets;
-  snap->macros = rec.macros;
-  snap->founds = static_cast<int>(rec.founds.size());
-  snap->foundsArrived = static_cast<int>(std::count_if(
-      rec.founds.begin(), rec.founds.end(), [](const auto& f) { return f.cause == "arrived"; }));
-  if (!rec.founds.empty()) {
-    const auto& f = rec.founds.back();
-    snap->lastFound = QStringLiteral("step %1: %2%3 on %4, %5 m from target%6")
-                          .arg(f.step)
-                          .arg(QString::fromStdString(f.cause),
-                               f.reason == f.cause
-                                   ? QString()
-                                   : QStringLiteral(" (%1)").arg(QString::fromStdString(f.reason)))
-                          .arg(f.chosen)
-                          .arg(f.distanceToTarget, 0, 'f', 2)
-                          .arg(f.reached ? QStringLiteral(", reached") : QString());
-  }
-  snap->success = r.finished() && rec.success;
-  snap->genuine = r.finished() && rec.genuine;
-  snap->deliberate = r.finished() && rec.deliberate;
+  showMap(*snap, r, start);
+  showProgress(*snap, r);
   snap->posRmse = r.poseErrors().positionRmse();
   snap->yawRmseDeg = r.poseErrors().yawRmseDeg();
   const auto& kps = r.localizer().keypoints();
