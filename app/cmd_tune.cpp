@@ -59,6 +59,40 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
+/// trials.csv and trials.md: every trial's values, RMSE, NEES share and objective (best in bold).
+void writeTrials(const std::string& out, const std::vector<experiment::TuneParam>& params,
+                 const experiment::SearchResult& result) {
+  std::ofstream csv(fs::path(out) / "trials.csv");
+  std::ofstream md(fs::path(out) / "trials.md");
+  csv << "trial";
+  md << "| trial |";
+  for (const auto& p : params) {
+    csv << ',' << p.path;
+    md << ' ' << p.path << " |";
+  }
+  csv << ",pos_rmse,nees_in_band,feasible,objective\n" << std::setprecision(9);
+  md << " pos RMSE [m] | NEES in band | objective |\n|---:|";
+  for (std::size_t i = 0; i < params.size() + 3; ++i) md << "---:|";
+  md << '\n';
+  for (std::size_t k = 0; k < result.trials.size(); ++k) {
+    const auto& t = result.trials[k];
+    csv << k + 1;
+    md << "| "
+       << (int(k) == result.best ? "**" + std::to_string(k + 1) + "**" : std::to_string(k + 1))
+       << " |";
+    for (double v : t.values) {
+      csv << ',' << v;
+      md << ' ' << std::setprecision(4) << v << " |";
+    }
+    csv << ',' << t.measured.posRmse << ',' << t.measured.neesShare << ',' << t.feasible << ','
+        << t.objective << '\n';
+    md << std::fixed << std::setprecision(3) << ' ' << t.measured.posRmse << " | "
+       << std::setprecision(0) << 100 * t.measured.neesShare << " %" << (t.feasible ? "" : " ✗")
+       << " | " << std::setprecision(3) << t.objective << " |\n"
+       << std::defaultfloat;
+  }
+}
+
 int runTune(const TuneOpts& o, CLI::App* sub) {
   session::LoadedSession ls;
   std::vector<std::uint64_t> seeds;
@@ -99,35 +133,7 @@ int runTune(const TuneOpts& o, CLI::App* sub) {
   const auto& x0 = tune.start;
   const experiment::Trial& best = result.trials[result.best];
 
-  std::ofstream csv(fs::path(o.out) / "trials.csv");
-  std::ofstream md(fs::path(o.out) / "trials.md");
-  csv << "trial";
-  md << "| trial |";
-  for (const auto& p : params) {
-    csv << ',' << p.path;
-    md << ' ' << p.path << " |";
-  }
-  csv << ",pos_rmse,nees_in_band,feasible,objective\n" << std::setprecision(9);
-  md << " pos RMSE [m] | NEES in band | objective |\n|---:|";
-  for (std::size_t i = 0; i < params.size() + 3; ++i) md << "---:|";
-  md << '\n';
-  for (std::size_t k = 0; k < result.trials.size(); ++k) {
-    const auto& t = result.trials[k];
-    csv << k + 1;
-    md << "| "
-       << (int(k) == result.best ? "**" + std::to_string(k + 1) + "**" : std::to_string(k + 1))
-       << " |";
-    for (double v : t.values) {
-      csv << ',' << v;
-      md << ' ' << std::setprecision(4) << v << " |";
-    }
-    csv << ',' << t.measured.posRmse << ',' << t.measured.neesShare << ',' << t.feasible << ','
-        << t.objective << '\n';
-    md << std::fixed << std::setprecision(3) << ' ' << t.measured.posRmse << " | "
-       << std::setprecision(0) << 100 * t.measured.neesShare << " %" << (t.feasible ? "" : " ✗")
-       << " | " << std::setprecision(3) << t.objective << " |\n"
-       << std::defaultfloat;
-  }
+  writeTrials(o.out, params, result);
   // The best values as a session: the input session (or one made from the options) with them.
   session::Session tuned = tune.tuned;
   const std::string tunedFile = (fs::path(o.out) / "tuned_session.json").string();
