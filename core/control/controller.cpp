@@ -206,14 +206,18 @@ ControlStep Controller::routeStep(const ControlInput& in) {
   } else if (lastAction_ == Action::MoveForward) {
     bumps_ = 0;
   }
+  if (progressStalled(d)) return stall(in, "stalled");
+  return face(bearingTo(in.estimate, at(waypoint_)), deg2rad(config_.faceToleranceDeg));
+}
+
+bool Controller::progressStalled(double d) {
   lastDistance_ = d;
   if (d < bestDistance_ - 0.1) {
     bestDistance_ = d;
     sinceProgress_ = 0;
-  } else if (++sinceProgress_ > config_.stallWindow) {
-    return stall(in, "stalled");
+    return false;
   }
-  return face(bearingTo(in.estimate, at(waypoint_)), deg2rad(config_.faceToleranceDeg));
+  return ++sinceProgress_ > config_.stallWindow;
 }
 
 ControlStep Controller::searchStep(const ControlInput& in) {
@@ -244,13 +248,7 @@ ControlStep Controller::homeStep(const ControlInput& in,
   } else if (lastAction_ == Action::MoveForward) {
     bumps_ = 0;
   }
-  lastDistance_ = d;
-  if (d < bestDistance_ - 0.1) {
-    bestDistance_ = d;
-    sinceProgress_ = 0;
-  } else if (++sinceProgress_ > config_.stallWindow) {
-    return stall(in, "stalled homing");
-  }
+  if (progressStalled(d)) return stall(in, "stalled homing");
   return face(b, tol);
 }
 

@@ -119,6 +119,9 @@ class Controller {
 
  private:
   ControlStep routeStep(const ControlInput& in);
+  /// Records the distance to the goal; true once it has not shrunk by 0.1 m for stallWindow
+  /// steps.
+  bool progressStalled(double d);
   ControlStep searchStep(const ControlInput& in);
   ControlStep homeStep(const ControlInput& in, const perception::ObjectObservation& seen);
   ControlStep homeBlind(const ControlInput& in);
