@@ -49,6 +49,19 @@ MainWindow::MainWindow(QWidget* parent, Preferences prefs) : QMainWindow(parent)
   centre->setMaximumSize(0, 0);
   setCentralWidget(centre);
 
+  const std::vector<QWidget*> viewItems = buildDocks();
+  startWorker();
+  buildToolBar();
+  buildFileMenu();
+  buildViewAndHelpMenus(viewItems);
+  buildStatusBar();
+  if (prefs_ == Preferences::Remember) loadPreferences();
+  rebuildRecentMenu();
+  updateTitle();
+}
+
+/// The docks and the timeline bar, laid out; returned in View-menu order.
+std::vector<QWidget*> MainWindow::buildDocks() {
   onboard_ = new OnboardView(this);
   summary_ = new QLabel(tr("No episode"), this);
   summary_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
@@ -87,7 +100,11 @@ MainWindow::MainWindow(QWidget* parent, Preferences prefs) : QMainWindow(parent)
   connect(timeline_, &TimelineBar::stepChosen, this, &MainWindow::showHistoryStep);
   connect(timeline_, &TimelineBar::branchRequested, this, &MainWindow::branchAt);
   setAcceptDrops(true);
+  return {viewDock, summaryDock, evaluateDock, mapDock, plotDock, tuningDock, timelineBar};
+}
 
+/// The simulation worker on its thread, wired to the window's requests.
+void MainWindow::startWorker() {
   worker_ = new SimWorker;
   worker_->moveToThread(&thread_);
   connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
@@ -110,9 +127,9 @@ MainWindow::MainWindow(QWidget* parent, Preferences prefs) : QMainWindow(parent)
   connect(this, &MainWindow::stopRecordingRequested, worker_, &SimWorker::stopRecording);
   connect(worker_, &SimWorker::recordingChanged, this, &MainWindow::showRecording);
   thread_.start();
+}
 
-  buildToolBar();
-  buildFileMenu();
+void MainWindow::buildViewAndHelpMenus(const std::vector<QWidget*>& viewItems) {
   auto* viewMenu = menuBar()->addMenu(tr("&View"));
   viewMenu->addAction(tr("&RGB"), QKeySequence(Qt::Key_1), this,
                       [this] { onboard_->setChannel(OnboardView::Channel::Rgb); });
@@ -122,9 +139,10 @@ MainWindow::MainWindow(QWidget* parent, Preferences prefs) : QMainWindow(parent)
                       [this] { onboard_->setChannel(OnboardView::Channel::Ids); });
   viewMenu->addAction(tr("&Fit map"), QKeySequence(Qt::Key_F), map_, &MapView::fit);
   viewMenu->addSeparator();
-  for (QDockWidget* d : {viewDock, summaryDock, evaluateDock, mapDock, plotDock, tuningDock})
-    viewMenu->addAction(d->toggleViewAction());
-  viewMenu->addAction(timelineBar->toggleViewAction());
+  for (QWidget* w : viewItems) {
+    if (auto* d = qobject_cast<QDockWidget*>(w)) viewMenu->addAction(d->toggleViewAction());
+    if (auto* t = qobject_cast<QToolBar*>(w)) viewMenu->addAction(t->toggleViewAction());
+  }
   auto* helpMenu = menuBar()->addMenu(tr("&Help"));
   helpMenu->addAction(tr("&Shortcuts"), QKeySequence::HelpContents, this, [this] {
     QMessageBox box(QMessageBox::NoIcon, tr("Shortcuts"), shortcutsText(), QMessageBox::Close,
@@ -140,7 +158,9 @@ MainWindow::MainWindow(QWidget* parent, Preferences prefs) : QMainWindow(parent)
                           "click the plots to move the time cursor, right click to follow.")
                            .arg(QString::fromUtf8(kVersion)));
   });
+}
 
+void MainWindow::buildStatusBar() {
   status_ = new QLabel(this);
   // The folder goes in the tooltip: screenshots of the window should not carry local paths.
   const QString data = QString::fromStdString(sweetHome3dDir());
@@ -150,9 +170,6 @@ MainWindow::MainWindow(QWidget* parent, Preferences prefs) : QMainWindow(parent)
   status_->setToolTip(data);
   statusBar()->addPermanentWidget(status_);
   statusBar()->showMessage(tr("Ready"));
-  if (prefs_ == Preferences::Remember) loadPreferences();
-  rebuildRecentMenu();
-  updateTitle();
 }
 
 void MainWindow::buildToolBar() {

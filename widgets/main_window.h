@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "widgets/episode_export.h"
 #include "widgets/sim_worker.h"
@@ -146,6 +147,10 @@ class MainWindow : public QMainWindow {
   void dropEvent(QDropEvent* e) override;
 
  private:
+  std::vector<QWidget*> buildDocks();
+  void startWorker();
+  void buildViewAndHelpMenus(const std::vector<QWidget*>& viewItems);
+  void buildStatusBar();
   void buildToolBar();
   void takeSnapshot();
   void showSnapshot(SnapshotPtr s);
