@@ -150,6 +150,23 @@ void MapView::paintEvent(QPaintEvent*) {
   }
   p.setRenderHint(QPainter::Antialiasing);
   const QTransform t = worldToScreen();
+  drawPlanAndGraph(p, t);
+  drawPaths(p, t);
+  QFont small = font();
+  small.setPointSizeF(small.pointSizeF() * 0.85);
+  p.setFont(small);
+  drawTargetsAndObjects(p, t);
+  // The covariance is the newest step's: no ellipse for a past step.
+  if (viewStep_ < 0) drawEllipse(p, t);
+  drawPose(p, t, shownTruePose(), kTrue);
+  drawPose(p, t, shownEstimatedPose(), kEst);
+  drawCursor(p, t);
+  p.resetTransform();
+  drawLegend(p, small);
+}
+
+/// The floor plan, the backbone graph and the planned route.
+void MapView::drawPlanAndGraph(QPainter& p, const QTransform& t) const {
   if (snap_->plan && !snap_->plan->occupancy.isNull()) {
     const FloorPlan& f = *snap_->plan;
     p.save();
@@ -178,7 +195,10 @@ void MapView::paintEvent(QPaintEvent*) {
     p.setBrush(Qt::NoBrush);
     p.drawPolyline(route);
   }
-  // Paths.
+}
+
+/// The true and estimated paths (up to the view step), and A's when pinned.
+void MapView::drawPaths(QPainter& p, const QTransform& t) const {
   p.setBrush(Qt::NoBrush);
   // A view step draws the paths up to it only.
   const int shown = viewStep_ >= 0 ? indexOf(viewStep_) + 1 : int(truePath_.size());
@@ -192,10 +212,11 @@ void MapView::paintEvent(QPaintEvent*) {
   p.drawPolyline(t.map(QPolygonF(truePath_.mid(0, shown))));
   p.setPen(QPen(kEst, 2, Qt::DashLine));
   p.drawPolyline(t.map(QPolygonF(estPath_.mid(0, shown))));
+}
+
+/// True targets (squares, numbered in task order) and the map's object nodes.
+void MapView::drawTargetsAndObjects(QPainter& p, const QTransform& t) const {
   // True targets: squares, numbered in task order.
-  QFont small = font();
-  small.setPointSizeF(small.pointSizeF() * 0.85);
-  p.setFont(small);
   for (std::size_t k = 0; k < snap_->targets.size(); ++k) {
     const TargetTruth& g = snap_->targets[k];
     const QPointF at = t.map(QPointF(g.x, g.z));
@@ -218,10 +239,10 @@ void MapView::paintEvent(QPaintEvent*) {
       p.drawEllipse(at, r + 5, r + 5);
     }
   }
-  // The covariance is the newest step's: no ellipse for a past step.
-  if (viewStep_ < 0) drawEllipse(p, t);
-  drawPose(p, t, shownTruePose(), kTrue);
-  drawPose(p, t, shownEstimatedPose(), kEst);
+}
+
+/// The time cursor of the plots: both poses of that step, joined.
+void MapView::drawCursor(QPainter& p, const QTransform& t) const {
   if (cursorStep_ >= 0) {
     const int i = indexOf(cursorStep_);
     if (i >= 0) {
@@ -232,9 +253,9 @@ void MapView::paintEvent(QPaintEvent*) {
       p.drawLine(t.map(truePath_[i]), t.map(estPath_[i]));
     }
   }
-  // Legend.
-  p.resetTransform();
-  p.setFont(small);
+}
+
+void MapView::drawLegend(QPainter& p, const QFont& small) const {
   const QFontMetrics fm(small);
   const int lh = fm.height() + 2;
   const int rows = pinned_ ? 9 : 7;

@@ -52,6 +52,11 @@ class MapView : public QWidget {
   QTransform worldToScreen() const;
   void drawPose(QPainter& p, const QTransform& t, const Pose2& pose, const QColor& c) const;
   void drawEllipse(QPainter& p, const QTransform& t) const;
+  void drawPlanAndGraph(QPainter& p, const QTransform& t) const;
+  void drawPaths(QPainter& p, const QTransform& t) const;
+  void drawTargetsAndObjects(QPainter& p, const QTransform& t) const;
+  void drawCursor(QPainter& p, const QTransform& t) const;
+  void drawLegend(QPainter& p, const QFont& small) const;
   int indexOf(int step) const;  ///< into the paths, or -1
 
   SnapshotPtr snap_;
