@@ -305,21 +305,10 @@ bool saveActionsFigure(const std::vector<experiment::CellResult>& cells, const Q
   return save(plot, base, 900, 380, error);
 }
 
-bool saveEpisodeFigure(const experiment::EpisodeTrace& tr, const QString& base, QString* error,
-                       EpisodeFigureLayout* layout) {
-  if (tr.trueWorld.empty() || tr.rgb.empty()) return nothing(error, "empty trace");
-  QCustomPlot plot;
-  plot.setAutoAddPlottableToLegend(false);
-  plot.plotLayout()->clear();
-  plot.plotLayout()->addElement(1, 0, new QCPAxisRect(&plot));
-  QCPAxisRect* view = static_cast<QCPAxisRect*>(plot.plotLayout()->element(1, 0));
-  auto* tv = new QCPTextElement(&plot, "(a) onboard view", QFont("sans", 10, QFont::Bold));
-  plot.plotLayout()->addElement(0, 0, tv);
-  QCPAxisRect* mapRect = panel(plot, 1, "(b) map + path");
-  QCPAxisRect* posRect = panel(plot, 2, "(c) position drift");
-  QCPAxisRect* yawRect = panel(plot, 3, "(d) heading error");
+namespace {
 
-  // (a) the frame, in pixel coordinates.
+/// (a) the onboard frame, in pixel coordinates.
+void drawFrame(QCustomPlot& plot, QCPAxisRect* view, const experiment::EpisodeTrace& tr) {
   QImage rgb(tr.rgb.data(), tr.rgbWidth, tr.rgbHeight, 3 * tr.rgbWidth, QImage::Format_RGB888);
   auto* px = new QCPItemPixmap(&plot);
   px->setClipAxisRect(view);
@@ -337,8 +326,14 @@ bool saveEpisodeFigure(const experiment::EpisodeTrace& tr, const QString& base, 
     a->setVisible(false);
     a->grid()->setVisible(false);
   }
+}
 
-  // (b) the plan in world metres, z down as in the plan view.
+struct MapExtent {
+  double x0, z0, x1, z1;  ///< metres: the plan, or the paths with a metre around
+};
+
+/// (b) the plan in world metres, z down as in the plan view, with both paths and the targets.
+MapExtent drawMap(QCustomPlot& plot, QCPAxisRect* mapRect, const experiment::EpisodeTrace& tr) {
   QCPAxis* mx = mapRect->axis(QCPAxis::atBottom);
   QCPAxis* mz = mapRect->axis(QCPAxis::atLeft);
   if (!tr.plan.empty()) {
@@ -391,27 +386,54 @@ bool saveEpisodeFigure(const experiment::EpisodeTrace& tr, const QString& base, 
   mz->setRangeReversed(true);
   mx->setLabel("x [m]");
   mz->setLabel("z [m]");
+  return {x0, z0, x1, z1};
+}
 
-  // (c), (d) errors over the steps.
-  auto series = [&](QCPAxisRect* r, const std::vector<double>& v, const QString& label) {
-    auto* g = plot.addGraph(r->axis(QCPAxis::atBottom), r->axis(QCPAxis::atLeft));
-    QVector<double> k, y;
-    double top = 1e-3;
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      k << static_cast<double>(i);
-      y << v[i];
-      top = std::max(top, std::abs(v[i]));
-    }
-    g->setData(k, y, true);
-    g->setPen(QPen(QColor(31, 119, 180), 1.2));
-    r->axis(QCPAxis::atBottom)->setRange(0, std::max<std::size_t>(1, v.size() - 1));
-    r->axis(QCPAxis::atBottom)->setLabel("elementary step");
-    r->axis(QCPAxis::atLeft)->setLabel(label);
-    const bool signedData = std::any_of(v.begin(), v.end(), [](double d) { return d < 0; });
-    r->axis(QCPAxis::atLeft)->setRange(signedData ? -1.1 * top : 0, 1.1 * top);
-  };
-  series(posRect, tr.posError, "position error [m]");
-  series(yawRect, tr.yawErrorDeg, "heading error [deg]");
+/// (c), (d) one error series over the steps.
+void drawSeries(QCustomPlot& plot, QCPAxisRect* r, const std::vector<double>& v,
+                const QString& label) {
+  auto* g = plot.addGraph(r->axis(QCPAxis::atBottom), r->axis(QCPAxis::atLeft));
+  QVector<double> k, y;
+  double top = 1e-3;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    k << static_cast<double>(i);
+    y << v[i];
+    top = std::max(top, std::abs(v[i]));
+  }
+  g->setData(k, y, true);
+  g->setPen(QPen(QColor(31, 119, 180), 1.2));
+  r->axis(QCPAxis::atBottom)->setRange(0, std::max<std::size_t>(1, v.size() - 1));
+  r->axis(QCPAxis::atBottom)->setLabel("elementary step");
+  r->axis(QCPAxis::atLeft)->setLabel(label);
+  const bool signedData = std::any_of(v.begin(), v.end(), [](double d) { return d < 0; });
+  r->axis(QCPAxis::atLeft)->setRange(signedData ? -1.1 * top : 0, 1.1 * top);
+}
+
+}  // namespace
+
+bool saveEpisodeFigure(const experiment::EpisodeTrace& tr, const QString& base, QString* error,
+                       EpisodeFigureLayout* layout) {
+  if (tr.trueWorld.empty() || tr.rgb.empty()) return nothing(error, "empty trace");
+  QCustomPlot plot;
+  plot.setAutoAddPlottableToLegend(false);
+  plot.plotLayout()->clear();
+  plot.plotLayout()->addElement(1, 0, new QCPAxisRect(&plot));
+  QCPAxisRect* view = static_cast<QCPAxisRect*>(plot.plotLayout()->element(1, 0));
+  auto* tv = new QCPTextElement(&plot, "(a) onboard view", QFont("sans", 10, QFont::Bold));
+  plot.plotLayout()->addElement(0, 0, tv);
+  QCPAxisRect* mapRect = panel(plot, 1, "(b) map + path");
+  QCPAxisRect* posRect = panel(plot, 2, "(c) position drift");
+  QCPAxisRect* yawRect = panel(plot, 3, "(d) heading error");
+
+  drawFrame(plot, view, tr);
+
+  const MapExtent e = drawMap(plot, mapRect, tr);
+  const double x0 = e.x0, z0 = e.z0, x1 = e.x1, z1 = e.z1;
+  QCPAxis* mx = mapRect->axis(QCPAxis::atBottom);
+  QCPAxis* mz = mapRect->axis(QCPAxis::atLeft);
+
+  drawSeries(plot, posRect, tr.posError, "position error [m]");
+  drawSeries(plot, yawRect, tr.yawErrorDeg, "heading error [deg]");
   // The map column as wide as the home's shape asks at the panel's height (so the plan fills
   // it), then metres the same both ways: the range still too short for the panel is widened.
   const int height = 360;
