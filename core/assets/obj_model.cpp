@@ -177,42 +177,34 @@ std::string oversizedFace(const std::string& text) {
 }
 }  // namespace
 
-std::shared_ptr<const ModelData> parseObjModel(const std::string& objText, const ContentRef& ref,
-                                               const std::string& defaultMtl, std::string& error) {
-  error = oversizedFace(objText);
-  if (!error.empty()) return nullptr;
-  tinyobj::attrib_t attrib;
-  std::vector<tinyobj::shape_t> shapes;
-  std::vector<tinyobj::material_t> mats;
-  std::string warn, err;
-  std::istringstream in(std::string("mtllib ") + kDefaultLibName + "\n" + objText);
-  ContentMaterialReader reader(ref, defaultMtl);
-  if (!tinyobj::LoadObj(&attrib, &shapes, &mats, &warn, &err, &in, &reader, true, false)) {
-    error = err.empty() ? "cannot parse the OBJ file" : firstLine(err);
-    return nullptr;
-  }
-  auto m = std::make_shared<ModelData>();
-  m->source = ref.key();
+namespace {
+
+/// Positions (finite, else an error), normals and texture coordinates.
+bool copyAttributes(const tinyobj::attrib_t& attrib, ModelData& m, std::string& error) {
   const std::size_t nv = attrib.vertices.size() / 3, nn = attrib.normals.size() / 3,
                     nt = attrib.texcoords.size() / 2;
-  m->positions.resize(nv);
+  m.positions.resize(nv);
   for (std::size_t i = 0; i < nv; ++i) {
     for (int k = 0; k < 3; ++k) {
       const float v = attrib.vertices[3 * i + k];
       if (!std::isfinite(v)) {
         error = "vertex " + std::to_string(i + 1) + " is not finite";
-        return nullptr;
+        return false;
       }
-      m->positions[i][k] = v;
+      m.positions[i][k] = v;
     }
   }
-  m->normals.resize(nn);
+  m.normals.resize(nn);
   for (std::size_t i = 0; i < nn; ++i)
-    for (int k = 0; k < 3; ++k) m->normals[i][k] = attrib.normals[3 * i + k];
-  m->uvs.resize(nt);
+    for (int k = 0; k < 3; ++k) m.normals[i][k] = attrib.normals[3 * i + k];
+  m.uvs.resize(nt);
   for (std::size_t i = 0; i < nt; ++i)
-    for (int k = 0; k < 2; ++k) m->uvs[i][k] = attrib.texcoords[2 * i + k];
+    for (int k = 0; k < 2; ++k) m.uvs[i][k] = attrib.texcoords[2 * i + k];
+  return true;
+}
 
+void copyMaterials(const std::vector<tinyobj::material_t>& mats, ContentMaterialReader& reader,
+                   const ContentRef& ref, ModelData& m) {
   reader.origin.resize(mats.size());
   for (std::size_t i = 0; i < mats.size(); ++i) {
     const auto& t = mats[i];
@@ -224,17 +216,23 @@ std::shared_ptr<const ModelData> parseObjModel(const std::string& objText, const
     if (!t.diffuse_texname.empty()) {
       const ContentRef& base = reader.origin[i].valid() ? reader.origin[i] : ref;
       mm.texture = resolveTexture(base, t.diffuse_texname);
-      if (!mm.texture.valid()) m->missingTextures.push_back(t.diffuse_texname);
+      if (!mm.texture.valid()) m.missingTextures.push_back(t.diffuse_texname);
     }
-    m->materials.push_back(std::move(mm));
+    m.materials.push_back(std::move(mm));
   }
-  int defaultMaterial = -1;
+}
 
-  struct Tri {
-    tinyobj::index_t c[3];
-    unsigned smooth;
-  };
-  std::map<int, std::vector<Tri>> byMaterial;
+struct Tri {
+  tinyobj::index_t c[3];
+  unsigned smooth;
+};
+
+/// The non-degenerate triangles per material (a face without a valid one gets a default
+/// material); false with `error` on an index out of range.
+bool trianglesByMaterial(const std::vector<tinyobj::shape_t>& shapes, ModelData& m, std::size_t nn,
+                         std::size_t nt, std::map<int, std::vector<Tri>>& out, std::string& error) {
+  const std::size_t nv = m.positions.size();
+  int defaultMaterial = -1;
   for (const auto& sh : shapes) {
     const auto& mesh = sh.mesh;
     std::size_t off = 0;
@@ -252,7 +250,7 @@ std::shared_ptr<const ModelData> parseObjModel(const std::string& objText, const
             ix.normal_index >= static_cast<int>(nn) || ix.texcoord_index >= static_cast<int>(nt)) {
           error =
               "face index out of range" + (sh.name.empty() ? "" : " in group '" + sh.name + "'");
-          return nullptr;
+          return false;
         }
       }
       off += 3;
@@ -261,25 +259,30 @@ std::shared_ptr<const ModelData> parseObjModel(const std::string& objText, const
         continue;
       t.smooth = f < mesh.smoothing_group_ids.size() ? mesh.smoothing_group_ids[f] : 0;
       int mat = f < mesh.material_ids.size() ? mesh.material_ids[f] : -1;
-      if (mat < 0 || mat >= static_cast<int>(m->materials.size())) {
+      if (mat < 0 || mat >= static_cast<int>(m.materials.size())) {
         if (defaultMaterial < 0) {
-          defaultMaterial = static_cast<int>(m->materials.size());
-          m->materials.push_back(ModelMaterial{"default", Rgb{}, 0.f, 1.f, {}});
+          defaultMaterial = static_cast<int>(m.materials.size());
+          m.materials.push_back(ModelMaterial{"default", Rgb{}, 0.f, 1.f, {}});
         }
         mat = defaultMaterial;
       }
-      byMaterial[mat].push_back(t);
+      out[mat].push_back(t);
     }
   }
+  return true;
+}
 
+/// Corners shared where position, uv, normal and smoothing group agree; a flat corner of its
+/// own otherwise. One part per material.
+void buildParts(const std::map<int, std::vector<Tri>>& byMaterial, ModelData& m) {
   std::unordered_map<std::uint64_t, int> smoothSlots;
   std::map<std::array<int, 4>, std::uint32_t> shared;  // (pos, uv, normal, smooth) -> corner
   for (const auto& [mat, tris] : byMaterial) {
     ModelPart part;
     part.material = mat;
-    part.first = static_cast<std::uint32_t>(m->triangles.size());
+    part.first = static_cast<std::uint32_t>(m.triangles.size());
     for (const auto& t : tris) {
-      const int face = static_cast<int>(m->triangles.size());
+      const int face = static_cast<int>(m.triangles.size());
       std::array<std::uint32_t, 3> tri{};
       for (int k = 0; k < 3; ++k) {
         ModelCorner c;
@@ -293,24 +296,50 @@ std::shared_ptr<const ModelData> parseObjModel(const std::string& objText, const
         }
         if (c.normal < 0 && c.smooth < 0) {  // flat: a corner of its own
           c.face = face;
-          tri[k] = static_cast<std::uint32_t>(m->corners.size());
-          m->corners.push_back(c);
+          tri[k] = static_cast<std::uint32_t>(m.corners.size());
+          m.corners.push_back(c);
           continue;
         }
         const std::array<int, 4> key{c.position, c.uv, c.normal, c.smooth};
         auto it = shared.find(key);
         if (it == shared.end()) {
-          it = shared.emplace(key, static_cast<std::uint32_t>(m->corners.size())).first;
-          m->corners.push_back(c);
+          it = shared.emplace(key, static_cast<std::uint32_t>(m.corners.size())).first;
+          m.corners.push_back(c);
         }
         tri[k] = it->second;
       }
-      m->triangles.push_back(tri);
+      m.triangles.push_back(tri);
     }
-    part.count = static_cast<std::uint32_t>(m->triangles.size()) - part.first;
-    m->parts.push_back(part);
+    part.count = static_cast<std::uint32_t>(m.triangles.size()) - part.first;
+    m.parts.push_back(part);
   }
-  m->smoothSlots = static_cast<int>(smoothSlots.size());
+  m.smoothSlots = static_cast<int>(smoothSlots.size());
+}
+
+}  // namespace
+
+std::shared_ptr<const ModelData> parseObjModel(const std::string& objText, const ContentRef& ref,
+                                               const std::string& defaultMtl, std::string& error) {
+  error = oversizedFace(objText);
+  if (!error.empty()) return nullptr;
+  tinyobj::attrib_t attrib;
+  std::vector<tinyobj::shape_t> shapes;
+  std::vector<tinyobj::material_t> mats;
+  std::string warn, err;
+  std::istringstream in(std::string("mtllib ") + kDefaultLibName + "\n" + objText);
+  ContentMaterialReader reader(ref, defaultMtl);
+  if (!tinyobj::LoadObj(&attrib, &shapes, &mats, &warn, &err, &in, &reader, true, false)) {
+    error = err.empty() ? "cannot parse the OBJ file" : firstLine(err);
+    return nullptr;
+  }
+  auto m = std::make_shared<ModelData>();
+  m->source = ref.key();
+  if (!copyAttributes(attrib, *m, error)) return nullptr;
+  copyMaterials(mats, reader, ref, *m);
+  std::map<int, std::vector<Tri>> byMaterial;
+  if (!trianglesByMaterial(shapes, *m, m->normals.size(), m->uvs.size(), byMaterial, error))
+    return nullptr;
+  buildParts(byMaterial, *m);
   if (m->triangles.empty()) {
     error = "the OBJ file holds no triangles";
     return nullptr;
