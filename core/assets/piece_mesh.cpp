@@ -82,8 +82,21 @@ std::array<float, 2> projectUv(const Vector3d& p, const Vector3d& n, const Surfa
 
 }  // namespace
 
-Mesh placeModel(const ModelData& model, const PiecePlacement& p, const PieceAppearance& look,
-                MaterialTable& table) {
+namespace {
+
+/// Model → world for one piece: its box scaled to the piece's size, mirrored, turned by its
+/// angle and set on its elevation.
+struct PieceTransform {
+  Matrix3d local;      ///< model → piece frame (before the angle)
+  Matrix3d yaw;        ///< rotation about +y by −angle
+  Matrix3d lin;        ///< yaw · local
+  Matrix3d normalMat;  ///< for normals: lin⁻ᵀ
+  Vector3d centre;     ///< model box centre, model frame
+  Vector3d trans;      ///< world = lin · model + trans
+  bool flip = false;   ///< mirrored: winding reversed
+};
+
+PieceTransform pieceTransform(const ModelData& model, const PiecePlacement& p) {
   Matrix3d rot = Matrix3d::Identity();
   if (p.hasModelRotation)
     for (int r = 0; r < 3; ++r)
@@ -94,23 +107,26 @@ Mesh placeModel(const ModelData& model, const PiecePlacement& p, const PieceAppe
     lo = lo.cwiseMin(r);
     hi = hi.cwiseMax(r);
   }
-  const Vector3d size = hi - lo, centre = 0.5 * (lo + hi);
+  PieceTransform x;
+  const Vector3d size = hi - lo;
+  x.centre = 0.5 * (lo + hi);
   const Vector3d target(p.width, p.height, p.depth);
   Matrix3d scale = Matrix3d::Identity();
   for (int k = 0; k < 3; ++k) scale(k, k) = size[k] > 1e-12 ? target[k] / size[k] : 1.0;
   if (p.mirrored) scale(0, 0) = -scale(0, 0);
   const double c = std::cos(p.angle), s = std::sin(p.angle);
-  Matrix3d yaw;  // rotation about +y by -angle
-  yaw << c, 0, -s, 0, 1, 0, s, 0, c;
-  const Matrix3d local = scale * rot;  // model -> piece frame (before the angle)
-  const Matrix3d lin = yaw * local;
-  const Vector3d trans = Vector3d(p.x, p.elevation + 0.5 * p.height, p.z) - lin * centre;
-  const Matrix3d normalMat = lin.inverse().transpose();
-  const bool flip = lin.determinant() < 0;
+  x.yaw << c, 0, -s, 0, 1, 0, s, 0, c;
+  x.local = scale * rot;
+  x.lin = x.yaw * x.local;
+  x.trans = Vector3d(p.x, p.elevation + 0.5 * p.height, p.z) - x.lin * x.centre;
+  x.normalMat = x.lin.inverse().transpose();
+  x.flip = x.lin.determinant() < 0;
+  return x;
+}
 
-  std::vector<Vector3d> world(model.positions.size());
-  for (std::size_t i = 0; i < world.size(); ++i) world[i] = lin * vec(model.positions[i]) + trans;
-
+/// Per corner: its own normal, its smoothing group's area-weighted sum, or its face's.
+std::vector<Vector3d> cornerNormals(const ModelData& model, const std::vector<Vector3d>& world,
+                                    const PieceTransform& x) {
   // Face normals (after the winding fix) and smoothing-group sums.
   std::vector<Vector3d> faceN(model.triangles.size());
   std::vector<Vector3d> slotN(static_cast<std::size_t>(model.smoothSlots), Vector3d::Zero());
@@ -119,7 +135,7 @@ Mesh placeModel(const ModelData& model, const PiecePlacement& p, const PieceAppe
     const Vector3d& a = world[model.corners[tri[0]].position];
     Vector3d b = world[model.corners[tri[1]].position];
     Vector3d d = world[model.corners[tri[2]].position];
-    if (flip) std::swap(b, d);
+    if (x.flip) std::swap(b, d);
     const Vector3d n = (b - a).cross(d - a);  // area-weighted
     faceN[t] = n.norm() > 0 ? n.normalized() : Vector3d(0, 1, 0);
     for (int k = 0; k < 3; ++k) {
@@ -128,15 +144,12 @@ Mesh placeModel(const ModelData& model, const PiecePlacement& p, const PieceAppe
     }
   }
   for (auto& n : slotN) n = n.norm() > 0 ? n.normalized() : Vector3d(0, 1, 0);
-
-  Mesh mesh;
-  mesh.vertices.resize(model.corners.size());
   std::vector<Vector3d> cornerN(model.corners.size());
   for (std::size_t i = 0; i < model.corners.size(); ++i) {
     const ModelCorner& mc = model.corners[i];
     Vector3d n;
     if (mc.normal >= 0) {
-      n = normalMat * vec(model.normals[mc.normal]);
+      n = x.normalMat * vec(model.normals[mc.normal]);
       n = n.norm() > 0 ? n.normalized() : Vector3d(0, 1, 0);
     } else if (mc.smooth >= 0) {
       n = slotN[mc.smooth];
@@ -144,6 +157,55 @@ Mesh placeModel(const ModelData& model, const PiecePlacement& p, const PieceAppe
       n = faceN[mc.face];
     }
     cornerN[i] = n;
+  }
+  return cornerN;
+}
+
+/// A part's material after the home's overrides: `tex` the image to draw, `laid` a texture the
+/// home lays on it (box-projected where the model has no uv).
+Material overriddenMaterial(const ModelMaterial& mm, const PieceAppearance& look, ContentRef& tex,
+                            SurfaceTexture& laid) {
+  Material m;
+  m.name = mm.name;
+  m.diffuse = mm.diffuse;
+  m.shininess = mm.shininess;
+  m.opacity = mm.opacity;
+  tex = mm.texture;
+  laid = look.texture;
+  if (look.color) {
+    m.diffuse = *look.color;
+    tex = {};
+    laid = {};
+  }
+  if (look.shininess) m.shininess = *look.shininess;
+  for (const auto& o : look.materials) {
+    if (o.name != mm.name) continue;
+    if (o.color) {
+      m.diffuse = *o.color;
+      tex = {};
+      laid = {};
+    }
+    if (o.shininess) m.shininess = *o.shininess;
+    if (o.texture.valid()) laid = o.texture;
+  }
+  return m;
+}
+
+}  // namespace
+
+Mesh placeModel(const ModelData& model, const PiecePlacement& p, const PieceAppearance& look,
+                MaterialTable& table) {
+  const PieceTransform x = pieceTransform(model, p);
+  std::vector<Vector3d> world(model.positions.size());
+  for (std::size_t i = 0; i < world.size(); ++i)
+    world[i] = x.lin * vec(model.positions[i]) + x.trans;
+  const std::vector<Vector3d> cornerN = cornerNormals(model, world, x);
+
+  Mesh mesh;
+  mesh.vertices.resize(model.corners.size());
+  for (std::size_t i = 0; i < model.corners.size(); ++i) {
+    const ModelCorner& mc = model.corners[i];
+    const Vector3d& n = cornerN[i];
     Vertex& v = mesh.vertices[i];
     const Vector3d& w = world[mc.position];
     v.px = float(w.x()), v.py = float(w.y()), v.pz = float(w.z());
@@ -157,30 +219,9 @@ Mesh placeModel(const ModelData& model, const PiecePlacement& p, const PieceAppe
   std::vector<SurfaceTexture> partTex(model.parts.size());
   for (std::size_t pi = 0; pi < model.parts.size(); ++pi) {
     const ModelPart& part = model.parts[pi];
-    const ModelMaterial& mm = model.materials[part.material];
-    Material m;
-    m.name = mm.name;
-    m.diffuse = mm.diffuse;
-    m.shininess = mm.shininess;
-    m.opacity = mm.opacity;
-    ContentRef tex = mm.texture;
-    SurfaceTexture laid = look.texture;
-    if (look.color) {
-      m.diffuse = *look.color;
-      tex = {};
-      laid = {};
-    }
-    if (look.shininess) m.shininess = *look.shininess;
-    for (const auto& o : look.materials) {
-      if (o.name != mm.name) continue;
-      if (o.color) {
-        m.diffuse = *o.color;
-        tex = {};
-        laid = {};
-      }
-      if (o.shininess) m.shininess = *o.shininess;
-      if (o.texture.valid()) laid = o.texture;
-    }
+    ContentRef tex;
+    SurfaceTexture laid;
+    Material m = overriddenMaterial(model.materials[part.material], look, tex, laid);
     if (laid.valid()) {
       tex = laid.image;
       partTex[pi] = laid;
@@ -193,7 +234,7 @@ Mesh placeModel(const ModelData& model, const PiecePlacement& p, const PieceAppe
     sm.firstIndex = static_cast<std::uint32_t>(mesh.indices.size());
     for (std::uint32_t t = part.first; t < part.first + part.count; ++t) {
       auto tri = model.triangles[t];
-      if (flip) std::swap(tri[1], tri[2]);
+      if (x.flip) std::swap(tri[1], tri[2]);
       for (int k = 0; k < 3; ++k) {
         mesh.indices.push_back(tri[k]);
         if (partTex[pi].valid() && model.corners[tri[k]].uv < 0) needsUv[tri[k]] = true;
@@ -205,8 +246,9 @@ Mesh placeModel(const ModelData& model, const PiecePlacement& p, const PieceAppe
       for (std::uint32_t t = part.first; t < part.first + part.count; ++t)
         for (std::uint32_t ci : model.triangles[t]) {
           if (!needsUv[ci]) continue;
-          const Vector3d pl = local * (vec(model.positions[model.corners[ci].position]) - centre);
-          const Vector3d nl = yaw.transpose() * cornerN[ci];
+          const Vector3d pl =
+              x.local * (vec(model.positions[model.corners[ci].position]) - x.centre);
+          const Vector3d nl = x.yaw.transpose() * cornerN[ci];
           const auto uv = projectUv(pl, nl, partTex[pi]);
           mesh.vertices[ci].u = uv[0];
           mesh.vertices[ci].v = uv[1];
