@@ -358,14 +358,107 @@ Command addExperiment(CLI::App& app) {
           }};
 }
 
+namespace {
+
+struct BenchExperimentOpts {
+  int episodes = 2, size = 128, budget = 10000, jobs = 2;
+  std::string out;
+};
+
+/// Runs four small cells (Full 1, 2, 3 targets; GT-Pose 1) and turns their times into
+/// per-episode costs for the projection.
+EpisodeCosts measureEpisodeCosts(const BenchExperimentOpts& o) {
+  ExperimentConfig cfg = presetConfig("lite");
+  cfg.imageSize = o.size;
+  cfg.stepBudget = o.budget;
+  const std::string dir =
+      o.out.empty() ? (fs::temp_directory_path() / "toponav-bench-experiment").string() : o.out;
+  struct Probe {
+    Condition condition;
+    TaskType task;
+    CellTimes t;
+  };
+  std::vector<Probe> probes = {{Condition::Full, TaskType::One, {}},
+                               {Condition::GtPose, TaskType::One, {}},
+                               {Condition::Full, TaskType::TwoImmediate, {}},
+                               {Condition::Full, TaskType::ThreeImmediate, {}}};
+  std::cout << "bench experiment: " << cfg.scenes.front() << ", " << o.size << "², budget "
+            << o.budget << ", " << o.episodes
+            << " training + evaluation episodes per cell (LP_NUM_THREADS="
+            << (std::getenv("LP_NUM_THREADS") ? std::getenv("LP_NUM_THREADS") : "unset") << ")\n"
+            << std::left << std::setw(24) << "cell" << std::setw(10) << "load s" << std::setw(10)
+            << "train s" << std::setw(10) << "eval s" << std::setw(14) << "train s/ep"
+            << std::setw(14) << "eval s/ep"
+            << "train steps/s\n"
+            << std::fixed << std::setprecision(1);
+  for (Probe& p : probes) {
+    Cell cell;
+    cell.scene = cfg.scenes.front();
+    cell.condition = p.condition;
+    cell.task = p.task;
+    cell.seed = 1;
+    cell.trainEpisodes = cell.evalEpisodes = o.episodes;
+    cell.name = std::string("bench__") + enumName(p.condition) + "__" + enumName(p.task);
+    p.t = runCell(cfg, cell, dir);
+    std::cout << std::setw(24) << cell.name.substr(7) << std::setw(10) << p.t.loadSeconds
+              << std::setw(10) << p.t.trainSeconds << std::setw(10) << p.t.evalSeconds
+              << std::setw(14) << p.t.trainSeconds / o.episodes << std::setw(14)
+              << p.t.evalSeconds / o.episodes << p.t.trainSteps / std::max(1e-9, p.t.trainSeconds)
+              << "\n";
+  }
+  auto total = [](const CellTimes& t) { return t.trainSeconds + t.evalSeconds; };
+  EpisodeCosts k;
+  k.trainOne = probes[0].t.trainSeconds / o.episodes;
+  k.evalOne = probes[0].t.evalSeconds / o.episodes;
+  k.gtPoseFactor = total(probes[1].t) / std::max(1e-9, total(probes[0].t));
+  k.perTarget2 = total(probes[2].t) / std::max(1e-9, total(probes[0].t));
+  k.perTarget3 = total(probes[3].t) / std::max(1e-9, total(probes[0].t));
+  const EpisodeCosts defaults;
+  std::cout << std::setprecision(2) << "per-episode costs: Full 1-target train " << k.trainOne
+            << " s, evaluate " << k.evalOne << " s; GT-Pose ×" << k.gtPoseFactor << "; 2 targets ×"
+            << k.perTarget2 << ", 3 targets ×" << k.perTarget3
+            << "  (built-in defaults: " << defaults.trainOne << " s, " << defaults.evalOne
+            << " s, ×" << defaults.gtPoseFactor << ", ×" << defaults.perTarget2 << ", ×"
+            << defaults.perTarget3 << ")\n";
+  return k;
+}
+
+int runBenchExperiment(const BenchExperimentOpts& o) {
+  const EpisodeCosts k = measureEpisodeCosts(o);
+  std::cout << std::fixed << std::setprecision(2);
+  for (const char* preset : {"lite", "paper"}) {
+    const ExperimentConfig pc = presetConfig(preset);
+    double train = 0, eval = 0;
+    std::map<TaskType, double> byTask;
+    for (const Cell& c : cells(pc)) {
+      Cell t = c, e = c;
+      t.evalEpisodes = 0;
+      e.trainEpisodes = 0;
+      train += projectCellSeconds(t, k);
+      eval += projectCellSeconds(e, k);
+      byTask[c.task] += projectCellSeconds(c, k);
+    }
+    TaskType top = TaskType::One;
+    for (const auto& [t, s] : byTask)
+      if (s > byTask[top]) top = t;
+    std::cout << preset << ": " << cells(pc).size() << " cells, projected "
+              << duration(projectWallSeconds(pc, k, o.jobs)) << " at --jobs " << o.jobs
+              << "; training " << std::setprecision(0) << 100 * train / (train + eval)
+              << " % of the work, evaluation " << 100 * eval / (train + eval)
+              << " %; the largest task type: " << enumName(top) << " ("
+              << 100 * byTask[top] / (train + eval) << " %)\n"
+              << std::setprecision(2);
+  }
+  std::cout << "note: the measured evaluations use barely trained policies, which run "
+               "to the budget more often than trained ones (pessimistic).\n";
+  return 0;
+}
+}  // namespace
+
 Command addBenchExperiment(CLI::App& bench) {
   auto* sub = bench.add_subcommand(
       "experiment", "Per-cell wall time by phase on small cells; projected lite / paper time");
-  struct Opts {
-    int episodes = 2, size = 128, budget = 10000, jobs = 2;
-    std::string out;
-  };
-  auto o = std::make_shared<Opts>();
+  auto o = std::make_shared<BenchExperimentOpts>();
   sub->add_option("--episodes", o->episodes, "training and evaluation episodes per measured cell")
       ->capture_default_str()
       ->check(CLI::Range(1, 100));
@@ -379,88 +472,7 @@ Command addBenchExperiment(CLI::App& bench) {
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
   sub->add_option("--out", o->out, "scratch directory (default: a temporary one)");
-  return {sub, [o] {
-            ExperimentConfig cfg = presetConfig("lite");
-            cfg.imageSize = o->size;
-            cfg.stepBudget = o->budget;
-            const std::string dir =
-                o->out.empty() ? (fs::temp_directory_path() / "toponav-bench-experiment").string()
-                               : o->out;
-            struct Probe {
-              Condition condition;
-              TaskType task;
-              CellTimes t;
-            };
-            std::vector<Probe> probes = {{Condition::Full, TaskType::One, {}},
-                                         {Condition::GtPose, TaskType::One, {}},
-                                         {Condition::Full, TaskType::TwoImmediate, {}},
-                                         {Condition::Full, TaskType::ThreeImmediate, {}}};
-            std::cout << "bench experiment: " << cfg.scenes.front() << ", " << o->size
-                      << "², budget " << o->budget << ", " << o->episodes
-                      << " training + evaluation episodes per cell (LP_NUM_THREADS="
-                      << (std::getenv("LP_NUM_THREADS") ? std::getenv("LP_NUM_THREADS") : "unset")
-                      << ")\n"
-                      << std::left << std::setw(24) << "cell" << std::setw(10) << "load s"
-                      << std::setw(10) << "train s" << std::setw(10) << "eval s" << std::setw(14)
-                      << "train s/ep" << std::setw(14) << "eval s/ep"
-                      << "train steps/s\n"
-                      << std::fixed << std::setprecision(1);
-            for (Probe& p : probes) {
-              Cell cell;
-              cell.scene = cfg.scenes.front();
-              cell.condition = p.condition;
-              cell.task = p.task;
-              cell.seed = 1;
-              cell.trainEpisodes = cell.evalEpisodes = o->episodes;
-              cell.name = std::string("bench__") + enumName(p.condition) + "__" + enumName(p.task);
-              p.t = runCell(cfg, cell, dir);
-              std::cout << std::setw(24) << cell.name.substr(7) << std::setw(10) << p.t.loadSeconds
-                        << std::setw(10) << p.t.trainSeconds << std::setw(10) << p.t.evalSeconds
-                        << std::setw(14) << p.t.trainSeconds / o->episodes << std::setw(14)
-                        << p.t.evalSeconds / o->episodes
-                        << p.t.trainSteps / std::max(1e-9, p.t.trainSeconds) << "\n";
-            }
-            auto total = [](const CellTimes& t) { return t.trainSeconds + t.evalSeconds; };
-            EpisodeCosts k;
-            k.trainOne = probes[0].t.trainSeconds / o->episodes;
-            k.evalOne = probes[0].t.evalSeconds / o->episodes;
-            k.gtPoseFactor = total(probes[1].t) / std::max(1e-9, total(probes[0].t));
-            k.perTarget2 = total(probes[2].t) / std::max(1e-9, total(probes[0].t));
-            k.perTarget3 = total(probes[3].t) / std::max(1e-9, total(probes[0].t));
-            const EpisodeCosts defaults;
-            std::cout << std::setprecision(2) << "per-episode costs: Full 1-target train "
-                      << k.trainOne << " s, evaluate " << k.evalOne << " s; GT-Pose ×"
-                      << k.gtPoseFactor << "; 2 targets ×" << k.perTarget2 << ", 3 targets ×"
-                      << k.perTarget3 << "  (built-in defaults: " << defaults.trainOne << " s, "
-                      << defaults.evalOne << " s, ×" << defaults.gtPoseFactor << ", ×"
-                      << defaults.perTarget2 << ", ×" << defaults.perTarget3 << ")\n";
-            for (const char* preset : {"lite", "paper"}) {
-              const ExperimentConfig pc = presetConfig(preset);
-              double train = 0, eval = 0;
-              std::map<TaskType, double> byTask;
-              for (const Cell& c : cells(pc)) {
-                Cell t = c, e = c;
-                t.evalEpisodes = 0;
-                e.trainEpisodes = 0;
-                train += projectCellSeconds(t, k);
-                eval += projectCellSeconds(e, k);
-                byTask[c.task] += projectCellSeconds(c, k);
-              }
-              TaskType top = TaskType::One;
-              for (const auto& [t, s] : byTask)
-                if (s > byTask[top]) top = t;
-              std::cout << preset << ": " << cells(pc).size() << " cells, projected "
-                        << duration(projectWallSeconds(pc, k, o->jobs)) << " at --jobs " << o->jobs
-                        << "; training " << std::setprecision(0) << 100 * train / (train + eval)
-                        << " % of the work, evaluation " << 100 * eval / (train + eval)
-                        << " %; the largest task type: " << enumName(top) << " ("
-                        << 100 * byTask[top] / (train + eval) << " %)\n"
-                        << std::setprecision(2);
-            }
-            std::cout << "note: the measured evaluations use barely trained policies, which run "
-                         "to the budget more often than trained ones (pessimistic).\n";
-            return 0;
-          }};
+  return {sub, [o] { return runBenchExperiment(*o); }};
 }
 
 }  // namespace toponav::app
