@@ -120,6 +120,43 @@ struct Repeat {
   Latency run, idle;
 };
 
+/// Medians over the repeats: printed, and written as JSON with --json.
+void report(const Options& o, const std::vector<Repeat>& reps) {
+  auto med = [&](auto get) {
+    std::vector<double> v;
+    for (const Repeat& r : reps) v.push_back(get(r));
+    return median(v);
+  };
+  const double sps = med([](const Repeat& r) { return r.stepsPerSecond; });
+  const double shownPs = med([](const Repeat& r) { return r.shownPerSecond; });
+  const double guiCpu = med([](const Repeat& r) { return r.guiCpu; });
+  const Latency run{med([](const Repeat& r) { return r.run.median; }),
+                    med([](const Repeat& r) { return r.run.p95; }),
+                    med([](const Repeat& r) { return r.run.max; })};
+  const Latency idle{med([](const Repeat& r) { return r.idle.median; }),
+                     med([](const Repeat& r) { return r.idle.p95; }),
+                     med([](const Repeat& r) { return r.idle.max; })};
+  std::cout << std::fixed << std::setprecision(1) << "shown: " << sps << " steps/s in " << shownPs
+            << " snapshots/s (target >= 30 steps/s: " << (sps >= 30 ? "met" : "NOT met") << ")\n"
+            << std::setprecision(2) << "UI event latency, ms (median / p95 / max): running "
+            << run.median << " / " << run.p95 << " / " << run.max << ", idle " << idle.median
+            << " / " << idle.p95 << " / " << idle.max << "\n"
+            << std::setprecision(0) << "GUI thread busy while running: " << 100 * guiCpu
+            << " % of a core\n";
+  if (!o.json.empty()) {
+    auto lat = [](const Latency& l) {
+      return Json{{"medianMs", l.median}, {"p95Ms", l.p95}, {"maxMs", l.max}};
+    };
+    writeJsonFile(o.json, {{"scene", o.scene},
+                           {"size", o.size},
+                           {"stepsPerSecondShown", sps},
+                           {"snapshotsPerSecondShown", shownPs},
+                           {"latencyRunning", lat(run)},
+                           {"latencyIdle", lat(idle)},
+                           {"guiThreadBusy", guiCpu}});
+  }
+}
+
 int runBench(const Options& o) {
   // The window needs a platform: without a display, Qt's offscreen one.
   if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY"))
@@ -197,39 +234,7 @@ int runBench(const Options& o) {
               << rep.idle.p95 << " / " << rep.idle.max << "; GUI thread busy "
               << std::setprecision(0) << 100 * rep.guiCpu << " %\n";
   }
-  auto med = [&](auto get) {
-    std::vector<double> v;
-    for (const Repeat& r : reps) v.push_back(get(r));
-    return median(v);
-  };
-  const double sps = med([](const Repeat& r) { return r.stepsPerSecond; });
-  const double shownPs = med([](const Repeat& r) { return r.shownPerSecond; });
-  const double guiCpu = med([](const Repeat& r) { return r.guiCpu; });
-  const Latency run{med([](const Repeat& r) { return r.run.median; }),
-                    med([](const Repeat& r) { return r.run.p95; }),
-                    med([](const Repeat& r) { return r.run.max; })};
-  const Latency idle{med([](const Repeat& r) { return r.idle.median; }),
-                     med([](const Repeat& r) { return r.idle.p95; }),
-                     med([](const Repeat& r) { return r.idle.max; })};
-  std::cout << std::fixed << std::setprecision(1) << "shown: " << sps << " steps/s in " << shownPs
-            << " snapshots/s (target >= 30 steps/s: " << (sps >= 30 ? "met" : "NOT met") << ")\n"
-            << std::setprecision(2) << "UI event latency, ms (median / p95 / max): running "
-            << run.median << " / " << run.p95 << " / " << run.max << ", idle " << idle.median
-            << " / " << idle.p95 << " / " << idle.max << "\n"
-            << std::setprecision(0) << "GUI thread busy while running: " << 100 * guiCpu
-            << " % of a core\n";
-  if (!o.json.empty()) {
-    auto lat = [](const Latency& l) {
-      return Json{{"medianMs", l.median}, {"p95Ms", l.p95}, {"maxMs", l.max}};
-    };
-    writeJsonFile(o.json, {{"scene", o.scene},
-                           {"size", o.size},
-                           {"stepsPerSecondShown", sps},
-                           {"snapshotsPerSecondShown", shownPs},
-                           {"latencyRunning", lat(run)},
-                           {"latencyIdle", lat(idle)},
-                           {"guiThreadBusy", guiCpu}});
-  }
+  report(o, reps);
   w.close();
   return 0;
 }
