@@ -16,6 +16,7 @@
 #include "core/common/json_util.h"
 #include "core/common/rng.h"
 #include "core/common/stopwatch.h"
+#include "core/localization/localizer.h"
 #include "core/sim/raw_baseline.h"
 #include "core/sim/simulator.h"
 
@@ -123,6 +124,12 @@ void applyRenderConfigFile(const std::string& file, sim::RenderConfig& render) {
   fromJson(readJsonFile(file), render, ctx, "render");
   for (const auto& w : ctx.warnings) std::cerr << "warning: " << w << "\n";
   sim::checkRenderConfig(render, file);
+}
+
+void applyLocalizerConfigFile(const std::string& file, localization::LocalizerConfig& localizer) {
+  JsonReadContext ctx{file, {}};
+  fromJson(readJsonFile(file), localizer, ctx);
+  for (const auto& w : ctx.warnings) std::cerr << "warning: " << w << "\n";
 }
 
 Command addBench(CLI::App& app) {

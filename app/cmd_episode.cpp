@@ -135,11 +135,7 @@ int runEpisodes(const EpisodeOpts& o) {
     throw LoadError(o.policy, "--policy",
                     "expected random, oracle or the path of a trained checkpoint");
   experiment::RunnerConfig rc = runnerConfig(o, o.condition);
-  if (!o.localizer.empty()) {
-    JsonReadContext ctx{o.localizer, {}};
-    fromJson(readJsonFile(o.localizer), rc.localizer, ctx);
-    for (const auto& w : ctx.warnings) std::cerr << "warning: " << w << "\n";
-  }
+  if (!o.localizer.empty()) applyLocalizerConfigFile(o.localizer, rc.localizer);
   sim::Simulator s(simConfig(o));
   experiment::EpisodeRunner runner(s, rc);
   control::CandidateConfig cc;

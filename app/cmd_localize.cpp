@@ -100,11 +100,7 @@ class LocalizeLog {
 
 int runLocalize(const LocalizeOpts& o) {
   localization::LocalizerConfig lc;
-  if (!o.localizer.empty()) {
-    JsonReadContext ctx{o.localizer, {}};
-    fromJson(readJsonFile(o.localizer), lc, ctx);
-    for (const auto& w : ctx.warnings) std::cerr << "warning: " << w << "\n";
-  }
+  if (!o.localizer.empty()) applyLocalizerConfigFile(o.localizer, lc);
   lc.condition = enumFromName<localization::PoseCondition>(o.condition, "", "--condition");
   const bool gtPose = lc.condition == localization::PoseCondition::GtPose;
   sim::SimConfig sc;

@@ -10,6 +10,9 @@
 
 #include "core/experiment/metrics.h"
 
+namespace toponav::localization {
+struct LocalizerConfig;
+}  // namespace toponav::localization
 namespace toponav::sim {
 struct RenderConfig;
 struct SimConfig;
@@ -83,6 +86,10 @@ using experiment::median;
 /// Overrides `render`'s fields with those in the JSON file `file` (warnings to stderr), then checks
 /// them; LoadError naming the file and field.
 void applyRenderConfigFile(const std::string& file, sim::RenderConfig& render);
+
+/// Overrides `localizer`'s fields with those in the JSON file `file` (warnings to stderr);
+/// LoadError naming the file and field. The condition is the caller's (it comes from --condition).
+void applyLocalizerConfigFile(const std::string& file, localization::LocalizerConfig& localizer);
 
 /// What `episode`, `bench episode`, `train` and `bench train` share: the home, the task, the image
 /// size and the step budget, as options.

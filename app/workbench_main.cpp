@@ -10,6 +10,7 @@
 #include "core/common/version.h"
 #include "core/experiment/task.h"
 #include "core/localization/localizer.h"
+#include "widgets/enum_choices.h"
 #include "widgets/headless_driver.h"
 #include "widgets/main_window.h"
 #include "widgets/tuning_panel.h"
@@ -36,13 +37,6 @@ bool takeSession(int argc, char** argv, std::vector<char*>& rest, std::string& p
   return true;
 }
 
-template <class E>
-QString choiceList() {
-  QStringList names;
-  for (const std::string& n : toponav::enumNames<E>()) names << QString::fromStdString(n);
-  return names.join(", ");
-}
-
 struct Options {
   QCommandLineOption offscreen{"offscreen", "Run without a display (Qt offscreen platform)."};
   QCommandLineOption screenshot{"screenshot", "Write the window image to <png> and exit.", "png"};
@@ -58,10 +52,14 @@ struct Options {
                            "first.",
                            "n", "0"};
   QCommandLineOption condition{
-      "condition", "One of: " + choiceList<toponav::localization::PoseCondition>() + ".", "name",
-      "full"};
-  QCommandLineOption task{"task", "One of: " + choiceList<toponav::experiment::TaskType>() + ".",
-                          "name", "1"};
+      "condition",
+      "One of: " +
+          toponav::widgets::enumChoices<toponav::localization::PoseCondition>().join(", ") + ".",
+      "name", "full"};
+  QCommandLineOption task{
+      "task",
+      "One of: " + toponav::widgets::enumChoices<toponav::experiment::TaskType>().join(", ") + ".",
+      "name", "1"};
   QCommandLineOption policy{"policy", "oracle, random or a checkpoint directory.", "name",
                             "oracle"};
   QCommandLineOption budget{"budget", "Elementary actions per episode.", "n", "10000"};

@@ -3,7 +3,7 @@ find_package(QCustomPlotQt6 REQUIRED)
 add_library(toponav_widgets STATIC
   drift_plots.cpp drift_plots.h
   evaluate_dock.cpp evaluate_dock.h
-  episode_export.cpp episode_export.h headless_driver.cpp headless_driver.h
+  enum_choices.h episode_export.cpp episode_export.h headless_driver.cpp headless_driver.h
   main_window.cpp main_window.h main_window_session.cpp main_window_export.cpp
   map_view.cpp map_view.h
   onboard_view.cpp onboard_view.h

@@ -20,6 +20,7 @@
 #include "core/common/pose2.h"
 #include "core/experiment/noise_search.h"
 #include "core/experiment/task.h"
+#include "widgets/enum_choices.h"
 
 namespace toponav::widgets {
 
@@ -40,14 +41,6 @@ QComboBox* combo(QWidget* parent, const QStringList& items) {
   c->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
   c->setMinimumContentsLength(6);
   return c;
-}
-
-/// The names of an enum's table, in table order: the one list every choice comes from.
-template <class E>
-QStringList choices() {
-  QStringList out;
-  for (const std::string& n : enumNames<E>()) out << QString::fromStdString(n);
-  return out;
 }
 
 void pick(QComboBox* c, const QString& v) {
@@ -194,10 +187,10 @@ QWidget* TuningPanel::buildEpisode() {
   size_->setSuffix(tr(" px"));
   size_->setFocusPolicy(Qt::ClickFocus);
   form->addRow(tr("image size"), size_);
-  condition_ = combo(group, choices<localization::PoseCondition>());
+  condition_ = combo(group, enumChoices<localization::PoseCondition>());
   condition_->setObjectName("condition");
   form->addRow(tr("condition"), condition_);
-  task_ = combo(group, choices<experiment::TaskType>());
+  task_ = combo(group, enumChoices<experiment::TaskType>());
   task_->setObjectName("task");
   form->addRow(tr("task"), task_);
   policy_ = new QComboBox(group);

@@ -109,10 +109,10 @@ class EpisodeRunner {
   const std::vector<perception::ObjectObservation>& objects() const { return objects_; }
   Pose2 trueInStartFrame() const;
   int steps() const { return steps_; }
-  /// The latest step's NEES (true error against the filter's covariance, start-aligned frame)
-  /// and NIS (the measurement's innovation, accepted or not); NaN where undefined.
   /// The pose error of the latest step and the running RMSE of this episode (as in the record).
   const PoseErrorAccumulator& poseErrors() const { return errors_; }
+  /// The latest step's NEES (true error against the filter's covariance, start-aligned frame)
+  /// and NIS (the measurement's innovation, accepted or not); NaN where undefined.
   double lastNees() const { return lastNees_; }
   double lastNis() const { return lastNis_; }
   /// The controller's latest command.

@@ -17,7 +17,7 @@ const PoseError& PoseErrorAccumulator::add(const Pose2& estimate, const Pose2& t
   sumPos2_ += dx * dx + dz * dz;
   sumYaw2_ += dyaw * dyaw;
   ++n_;
-  last_ = poseError(estimate, truth);
+  last_ = {std::hypot(dx, dz), rad2deg(dyaw)};  // what poseError gives, from the same differences
   return last_;
 }
 
