@@ -112,7 +112,7 @@ Command addRender(CLI::App& app) {
   sub->add_option("--out", *out, "output directory")->required();
   sub->add_option("--size", *size, "image width and height, pixels")
       ->capture_default_str()
-      ->check(CLI::Range(16, 4096));
+      ->check(CLI::Range(16, 2048));
   return {sub, [=] {
             double x, z, yawDeg;
             parsePoseArg(*pose, x, z, yawDeg);
@@ -148,7 +148,7 @@ Command addDrive(CLI::App& app) {
   sub->add_option("--out", *out, "output directory")->required();
   sub->add_option("--size", *size, "image width and height, pixels")
       ->capture_default_str()
-      ->check(CLI::Range(16, 4096));
+      ->check(CLI::Range(16, 2048));
   sub->add_flag("--no-frames", *noFrames, "write poses.csv only");
   return {sub, [=] {
             const auto acts = parseActions(*actions, "--actions");

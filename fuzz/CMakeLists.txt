@@ -31,3 +31,23 @@ foreach(name home_xml obj_model image home_zip config_json)
   target_link_libraries(fuzz_${name} PRIVATE toponav::assets)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
+
+# Sessions, experiment configs and recordings: their readers compiled on their own, without the
+# simulator, renderer and LibTorch that the rest of core/experiment and core/session link (the
+# headers only declare those; the readers never call them).
+find_package(OpenCV REQUIRED COMPONENTS core)
+find_package(Bullet REQUIRED)
+find_package(SQLite3 REQUIRED)
+add_library(fuzz_readers STATIC
+  ${TOPONAV_ROOT}/core/session/session.cpp
+  ${TOPONAV_ROOT}/core/session/recording.cpp
+  ${TOPONAV_ROOT}/core/experiment/experiment_config.cpp
+  ${TOPONAV_ROOT}/core/experiment/task.cpp)
+target_include_directories(fuzz_readers PUBLIC ${TOPONAV_ROOT} ${OpenCV_INCLUDE_DIRS}
+                           ${BULLET_INCLUDE_DIRS})
+target_link_libraries(fuzz_readers PUBLIC toponav::assets SQLite::SQLite3)
+foreach(name session_json experiment_json recording)
+  add_executable(fuzz_${name} fuzz_${name}.cpp)
+  target_link_libraries(fuzz_${name} PRIVATE fuzz_readers)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+endforeach()

@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (fuzz/) with clang into build-fuzz/, replays the kept regression
 # inputs (fuzz/regressions/<target>/), then fuzzes each target for --seconds S (default 30)
-# from the seeds in fuzz/corpus/<target>/ (the growing corpus stays in build-fuzz/corpus/).
+# from the seeds in fuzz/corpus/<target>/ (the growing corpus stays in build-fuzz/corpus/), with
+# fuzz/dict/<target>.dict where there is one (field names a mutation would rarely spell).
 # Exit 1 on a crash, leak, timeout (10 s per input) or an input above 2 GiB of memory; the
 # reproducer is left in build-fuzz/artifacts/. Usage: fuzz.sh [--seconds S] [--only TARGET]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 seconds=30
-targets=(home_xml obj_model image home_zip config_json)
+targets=(home_xml obj_model image home_zip config_json session_json experiment_json recording)
 while (($#)); do
   case "$1" in
     --seconds) seconds="$2"; shift 2 ;;
@@ -29,7 +30,9 @@ for t in "${targets[@]}"; do
       { echo "fuzz.sh: $t: a kept regression input fails again:" >&2; tail -30 "$out/$t.regressions.log" >&2; exit 1; }
   fi
   mkdir -p "$out/corpus/$t"
-  if ! "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  dict=()
+  [[ -f "fuzz/dict/$t.dict" ]] && dict=(-dict="fuzz/dict/$t.dict")
+  if ! "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 "${dict[@]}" \
       -artifact_prefix="$out/artifacts/$t-" "$out/corpus/$t" "fuzz/corpus/$t" >"$out/$t.log" 2>&1; then
     echo "fuzz.sh: $t found a failure (reproducer in $out/artifacts/):" >&2
     grep -m1 -A25 "ERROR\|==ERROR\|deadly signal\|timeout\|out-of-memory" "$out/$t.log" >&2 || tail -40 "$out/$t.log" >&2

@@ -18,11 +18,12 @@ namespace {
 std::string mib(zip_uint64_t bytes) { return std::to_string(bytes >> 20) + " MiB"; }
 }  // namespace
 
-void ZipArchive::checkEntrySize(const std::string& name, const zip_stat_t& st) const {
-  if (st.size > kMaxEntryBytes)
-    throw LoadError(path_, name,
-                    "entry inflates to " + mib(st.size) + ", above the " + mib(kMaxEntryBytes) +
-                        " limit; not read");
+void ZipArchive::checkEntrySize(const std::string& name, const zip_stat_t& st,
+                                unsigned long long limit) const {
+  if (st.size > limit)
+    throw LoadError(
+        path_, name,
+        "entry inflates to " + mib(st.size) + ", above the " + mib(limit) + " limit; not read");
   if ((st.valid & ZIP_STAT_COMP_SIZE) && st.size > kRatioCheckBytes &&
       st.size > kMaxRatio * std::max<zip_uint64_t>(st.comp_size, 1))
     throw LoadError(path_, name,
@@ -63,12 +64,17 @@ std::string ZipArchive::find(const std::string& entry) const {
   return names_[static_cast<std::size_t>(i)];
 }
 
-bool ZipArchive::read(const std::string& entry, std::string& out) const {
-  return readPrefix(entry, static_cast<std::size_t>(-1), out);
+bool ZipArchive::read(const std::string& entry, std::string& out, unsigned long long limit) const {
+  return readEntry(entry, static_cast<std::size_t>(-1), std::min(limit, kMaxEntryBytes), out);
 }
 
 bool ZipArchive::readPrefix(const std::string& entry, std::size_t maxBytes,
                             std::string& out) const {
+  return readEntry(entry, maxBytes, kMaxEntryBytes, out);
+}
+
+bool ZipArchive::readEntry(const std::string& entry, std::size_t maxBytes, unsigned long long limit,
+                           std::string& out) const {
   out.clear();
   if (entry.empty()) return false;
   std::lock_guard<std::mutex> lock(mutex_);
@@ -79,8 +85,8 @@ bool ZipArchive::readPrefix(const std::string& entry, std::size_t maxBytes,
   zip_stat_t st;
   zip_stat_init(&st);
   if (zip_stat_index(zip_, static_cast<zip_uint64_t>(i), 0, &st) != 0) return false;
-  const bool whole = maxBytes > kMaxEntryBytes;
-  if (whole && (st.valid & ZIP_STAT_SIZE)) checkEntrySize(name, st);
+  const bool whole = maxBytes == static_cast<std::size_t>(-1);
+  if (whole && (st.valid & ZIP_STAT_SIZE)) checkEntrySize(name, st, limit);
   zip_file_t* f = zip_fopen_index(zip_, static_cast<zip_uint64_t>(i), 0);
   if (!f) return false;
   if (st.valid & ZIP_STAT_SIZE)
@@ -101,12 +107,11 @@ bool ZipArchive::readPrefix(const std::string& entry, std::size_t maxBytes,
     }
     if (got == 0) break;
     out.append(buf, static_cast<std::size_t>(got));
-    if (whole && out.size() > kMaxEntryBytes) {  // the stored size may lie
+    if (whole && out.size() > limit) {  // the stored size may lie
       zip_fclose(f);
       out.clear();
-      throw LoadError(
-          path_, name,
-          "entry inflates to more than the " + mib(kMaxEntryBytes) + " limit; not read");
+      throw LoadError(path_, name,
+                      "entry inflates to more than the " + mib(limit) + " limit; not read");
     }
   }
   zip_fclose(f);

@@ -38,7 +38,9 @@ class ZipArchive {
   /// Reads a whole entry (exact or case-insensitive name); false if absent. LoadError naming the
   /// archive and entry if it is corrupt (CRC), inflates beyond kMaxEntryBytes, or beyond
   /// kMaxRatio times its compressed size (zip bombs: a 400 KB file must not take 1.5 GB).
-  bool read(const std::string& entry, std::string& out) const;
+  /// `limit` lowers kMaxEntryBytes for entries with a smaller bound of their own (Home.xml).
+  bool read(const std::string& entry, std::string& out,
+            unsigned long long limit = kMaxEntryBytes) const;
   static constexpr unsigned long long kMaxEntryBytes = 256ull << 20;
   static constexpr unsigned long long kRatioCheckBytes = 16ull << 20;  ///< smaller: no ratio check
   static constexpr unsigned kMaxRatio = 1000;
@@ -48,7 +50,12 @@ class ZipArchive {
   const std::vector<std::string>& entryNames() const { return names_; }
 
  private:
-  void checkEntrySize(const std::string& name, const struct zip_stat& st) const;
+  void checkEntrySize(const std::string& name, const struct zip_stat& st,
+                      unsigned long long limit) const;
+  /// A prefix of at most `maxBytes` (no size check), or the whole entry (maxBytes = -1) checked
+  /// against `limit`.
+  bool readEntry(const std::string& entry, std::size_t maxBytes, unsigned long long limit,
+                 std::string& out) const;
   std::string path_;
   struct zip* zip_ = nullptr;
   std::vector<std::string> names_;

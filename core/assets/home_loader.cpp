@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -322,12 +323,27 @@ class SceneBuilder {
       if (warnedModels_.insert(model->source).second)
         for (const auto& t : model->missingTextures)
           table_.warn("model '" + p.model + "': texture '" + t + "' not found; left untextured");
+      if (furnitureTriangles_ + model->triangles.size() >
+          static_cast<std::size_t>(cfg_.maxTriangles)) {
+        overBudget_.push_back(obj.name);
+        continue;
+      }
+      furnitureTriangles_ += model->triangles.size();
       obj.id = nextId_++;
       obj.mesh = placeModel(*model, pl, appearanceOf(p), table_);
       obj.bounds = meshBounds(obj.mesh);
       const bool blocks = !isFlatItem(p, cfg_.flatItemHeight) && p.elevation < cfg_.agentHeight;
       if (blocks) obj.collision.push_back(pieceFootprint(pl));
       scene_.objects.push_back(std::move(obj));
+    }
+    if (!overBudget_.empty()) {
+      std::string names;
+      for (std::size_t i = 0; i < std::min<std::size_t>(overBudget_.size(), 5); ++i)
+        names += (i ? ", '" : "'") + overBudget_[i] + "'";
+      table_.warn(std::to_string(overBudget_.size()) + " pieces skipped (" + names +
+                  (overBudget_.size() > 5 ? ", ..." : "") +
+                  "): the furniture would exceed home.maxTriangles = " +
+                  std::to_string(cfg_.maxTriangles) + " triangles");
     }
   }
 
@@ -359,6 +375,8 @@ class SceneBuilder {
   ModelCache models_;
   std::vector<Opening> openings_;
   std::set<std::string> warnedModels_;
+  std::size_t furnitureTriangles_ = 0;
+  std::vector<std::string> overBudget_;  ///< pieces skipped for home.maxTriangles
   int nextId_ = 1;
 };
 
@@ -457,22 +475,30 @@ Scene loadHomeFile(const std::string& path, const HomeLoadConfig& cfg) {
   fs::path p(path);
   if (fs::is_directory(p, ec)) p /= "Home.xml";
   if (!fs::is_regular_file(p, ec)) throw LoadError(p.string(), "", "no such file");
-  std::string bytes;
-  if (!readFile(p.string(), bytes)) throw LoadError(p.string(), "", "cannot read the file");
+  std::string magic;
+  {
+    std::ifstream in(p, std::ios::binary);
+    if (!in) throw LoadError(p.string(), "", "cannot read the file");
+    magic.resize(4);
+    in.read(&magic[0], 4);
+    magic.resize(static_cast<std::size_t>(in.gcount()));
+  }
   std::string name = p.stem().string();
   if (name == "Home" && p.has_parent_path()) name = p.parent_path().filename().string();
   // PK\3\4 starts a zip with entries, PK\5\6 an empty one.
-  if (bytes.size() >= 4 &&
-      (bytes.compare(0, 4, "PK\x03\x04") == 0 || bytes.compare(0, 4, "PK\x05\x06") == 0)) {
+  if (magic == "PK\x03\x04" || magic == "PK\x05\x06") {
     auto zip = std::make_shared<const ZipArchive>(p.string());
     if (zip->entryNames().empty()) throw LoadError(p.string(), "", "an empty zip archive");
     std::string xml;
-    if (!zip->read("Home.xml", xml))
+    if (!zip->read("Home.xml", xml, kMaxHomeXmlBytes))
       throw LoadError(p.string(), "Home.xml",
                       "no Home.xml entry (files saved by Sweet Home 3D before 5.3 lack it)");
     ContentResolver res(zip, "", sweetHome3dJarPath());
     return buildScene(xml, p.string() + "!/Home.xml", name, res, cfg);
   }
+  std::string bytes;
+  if (!readFile(p.string(), bytes, kMaxHomeXmlBytes))
+    throw LoadError(p.string(), "", "cannot read the file");
   ContentResolver res(nullptr, fs::absolute(p, ec).parent_path().string(), sweetHome3dJarPath());
   return buildScene(bytes, p.string(), name, res, cfg);
 }

@@ -50,6 +50,9 @@ namespace toponav::assets {
 /// Metres from the plan's origin beyond which a piece or room is dropped by the load's sanity
 /// pass (a coordinate in the wrong unit, or garbage): 5 km.
 constexpr double kMaxSceneCoordinate = 5000.0;
+/// Home.xml, in a .sh3d or as a file: its DOM takes up to ten times the text (the examples' are
+/// below 1 MiB).
+constexpr unsigned long long kMaxHomeXmlBytes = 32ull << 20;
 
 struct HomeLoadConfig {
   bool proceduralDetail = true;   ///< copied into Material::proceduralDetail of untextured surfaces
@@ -62,6 +65,9 @@ struct HomeLoadConfig {
       15.0;                   ///< degrees: arc walls are cut into straight pieces this size or less
   std::string level;          ///< level id or name; empty = the ground level
   int maxTextureSize = 1024;  ///< pixels: larger texture images are shrunk to this (<= 0 keeps)
+  /// Triangles of all furniture together; pieces beyond are skipped with a warning. About 600
+  /// bytes each down to the renderer: the default keeps a load under 1 GB (the examples: < 72 k).
+  int maxTriangles = 500000;
 };
 
 template <class V>
@@ -75,6 +81,7 @@ void describe(V& v, HomeLoadConfig& c) {
   v("arcSegmentDeg", c.arcSegmentDeg, Range::within(0.5, 90));
   v("level", c.level);
   v("maxTextureSize", c.maxTextureSize, Range::within(0, 16384));
+  v("maxTriangles", c.maxTriangles, Range::within(1000, 100000000));
 }
 
 /// The example homes of the Sweet Home 3D jar, in a fixed order.

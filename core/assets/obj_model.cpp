@@ -150,15 +150,17 @@ std::string extractDefaultMaterials(const std::string& b) {
 }
 
 namespace {
-/// "" or the first face line with more than kMaxFaceVertices corners: the triangulation of a
-/// face is quadratic in its corners, and one face of 200 000 would take hours.
-std::string oversizedFace(const std::string& text) {
-  std::size_t line = 1, start = 0;
+/// "" or why the model is too large to parse: the first face line with more than
+/// kMaxFaceVertices corners (the triangulation of a face is quadratic in its corners, and one
+/// face of 200 000 would take hours), or more triangles or vertices than the model limits.
+std::string oversizedModel(const std::string& text) {
+  std::size_t line = 1, start = 0, triangles = 0, vertices = 0;
   while (start < text.size()) {
     std::size_t end = text.find('\n', start);
     if (end == std::string::npos) end = text.size();
-    if (end - start > 2 && text[start] == 'f' &&
-        (text[start + 1] == ' ' || text[start + 1] == '\t')) {
+    const bool spaced = end - start > 2 && (text[start + 1] == ' ' || text[start + 1] == '\t');
+    if (spaced && text[start] == 'v') ++vertices;
+    if (spaced && text[start] == 'f') {
       std::size_t corners = 0;
       bool inToken = false;
       for (std::size_t i = start + 1; i < end; ++i) {
@@ -169,10 +171,17 @@ std::string oversizedFace(const std::string& text) {
       if (corners > kMaxFaceVertices)
         return "line " + std::to_string(line) + ": a face with " + std::to_string(corners) +
                " corners, above the limit of " + std::to_string(kMaxFaceVertices);
+      if (corners >= 3) triangles += corners - 2;
     }
     start = end + 1;
     ++line;
   }
+  if (triangles > kMaxModelTriangles)
+    return std::to_string(triangles) + " triangles, above the limit of " +
+           std::to_string(kMaxModelTriangles) + " for one model";
+  if (vertices > kMaxModelVertices)
+    return std::to_string(vertices) + " vertices, above the limit of " +
+           std::to_string(kMaxModelVertices) + " for one model";
   return "";
 }
 }  // namespace
@@ -320,7 +329,7 @@ void buildParts(const std::map<int, std::vector<Tri>>& byMaterial, ModelData& m)
 
 std::shared_ptr<const ModelData> parseObjModel(const std::string& objText, const ContentRef& ref,
                                                const std::string& defaultMtl, std::string& error) {
-  error = oversizedFace(objText);
+  error = oversizedModel(objText);
   if (!error.empty()) return nullptr;
   tinyobj::attrib_t attrib;
   std::vector<tinyobj::shape_t> shapes;

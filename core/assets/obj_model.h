@@ -71,10 +71,16 @@ bool mtlHasTexture(const ContentRef& mtl);
 
 /// Corners of one OBJ face beyond which the model is refused (triangulation is quadratic).
 constexpr std::size_t kMaxFaceVertices = 4096;
+/// Triangles and vertex lines of one OBJ beyond which it is refused before it is parsed: a
+/// loaded triangle costs about 600 bytes down to the renderer (issue: hardening, the 1 GB bound).
+/// The largest catalog model has 198 396 triangles and 113 736 vertices.
+constexpr std::size_t kMaxModelTriangles = 500000;
+constexpr std::size_t kMaxModelVertices = 3000000;
 
 /// Parses OBJ text. `ref` locates the mtllib files and textures; `defaultMtl` is the fallback
 /// material library. Returns nullptr with `error` set when the file is broken (no triangles,
-/// indices out of range, non-finite coordinates, a face above kMaxFaceVertices corners).
+/// indices out of range, non-finite coordinates, a face above kMaxFaceVertices corners, more
+/// than kMaxModelTriangles or kMaxModelVertices).
 std::shared_ptr<const ModelData> parseObjModel(const std::string& objText, const ContentRef& ref,
                                                const std::string& defaultMtl, std::string& error);
 

@@ -17,8 +17,10 @@ MaterialTable::MaterialTable(Scene& scene, int maxTextureSize)
                                        m.opacity, m.texture, m.proceduralDetail),
                        static_cast<int>(i));
   }
-  for (std::size_t i = 0; i < scene.textures.size(); ++i)
+  for (std::size_t i = 0; i < scene.textures.size(); ++i) {
     textures_.emplace(scene.textures[i].name, static_cast<int>(i));
+    textureBytes_ += scene.textures[i].rgba.size();
+  }
 }
 
 int MaterialTable::material(const Material& m) {
@@ -45,7 +47,11 @@ int MaterialTable::texture(const ContentRef& image) {
     warn("texture '" + key + "' not found; surface left untextured");
   } else if (!decodeImage(bytes, maxTextureSize_, t, error)) {
     warn("texture '" + key + "': " + error + "; surface left untextured");
+  } else if (textureBytes_ + t.rgba.size() > kMaxSceneTextureBytes) {
+    warn("texture '" + key + "': the home's textures would exceed " +
+         std::to_string(kMaxSceneTextureBytes >> 20) + " MiB; surface left untextured");
   } else {
+    textureBytes_ += t.rgba.size();
     idx = static_cast<int>(scene_.textures.size());
     scene_.textures.push_back(std::move(t));
   }

@@ -23,6 +23,11 @@
 
 namespace toponav::assets {
 
+/// Decoded texture bytes (RGBA) of one home beyond which further textures are left out with a
+/// warning: the renderer holds a second copy (issue: hardening, the 1 GB bound). 32 textures of
+/// 1024² at the default maxTextureSize.
+constexpr std::size_t kMaxSceneTextureBytes = 128ull << 20;
+
 /// Appends materials and textures to a Scene, each distinct one once.
 class MaterialTable {
  public:
@@ -42,6 +47,7 @@ class MaterialTable {
   int maxTextureSize_;
   std::map<std::tuple<std::string, float, float, float, float, float, int, bool>, int> materials_;
   std::map<std::string, int> textures_;
+  std::size_t textureBytes_ = 0;
 };
 
 /// A texture the home lays on a surface: the image and its real-world size (one tile).

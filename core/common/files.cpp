@@ -1,6 +1,7 @@
 #include "core/common/files.h"
 
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -8,18 +9,27 @@
 
 namespace toponav {
 
-bool readFile(const std::string& path, std::string& out) {
+std::string mebibytes(std::uintmax_t bytes) { return std::to_string(bytes >> 20) + " MiB"; }
+
+bool readFile(const std::string& path, std::string& out, std::uintmax_t maxBytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return false;
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > maxBytes)
+    throw LoadError(path, "",
+                    "the file is " + mebibytes(size) + ", above the " + mebibytes(maxBytes) +
+                        " limit for it; not read");
   std::ostringstream ss;
   ss << in.rdbuf();
   out = ss.str();
   return true;
 }
 
-std::string readTextFile(const std::string& path, const std::string& what) {
+std::string readTextFile(const std::string& path, const std::string& what,
+                         std::uintmax_t maxBytes) {
   std::string text;
-  if (!readFile(path, text)) throw LoadError(path, "", "cannot open " + what);
+  if (!readFile(path, text, maxBytes)) throw LoadError(path, "", "cannot open " + what);
   return text;
 }
 

@@ -61,6 +61,11 @@ void JsonReader::rangeError(const JsonReadContext& ctx, const std::string& path,
 }
 
 Json parseJson(const std::string& text, const std::string& file) {
+  // A JSON value takes up to 16 times its text in memory: configs and records are kilobytes.
+  if (text.size() > kMaxTextFileBytes)
+    throw LoadError(file, "",
+                    "JSON text of " + mebibytes(text.size()) + ", above the " +
+                        mebibytes(kMaxTextFileBytes) + " limit; not parsed");
   try {
     return Json::parse(text);
   } catch (const Json::parse_error& e) {

@@ -4,13 +4,6 @@
 
 namespace toponav::experiment {
 
-sim::ActuationConfig tunedActuation(sim::ActuationConfig base, const LiveTuning& t) {
-  base.turnNoiseSdDeg = t.actuation.turnNoiseSdDeg;
-  base.forwardNoiseSd = t.actuation.forwardNoiseSd;
-  base.slipNoiseSd = t.actuation.slipNoiseSd;
-  return base;
-}
-
 void applyLiveTuning(EpisodeRunner& runner, const sim::ActuationConfig& base, const LiveTuning& t) {
   runner.setActuation(tunedActuation(base, t));
   runner.setLocalizerTuning(t.ekf, t.kabsch, t.gate);

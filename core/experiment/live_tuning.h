@@ -29,7 +29,12 @@ void describe(V& v, LiveTuning& c) {
 }
 
 /// `base` (the simulator's own actuation) with the tuned noise fields; step sizes stay.
-sim::ActuationConfig tunedActuation(sim::ActuationConfig base, const LiveTuning& t);
+inline sim::ActuationConfig tunedActuation(sim::ActuationConfig base, const LiveTuning& t) {
+  base.turnNoiseSdDeg = t.actuation.turnNoiseSdDeg;
+  base.forwardNoiseSd = t.actuation.forwardNoiseSd;
+  base.slipNoiseSd = t.actuation.slipNoiseSd;
+  return base;
+}
 /// Applies `t` to the running episode from its next step on (GT-Pose keeps actuation noiseless).
 void applyLiveTuning(EpisodeRunner& runner, const sim::ActuationConfig& base, const LiveTuning& t);
 

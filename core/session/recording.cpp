@@ -68,6 +68,18 @@ class Statement {
   }
   double real(int c) { return sqlite3_column_double(st_, c); }
   long long integer(int c) { return sqlite3_column_int64(st_, c); }
+  /// Column c as an I; a value that does not fit (an edited row) is a LoadError naming `field`.
+  template <class I>
+  I integerAs(int c, const char* field) {
+    const long long v = integer(c);
+    const auto lo = static_cast<long long>(std::numeric_limits<I>::min());
+    const auto hi = static_cast<long long>(std::numeric_limits<I>::max());
+    if (v < lo || v > hi)
+      throw LoadError(file_, field,
+                      "expected an integer within " + std::to_string(lo) + ".." +
+                          std::to_string(hi) + ", got " + std::to_string(v));
+    return static_cast<I>(v);
+  }
   std::string text(int c) {
     const auto* t = sqlite3_column_text(st_, c);
     return t ? reinterpret_cast<const char*>(t) : "";
@@ -203,7 +215,12 @@ namespace {
 int readSchema(const Json& meta, const std::string& path) {
   if (meta.value("format", "") != "toponav recording")
     throw LoadError(path, "meta.format", "not a toponav recording");
-  const int schema = std::atoi(meta.value("schema", "0").c_str());
+  const std::string text = meta.value("schema", "0");
+  // Digits only, and few: atoi would read "2x" as 2 and overflow on a long number.
+  const bool digits =
+      !text.empty() && text.size() <= 3 &&
+      std::all_of(text.begin(), text.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+  const int schema = digits ? std::stoi(text) : 0;
   if (schema < 1 || schema > kRecordingSchema)
     throw LoadError(path, "meta.schema",
                     "recording schema " + meta.value("schema", "?") +
@@ -216,8 +233,8 @@ int readSchema(const Json& meta, const std::string& path) {
 StepRecord readStep(Statement& st, int schema, const std::string& path) {
   StepRecord r;
   int c = 0;
-  r.episode = static_cast<int>(st.integer(c++));
-  r.step = static_cast<int>(st.integer(c++));
+  r.episode = st.integerAs<int>(c++, "steps.episode");
+  r.step = st.integerAs<int>(c++, "steps.step");
   const std::string a = st.text(c++);
   r.action = a.empty() ? '-' : a[0];
   for (Pose2* p : {&r.truth, &r.estimate}) {
@@ -227,12 +244,12 @@ StepRecord readStep(Statement& st, int schema, const std::string& path) {
   for (double& v : r.covariance) v = st.real(c++);
   r.measured = st.integer(c++) != 0;
   r.accepted = st.integer(c++) != 0;
-  r.matches = static_cast<int>(st.integer(c++));
+  r.matches = st.integerAs<int>(c++, "steps.matches");
   r.found = st.text(c++);
-  r.macroTarget = static_cast<std::uint32_t>(st.integer(c++));
-  r.progress = static_cast<int>(st.integer(c++));
-  r.mapNodes = static_cast<int>(st.integer(c++));
-  r.mapObjects = static_cast<int>(st.integer(c++));
+  r.macroTarget = st.integerAs<std::uint32_t>(c++, "steps.macro_target");
+  r.progress = st.integerAs<int>(c++, "steps.progress");
+  r.mapNodes = st.integerAs<int>(c++, "steps.map_nodes");
+  r.mapObjects = st.integerAs<int>(c++, "steps.map_objects");
   r.newObjects = st.text(c++);
   r.collided = st.integer(c++) != 0;
   r.hash = unhex(st.text(c++), path);
@@ -280,8 +297,8 @@ Recording readRecording(const std::string& path) {
     Statement st(db, "SELECT episode, step, tuning FROM tuning ORDER BY rowid;", path);
     while (st.next()) {
       TuningEvent e;
-      e.episode = static_cast<int>(st.integer(0));
-      e.step = static_cast<int>(st.integer(1));
+      e.episode = st.integerAs<int>(0, "tuning.episode");
+      e.step = st.integerAs<int>(1, "tuning.step");
       JsonReadContext ctx;
       ctx.file = path;
       fromJson(parseJson(st.text(2), path), e.tuning, ctx, "tuning");
@@ -295,7 +312,7 @@ Recording readRecording(const std::string& path) {
   {
     Statement st(db, "SELECT episode, record FROM episodes ORDER BY episode;", path);
     while (st.next()) {
-      rec.endedEpisodes.push_back(static_cast<int>(st.integer(0)));
+      rec.endedEpisodes.push_back(st.integerAs<int>(0, "episodes.episode"));
       rec.episodeRecords.push_back(parseJson(st.text(1), path));
     }
   }
@@ -316,87 +333,6 @@ void exportCsv(const Recording& rec, std::ostream& out) {
         << r.mapObjects << ",\"" << r.newObjects << "\"," << r.collided << ',' << csvReal(r.nees)
         << ',' << csvReal(r.nis) << ',' << r.recovered << '\n';
   }
-}
-
-ReplayReport replayCheck(const Recording& rec,
-                         const std::function<void(int episode, int step)>& progress) {
-  ReplayReport rep;
-  LoadedSession ls;
-  ls.session = rec.session;
-  ls.file = rec.sessionFile;
-  SessionRun run(ls);
-  std::size_t i = 0;
-  while (i < rec.steps.size()) {
-    const int episode = rec.steps[i].episode;
-    run.beginEpisode(episode);
-    ++rep.episodes;
-    std::uint64_t previous = 0;
-    for (; i < rec.steps.size() && rec.steps[i].episode == episode; ++i) {
-      const StepRecord& want = rec.steps[i];
-      while (run.last().step < want.step && run.step()) {
-      }
-      const StepRecord& got = run.last();
-      // The recorded row must also hash to its own hash: an edited row is a divergence too.
-      const bool intact = chainHash(want.step == 0 ? 0 : previous, want) == want.hash;
-      previous = want.hash;
-      if (got.step != want.step || got.hash != want.hash || !intact) {
-        std::ostringstream s;
-        s << std::setprecision(6) << "episode " << episode << ", step " << want.step
-          << ": recorded true (" << want.truth.x() << ", " << want.truth.z() << ", "
-          << rad2deg(want.truth.yaw()) << "°) est (" << want.estimate.x() << ", "
-          << want.estimate.z() << ")";
-        if (got.step != want.step)
-          s << "; the replay ended at step " << got.step;
-        else if (!intact)
-          s << "; the recorded row does not match its own hash (edited after recording)";
-        else
-          s << "; replayed true (" << got.truth.x() << ", " << got.truth.z() << ", "
-            << rad2deg(got.truth.yaw()) << "°) est (" << got.estimate.x() << ", "
-            << got.estimate.z() << ")";
-        rep.identical = false;
-        rep.divergence = s.str();
-        return rep;
-      }
-      ++rep.steps;
-      if (progress) progress(episode, want.step);
-    }
-    const auto ended = std::find(rec.endedEpisodes.begin(), rec.endedEpisodes.end(), episode);
-    if (ended == rec.endedEpisodes.end()) continue;  // a run stopped mid-episode: steps suffice
-    const int lastRecorded = rec.steps[i - 1].step;
-    while (run.step()) {
-    }
-    std::ostringstream s;
-    if (run.last().step != lastRecorded) {
-      s << "episode " << episode << ": the recording ends at step " << lastRecorded
-        << ", the episode ran to step " << run.last().step << " (steps missing from the recording)";
-    } else {
-      const Json& want =
-          rec.episodeRecords[static_cast<std::size_t>(ended - rec.endedEpisodes.begin())];
-      const Json got = toJson(run.runner().record());
-      for (auto it = got.begin(); it != got.end(); ++it) {
-        // Wall time differs on every run; a field an older recorder did not write is skipped.
-        if (it.key().find("Seconds") != std::string::npos || !want.contains(it.key())) continue;
-        if (want[it.key()] != it.value()) {
-          s << "episode " << episode << ": final record field " << it.key() << " recorded "
-            << want[it.key()].dump() << ", replayed " << it.value().dump();
-          break;
-        }
-      }
-    }
-    if (!s.str().empty()) {
-      rep.identical = false;
-      rep.divergence = s.str();
-      return rep;
-    }
-  }
-  for (int e : rec.endedEpisodes)
-    if (std::none_of(rec.steps.begin(), rec.steps.end(),
-                     [&](const StepRecord& r) { return r.episode == e; })) {
-      rep.identical = false;
-      rep.divergence = "episode " + std::to_string(e) + " ended but has no recorded step";
-      return rep;
-    }
-  return rep;
 }
 
 }  // namespace toponav::session

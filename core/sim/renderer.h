@@ -71,8 +71,8 @@ struct RenderConfig {
 
 template <class V>
 void describe(V& v, RenderConfig& c) {
-  v("width", c.width, Range::within(16, 4096));
-  v("height", c.height, Range::within(16, 4096));
+  v("width", c.width, Range::within(16, 2048));  // 4096² takes 1.2 GB in the workbench
+  v("height", c.height, Range::within(16, 2048));
   v("hfovDeg", c.hfovDeg, Range::atLeastBelow(1, 180));
   v("nearClip", c.nearClip, Range::within(0.001, 10));
   v("farClip", c.farClip, Range::aboveUpTo(0, 100));

@@ -92,7 +92,11 @@ TEST(BoundedLoaders, AZipBombIsRefusedBeforeItInflates) {
   // A header peek stays allowed.
   EXPECT_TRUE(zip.readPrefix("Home.xml", 16, out));
   EXPECT_EQ(out.size(), 16u);
-  EXPECT_NE(errorOf([&] { loadScene(path); }).find("above the 256 MiB limit"), std::string::npos);
+  // Home.xml has a bound of its own, checked on the stored size before anything is inflated.
+  EXPECT_NE(errorOf([&] {
+              loadScene(path);
+            }).find("Home.xml: entry inflates to 257 MiB, above the 32 MiB limit"),
+            std::string::npos);
 }
 
 TEST(BoundedLoaders, ACorruptEntryIsReportedAsCorruption) {

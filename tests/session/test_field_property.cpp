@@ -4,6 +4,7 @@
 // abort, crash or hang (issue: hardening).
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -49,8 +50,10 @@ Json::json_pointer pointerOf(std::string path) {
 
 enum class Outcome { Ran, Refused, Crashed, Hung, OtherError };
 
-/// Runs the session's first episode (and one training episode) in a child process.
-Outcome runInChild(const LoadedSession& ls, bool train, std::chrono::seconds limit) {
+/// Runs the session's first episode (and one training episode) in a child process; `maxRssMiB`
+/// gets the child's peak resident memory (up to its kill, if it ran past `limit`).
+Outcome runInChild(const LoadedSession& ls, bool train, std::chrono::seconds limit,
+                   long* maxRssMiB = nullptr) {
   const pid_t pid = fork();
   if (pid == 0) {
     try {
@@ -73,14 +76,17 @@ Outcome runInChild(const LoadedSession& ls, bool train, std::chrono::seconds lim
   }
   const auto start = std::chrono::steady_clock::now();
   int status = 0;
-  while (waitpid(pid, &status, WNOHANG) == 0) {
+  rusage ru{};
+  while (wait4(pid, &status, WNOHANG, &ru) == 0) {
     if (std::chrono::steady_clock::now() - start > limit) {
       kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
+      wait4(pid, &status, 0, &ru);
+      if (maxRssMiB) *maxRssMiB = ru.ru_maxrss / 1024;
       return Outcome::Hung;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  if (maxRssMiB) *maxRssMiB = ru.ru_maxrss / 1024;
   if (!WIFEXITED(status)) return Outcome::Crashed;
   switch (WEXITSTATUS(status)) {
     case 0:
@@ -158,4 +164,47 @@ TEST(FieldProperty, NanOrInfinityInATunedValueIsRefused) {
       }
     }
   }
+}
+
+// The 1 GB bound (issue: hardening): every numeric session field at the largest value its range
+// allows, one at a time, runs in a child for up to 20 s (a huge budget or episode count runs on,
+// and is killed) with its peak resident memory under 1 GiB. Slow (about 10 minutes), so not in
+// CI: run with build/tests/session/session_test_field_property --gtest_also_run_disabled_tests
+// --gtest_filter='*UpperBound*' (docs/reliability.md gives the last result).
+TEST(FieldProperty, DISABLED_EveryFieldAtItsUpperBoundStaysUnder1GiB) {
+  if (!haveCatalog()) GTEST_SKIP() << "furniture catalogs missing: run scripts/setup.sh";
+  const fs::path dir = test::freshTempDir("field_upper");
+  test::writeTwoRoomsHome(dir, false);
+  const Session s = base(dir);
+  const std::string file = (dir / "s.json").string();
+  const Json good = sessionToJson(s);
+  long worst = 0;
+  std::string worstField;
+  for (const NumericField& f : numericFields(s)) {
+    if (!good.contains(pointerOf(f.path)) || !std::isfinite(f.range.hi)) continue;
+    double hi = f.range.hi;
+    if (f.integer) hi = f.range.hiOpen ? std::ceil(hi) - 1 : std::floor(hi);
+    if (!f.integer && f.range.hiOpen) hi = std::nextafter(hi, f.range.lo);
+    Json j = good;
+    if (f.integer)
+      j[pointerOf(f.path)] = static_cast<long long>(hi);
+    else
+      j[pointerOf(f.path)] = hi;
+    const std::string what = f.path + " = " + j[pointerOf(f.path)].dump();
+    LoadedSession ls;
+    try {
+      ls = parseSession(j.dump(), file);
+    } catch (const LoadError&) {
+      continue;  // a relation with another field refuses it
+    }
+    long rss = 0;
+    const bool train = f.path.rfind("training.", 0) == 0;
+    const Outcome o = runInChild(ls, train, std::chrono::seconds(20), &rss);
+    EXPECT_NE(o, Outcome::Crashed) << what;
+    EXPECT_LT(rss, 1024) << what << ": " << rss << " MiB resident";
+    std::cout << what << ": " << rss << " MiB" << (o == Outcome::Hung ? " (stopped at 20 s)" : "")
+              << "\n";
+    if (rss > worst) worst = rss, worstField = what;
+  }
+  std::cout << "largest: " << worstField << ", " << worst << " MiB\n";
 }

@@ -284,3 +284,33 @@ TEST(Recording, ReplayCheckFindsADeletedTailAndAnEditedFinalRecord) {
   EXPECT_TRUE(rep.identical) << rep.divergence;
   EXPECT_EQ(rep.steps, 31);
 }
+
+// An edited row whose integer does not fit its field used to wrap silently (2^32 + 1 read as
+// episode 1); a schema of "2x" used to read as 2.
+TEST(Recording, AnIntegerPastItsTypeIsRefusedNamingTheColumn) {
+  if (!haveCatalog()) GTEST_SKIP() << "furniture catalogs missing: run scripts/setup.sh";
+  const fs::path d = test::freshTempDir("rec_wrap");
+  const LoadedSession ls = smallSession(d, 5);
+  const std::string path = (d / "run.sqlite").string();
+  record(ls, path);
+  execSql(path, "UPDATE steps SET episode = 4294967297 WHERE step = 3;");
+  try {
+    readRecording(path);
+    ADD_FAILURE() << "read episode 2^32 + 1";
+  } catch (const LoadError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": steps.episode: expected an integer within "
+                                                "-2147483648..2147483647, got 4294967297"),
+              std::string::npos)
+        << e.what();
+  }
+  fs::remove(path);
+  record(ls, path);
+  execSql(path, "UPDATE meta SET value = '2x' WHERE key = 'schema';");
+  try {
+    readRecording(path);
+    ADD_FAILURE() << "read schema 2x";
+  } catch (const LoadError& e) {
+    EXPECT_NE(std::string(e.what()).find("meta.schema"), std::string::npos) << e.what();
+  }
+  fs::remove_all(d);
+}
