@@ -196,11 +196,13 @@ void WallMeshBuilder::quad(int material, const float (*p)[3], const float (*uv)[
   for (std::uint32_t k : order[reverse ? 1 : 0]) idx.push_back(base + k);
 }
 
-void WallMeshBuilder::addSegment(const WallSegment& seg, const std::vector<WallHole>& holes) {
-  const double l = seg.length();
-  if (l < 1e-9) return;
-  const Vec2 d = seg.direction();
-  const Vec2 nl = leftOf(d);
+namespace {
+
+/// The slabs of a wall segment between the hole edges (fractions along it) and, per slab, its
+/// solid runs from the floor up; a run marked toTop reaches the segment's sloping top.
+void solidSlabs(const WallSegment& seg, const std::vector<WallHole>& holes,
+                std::vector<std::pair<double, double>>& slabs,
+                std::vector<std::vector<Solid>>& solids) {
   auto top = [&](double f) { return seg.h0 + (seg.h1 - seg.h0) * f; };
   std::vector<double> breaks{0.0, 1.0};
   for (const auto& h : holes) {
@@ -211,9 +213,6 @@ void WallMeshBuilder::addSegment(const WallSegment& seg, const std::vector<WallH
   breaks.erase(std::unique(breaks.begin(), breaks.end(),
                            [](double a, double b) { return std::abs(a - b) < 1e-9; }),
                breaks.end());
-  // Solid runs per slab.
-  std::vector<std::pair<double, double>> slabs;
-  std::vector<std::vector<Solid>> solids;
   for (std::size_t i = 0; i + 1 < breaks.size(); ++i) {
     const double fa = breaks[i], fb = breaks[i + 1];
     if (fb - fa < 1e-9) continue;
@@ -238,6 +237,20 @@ void WallMeshBuilder::addSegment(const WallSegment& seg, const std::vector<WallH
     slabs.push_back({fa, fb});
     solids.push_back(run);
   }
+}
+
+}  // namespace
+
+void WallMeshBuilder::addSegment(const WallSegment& seg, const std::vector<WallHole>& holes) {
+  const double l = seg.length();
+  if (l < 1e-9) return;
+  const Vec2 d = seg.direction();
+  const Vec2 nl = leftOf(d);
+  auto top = [&](double f) { return seg.h0 + (seg.h1 - seg.h0) * f; };
+  // Solid runs per slab.
+  std::vector<std::pair<double, double>> slabs;
+  std::vector<std::vector<Solid>> solids;
+  solidSlabs(seg, holes, slabs, solids);
   auto at = [&](const std::vector<Solid>& run, double f) {
     std::vector<Interval> v;
     for (const auto& s : run) v.push_back({s.y0, s.toTop ? top(f) : s.y1});

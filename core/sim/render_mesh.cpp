@@ -23,13 +23,8 @@ std::vector<std::uint32_t> simplifyPart(const assets::Mesh& mesh, const std::uin
   return out;
 }
 
-}  // namespace
-
-RenderMesh::RenderMesh(const assets::Mesh& mesh, const SimplifyOptions& simplify) {
-  static_assert(sizeof(assets::Vertex) == 8 * sizeof(float), "Vertex must be 8 packed floats");
-  TOPONAV_ASSERT(simplify.levels >= 1);
-  sourceTriangles_ = mesh.triangleCount();
-  for (const auto& v : mesh.vertices) localBounds_.add(v.px, v.py, v.pz);
+// Mesh parts are built by the asset loader, which checks its input: a bad one is a bug.
+void assertPartsInRange(const assets::Mesh& mesh) {
   for (const auto& sub : mesh.parts) {
     TOPONAV_ASSERT_MSG(sub.indexCount % 3 == 0 &&
                            std::size_t(sub.firstIndex) + sub.indexCount <= mesh.indices.size(),
@@ -40,6 +35,41 @@ RenderMesh::RenderMesh(const assets::Mesh& mesh, const SimplifyOptions& simplify
                          "index " << mesh.indices[sub.firstIndex + i] << " >= vertex count "
                                   << mesh.vertices.size());
   }
+}
+
+// One copy of each vertex per part that uses it (all levels of a part share them), so that a
+// vertex carries its part's material; `indices` are renumbered to the copies.
+void splitVerticesByPart(const assets::Mesh& mesh,
+                         const std::vector<std::vector<RenderMesh::Part>>& levels,
+                         std::vector<std::uint32_t>& indices, std::vector<assets::Vertex>& vertices,
+                         std::vector<int>& vertexMaterial) {
+  std::vector<int> owner(mesh.vertices.size(), -1);
+  std::vector<std::uint32_t> copyOf(mesh.vertices.size(), 0);
+  const std::size_t partCount = levels.empty() ? 0 : levels.front().size();
+  for (std::size_t j = 0; j < partCount; ++j)
+    for (const auto& level : levels) {
+      const RenderMesh::Part& part = level[j];
+      for (std::uint32_t i = part.firstIndex; i < part.firstIndex + part.indexCount; ++i) {
+        const std::uint32_t v = indices[i];
+        if (owner[v] != int(j)) {
+          owner[v] = int(j);
+          copyOf[v] = std::uint32_t(vertices.size());
+          vertices.push_back(mesh.vertices[v]);
+          vertexMaterial.push_back(part.material);
+        }
+        indices[i] = copyOf[v];
+      }
+    }
+}
+
+}  // namespace
+
+RenderMesh::RenderMesh(const assets::Mesh& mesh, const SimplifyOptions& simplify) {
+  static_assert(sizeof(assets::Vertex) == 8 * sizeof(float), "Vertex must be 8 packed floats");
+  TOPONAV_ASSERT(simplify.levels >= 1);
+  sourceTriangles_ = mesh.triangleCount();
+  for (const auto& v : mesh.vertices) localBounds_.add(v.px, v.py, v.pz);
+  assertPartsInRange(mesh);
   const bool reduce = simplify.enabled &&
                       sourceTriangles_ >= static_cast<std::size_t>(simplify.minTriangles) &&
                       !mesh.vertices.empty();
@@ -92,25 +122,7 @@ RenderMesh::RenderMesh(const assets::Mesh& mesh, const SimplifyOptions& simplify
     errors_.push_back(error * scale);
   }
 
-  // One copy of each vertex per part that uses it (all levels of a part share them), so that
-  // a vertex carries its part's material.
-  std::vector<int> owner(mesh.vertices.size(), -1);
-  std::vector<std::uint32_t> copyOf(mesh.vertices.size(), 0);
-  const std::size_t partCount = levels_.empty() ? 0 : levels_.front().size();
-  for (std::size_t j = 0; j < partCount; ++j)
-    for (auto& level : levels_) {
-      const Part& part = level[j];
-      for (std::uint32_t i = part.firstIndex; i < part.firstIndex + part.indexCount; ++i) {
-        const std::uint32_t v = indices_[i];
-        if (owner[v] != int(j)) {
-          owner[v] = int(j);
-          copyOf[v] = std::uint32_t(vertices_.size());
-          vertices_.push_back(mesh.vertices[v]);
-          vertexMaterial_.push_back(part.material);
-        }
-        indices_[i] = copyOf[v];
-      }
-    }
+  splitVerticesByPart(mesh, levels_, indices_, vertices_, vertexMaterial_);
 }
 
 int RenderMesh::levelFor(float maxError) const {

@@ -18,22 +18,58 @@ int ceilNonNegative(double x) {
 }
 }  // namespace
 
-std::vector<std::uint8_t> outlineEdges(const std::vector<float>& xyz) {
-  using Point = std::array<float, 3>;
-  using Edge = std::pair<Point, Point>;
+namespace {
+
+using V3 = std::array<double, 3>;
+using Point = std::array<float, 3>;
+/// (sorted endpoints, triangle * 3 + edge)
+using EdgeKey = std::pair<std::pair<Point, Point>, std::size_t>;
+
+/// Every edge of the triangle soup `xyz` (9 floats per triangle) whose bit is not set in
+/// `skip` (bit e of skip[t] for edge e of triangle t; null: none skipped), sorted by endpoints.
+std::vector<EdgeKey> sortedEdges(const std::vector<float>& xyz,
+                                 const std::vector<std::uint8_t>* skip) {
   const std::size_t n = xyz.size() / 9;
-  std::vector<std::pair<Edge, std::size_t>> edges;  // (sorted endpoints, triangle * 3 + edge)
+  std::vector<EdgeKey> edges;
   edges.reserve(n * 3);
   for (std::size_t t = 0; t < n; ++t)
     for (int e = 0; e < 3; ++e) {
-      const float* a = &xyz[t * 9 + std::size_t(e) * 3];
-      const float* b = &xyz[t * 9 + std::size_t((e + 1) % 3) * 3];
-      Point p{a[0], a[1], a[2]}, q{b[0], b[1], b[2]};
-      if (q < p) std::swap(p, q);
-      edges.push_back({{p, q}, t * 3 + std::size_t(e)});
+      if (skip && (((*skip)[t] >> e) & 1u)) continue;
+      const float* p = &xyz[t * 9 + std::size_t(e) * 3];
+      const float* q = &xyz[t * 9 + std::size_t((e + 1) % 3) * 3];
+      Point a{p[0], p[1], p[2]}, b{q[0], q[1], q[2]};
+      if (b < a) std::swap(a, b);
+      edges.push_back({{a, b}, t * 3 + std::size_t(e)});
     }
   std::sort(edges.begin(), edges.end());
-  std::vector<std::uint8_t> mask(n, 0);
+  return edges;
+}
+
+V3 sub(const V3& p, const V3& q) { return V3{p[0] - q[0], p[1] - q[1], p[2] - q[2]}; }
+V3 cross(const V3& p, const V3& q) {
+  return V3{p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]};
+}
+double dot(const V3& p, const V3& q) { return p[0] * q[0] + p[1] * q[1] + p[2] * q[2]; }
+
+/// The quad A, D, B, C (from triangles A, B, C and A, B, D) is planar and strictly convex.
+bool planarConvexQuad(const V3 (&quad)[4]) {
+  const V3 &A = quad[0], &D = quad[1], &B = quad[2], &C = quad[3];
+  const V3 normal = cross(sub(B, A), sub(C, A));
+  const double len = std::sqrt(dot(normal, normal));
+  bool ok = len > 1e-12 && std::abs(dot(normal, sub(D, A))) <= 1e-5 * len;
+  for (int c = 0; ok && c < 4; ++c) {
+    const V3 d0 = sub(quad[(c + 1) % 4], quad[c]), d1 = sub(quad[(c + 2) % 4], quad[(c + 1) % 4]);
+    const double turn = dot(cross(d0, d1), normal);
+    ok = turn > 1e-6 * std::sqrt(dot(d0, d0) * dot(d1, d1)) * len;
+  }
+  return ok;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> outlineEdges(const std::vector<float>& xyz) {
+  const std::vector<EdgeKey> edges = sortedEdges(xyz, nullptr);
+  std::vector<std::uint8_t> mask(xyz.size() / 9, 0);
   for (std::size_t i = 0; i < edges.size();) {
     std::size_t j = i + 1;
     while (j < edges.size() && edges[j].first == edges[i].first) ++j;
@@ -44,71 +80,40 @@ std::vector<std::uint8_t> outlineEdges(const std::vector<float>& xyz) {
 }
 
 std::vector<OccluderPolygon> occluderPolygons(const std::vector<float>& xyz) {
-  using V3 = std::array<double, 3>;
   const std::size_t n = xyz.size() / 9;
   const std::vector<std::uint8_t> outline = outlineEdges(xyz);
   const auto at = [&](std::size_t t, int i) {
     const float* q = &xyz[t * 9 + std::size_t(i % 3) * 3];
     return V3{q[0], q[1], q[2]};
   };
-  const auto sub = [](const V3& p, const V3& q) {
-    return V3{p[0] - q[0], p[1] - q[1], p[2] - q[2]};
-  };
-  const auto cross = [](const V3& p, const V3& q) {
-    return V3{p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]};
-  };
-  const auto dot = [](const V3& p, const V3& q) { return p[0] * q[0] + p[1] * q[1] + p[2] * q[2]; };
-  // Inner edges shared by exactly two triangles: (sorted endpoints, triangle * 3 + edge).
-  using Point = std::array<float, 3>;
-  std::vector<std::pair<std::pair<Point, Point>, std::size_t>> edges;
-  edges.reserve(n * 3);
-  for (std::size_t t = 0; t < n; ++t)
-    for (int e = 0; e < 3; ++e) {
-      if ((outline[t] >> e) & 1u) continue;
-      const float* p = &xyz[t * 9 + std::size_t(e) * 3];
-      const float* q = &xyz[t * 9 + std::size_t((e + 1) % 3) * 3];
-      Point a{p[0], p[1], p[2]}, b{q[0], q[1], q[2]};
-      if (b < a) std::swap(a, b);
-      edges.push_back({{a, b}, t * 3 + std::size_t(e)});
-    }
-  std::sort(edges.begin(), edges.end());
+  // Inner edges shared by exactly two triangles.
+  const std::vector<EdgeKey> edges = sortedEdges(xyz, &outline);
   std::vector<char> merged(n, 0);
   std::vector<OccluderPolygon> out;
   for (std::size_t i = 0; i < edges.size();) {
     std::size_t j = i + 1;
     while (j < edges.size() && edges[j].first == edges[i].first) ++j;
-    if (j - i == 2) {
-      const std::size_t t1 = edges[i].second / 3, t2 = edges[i + 1].second / 3;
+    const std::size_t t1 = edges[i].second / 3, t2 = j - i == 2 ? edges[i + 1].second / 3 : t1;
+    if (j - i == 2 && t1 != t2 && !merged[t1] && !merged[t2]) {
       const int e1 = int(edges[i].second % 3), e2 = int(edges[i + 1].second % 3);
-      if (t1 != t2 && !merged[t1] && !merged[t2]) {
-        // Quad A, D, B, C from t1 = (A, B, C) and t2 = (A, B, D) or (B, A, D).
-        const V3 A = at(t1, e1), B = at(t1, e1 + 1), C = at(t1, e1 + 2), D = at(t2, e2 + 2);
-        const V3 normal = cross(sub(B, A), sub(C, A));
-        const double len = std::sqrt(dot(normal, normal));
-        bool ok = len > 1e-12 && std::abs(dot(normal, sub(D, A))) <= 1e-5 * len;
-        const V3 quad[4] = {A, D, B, C};
-        for (int c = 0; ok && c < 4; ++c) {
-          const V3 d0 = sub(quad[(c + 1) % 4], quad[c]),
-                   d1 = sub(quad[(c + 2) % 4], quad[(c + 1) % 4]);
-          const double turn = dot(cross(d0, d1), normal);
-          ok = turn > 1e-6 * std::sqrt(dot(d0, d0) * dot(d1, d1)) * len;
-        }
-        if (ok) {
-          // t2's edge leaving the shared edge's end in its own order, and the one after it.
-          const bool sameOrder = at(t2, e2 + 1) == B;  // t2 = (A, B, D)
-          const bool f21 = (outline[t2] >> ((e2 + 1) % 3)) & 1u;
-          const bool f22 = (outline[t2] >> ((e2 + 2) % 3)) & 1u;
-          const bool fAD = sameOrder ? f22 : f21, fDB = sameOrder ? f21 : f22;
-          const bool fBC = (outline[t1] >> ((e1 + 1) % 3)) & 1u;
-          const bool fCA = (outline[t1] >> ((e1 + 2) % 3)) & 1u;
-          OccluderPolygon q;
-          q.count = 4;
-          for (int c = 0; c < 4; ++c)
-            for (int r = 0; r < 3; ++r) q.p[std::size_t(c)][std::size_t(r)] = float(quad[c][r]);
-          q.outline = std::uint8_t(fAD | fDB << 1 | fBC << 2 | fCA << 3);
-          out.push_back(q);
-          merged[t1] = merged[t2] = 1;
-        }
+      // Quad A, D, B, C from t1 = (A, B, C) and t2 = (A, B, D) or (B, A, D).
+      const V3 A = at(t1, e1), B = at(t1, e1 + 1), C = at(t1, e1 + 2), D = at(t2, e2 + 2);
+      const V3 quad[4] = {A, D, B, C};
+      if (planarConvexQuad(quad)) {
+        // t2's edge leaving the shared edge's end in its own order, and the one after it.
+        const bool sameOrder = at(t2, e2 + 1) == B;  // t2 = (A, B, D)
+        const bool f21 = (outline[t2] >> ((e2 + 1) % 3)) & 1u;
+        const bool f22 = (outline[t2] >> ((e2 + 2) % 3)) & 1u;
+        const bool fAD = sameOrder ? f22 : f21, fDB = sameOrder ? f21 : f22;
+        const bool fBC = (outline[t1] >> ((e1 + 1) % 3)) & 1u;
+        const bool fCA = (outline[t1] >> ((e1 + 2) % 3)) & 1u;
+        OccluderPolygon q;
+        q.count = 4;
+        for (int c = 0; c < 4; ++c)
+          for (int r = 0; r < 3; ++r) q.p[std::size_t(c)][std::size_t(r)] = float(quad[c][r]);
+        q.outline = std::uint8_t(fAD | fDB << 1 | fBC << 2 | fCA << 3);
+        out.push_back(q);
+        merged[t1] = merged[t2] = 1;
       }
     }
     i = j;
@@ -198,6 +203,44 @@ void OcclusionBuffer::addOccluders(const std::vector<OccluderPolygon>& polygons)
   }
 }
 
+namespace {
+
+/// Edge i of the polygon (vertex i to i+1) as a x + b y + c >= 0 inside (`sign`: +1 for a
+/// positive signed area); an outline edge needs a pixel centre kInset inside.
+void edgeEquations(const double* u, const double* v, int n, double sign, const bool* outline,
+                   double* a, double* b, double* c) {
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    a[i] = -sign * (v[j] - v[i]);
+    b[i] = sign * (u[j] - u[i]);
+    c[i] = -(a[i] * u[i] + b[i] * v[i]);
+    if (outline[i]) c[i] -= kInset * std::sqrt(a[i] * a[i] + b[i] * b[i]);
+  }
+}
+
+/// 1/z = za x + zb y + zc over the polygon's plane, solved on its fan triangle of largest area;
+/// false if that triangle is degenerate.
+bool inverseDepthPlane(const double* u, const double* v, const double* iz, int n, double& za,
+                       double& zb, double& zc) {
+  int k = 1;
+  double best = 0;
+  for (int i = 1; i + 1 < n; ++i) {
+    const double t =
+        std::abs((u[i] - u[0]) * (v[i + 1] - v[0]) - (u[i + 1] - u[0]) * (v[i] - v[0]));
+    if (t > best) best = t, k = i;
+  }
+  const double du1 = u[k] - u[0], dv1 = v[k] - v[0], dq1 = iz[k] - iz[0];
+  const double du2 = u[k + 1] - u[0], dv2 = v[k + 1] - v[0], dq2 = iz[k + 1] - iz[0];
+  const double det = du1 * dv2 - du2 * dv1;
+  if (std::abs(det) < 1e-12) return false;
+  za = (dq1 * dv2 - dq2 * dv1) / det;
+  zb = (du1 * dq2 - du2 * dq1) / det;
+  zc = iz[0] - za * u[0] - zb * v[0];
+  return true;
+}
+
+}  // namespace
+
 void OcclusionBuffer::rasterise(const CameraPoint* poly, int n, const bool* outline) {
   double u[8], v[8], iz[8];
   for (int i = 0; i < n; ++i) {
@@ -223,33 +266,11 @@ void OcclusionBuffer::rasterise(const CameraPoint* poly, int n, const bool* outl
   if (vmax - last < vmin) return;
   const int y0 = ceilNonNegative(vmin * perCell), y1 = int((vmax - last) * perCell);
   if (y0 > y1) return;
-  // Edge i (vertex i to i+1): a x + b y + c >= 0 inside. An outline edge needs the centre kInset
-  // inside.
-  const double sign = area > 0 ? 1.0 : -1.0;
   double a[8], b[8], c[8];
-  for (int i = 0; i < n; ++i) {
-    const int j = (i + 1) % n;
-    a[i] = -sign * (v[j] - v[i]);
-    b[i] = sign * (u[j] - u[i]);
-    c[i] = -(a[i] * u[i] + b[i] * v[i]);
-    if (outline[i]) c[i] -= kInset * std::sqrt(a[i] * a[i] + b[i] * b[i]);
-  }
-  // 1/z is an affine function of (x, y) over the plane: solved on the fan triangle of largest
-  // area. Over a cell it is least at the corner the gradient points away from.
-  int k = 1;
-  double best = 0;
-  for (int i = 1; i + 1 < n; ++i) {
-    const double t =
-        std::abs((u[i] - u[0]) * (v[i + 1] - v[0]) - (u[i + 1] - u[0]) * (v[i] - v[0]));
-    if (t > best) best = t, k = i;
-  }
-  const double du1 = u[k] - u[0], dv1 = v[k] - v[0], dq1 = iz[k] - iz[0];
-  const double du2 = u[k + 1] - u[0], dv2 = v[k + 1] - v[0], dq2 = iz[k + 1] - iz[0];
-  const double det = du1 * dv2 - du2 * dv1;
-  if (std::abs(det) < 1e-12) return;
-  const double za = (dq1 * dv2 - dq2 * dv1) / det;
-  const double zb = (du1 * dq2 - du2 * dq1) / det;
-  const double zc = iz[0] - za * u[0] - zb * v[0];
+  edgeEquations(u, v, n, area > 0 ? 1.0 : -1.0, outline, a, b, c);
+  // Over a cell 1/z is least at the corner its gradient points away from.
+  double za, zb, zc;
+  if (!inverseDepthPlane(u, v, iz, n, za, zb, zc)) return;
   const int ox = za < 0 ? last : 0, oy = zb < 0 ? last : 0;
   // Per cell row y, the centres of its top and bottom pixel rows (ya = y cell, yb = ya + last)
   // must lie inside every edge: a x + b ya + c >= 0 and the same at yb, i.e. a x >= -(b y cell
