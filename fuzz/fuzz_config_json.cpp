@@ -6,7 +6,6 @@
 #include "core/assets/home_loader.h"
 #include "core/common/check.h"
 #include "core/common/json_util.h"
-#include "core/common/log.h"
 #include "core/sim/agent.h"
 #include "core/sim/episode.h"
 #include "core/sim/nav_grid.h"
@@ -28,12 +27,6 @@ void describe(V& v, FuzzConfig& c) {
   v("grid", c.grid);
 }
 }  // namespace
-
-// Warnings for every odd input would cost most of the time.
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  toponav::setLogLevel("off");
-  return 0;
-}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -4,13 +4,7 @@
 #include <string>
 
 #include "core/common/check.h"
-#include "core/common/log.h"
 #include "core/experiment/experiment_config.h"
-
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  toponav::setLogLevel("off");
-  return 0;
-}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace toponav;

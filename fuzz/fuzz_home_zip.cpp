@@ -7,13 +7,6 @@
 
 #include "core/assets/home_loader.h"
 #include "core/common/check.h"
-#include "core/common/log.h"
-
-// Warnings for every odd input would cost most of the time.
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  toponav::setLogLevel("off");
-  return 0;
-}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::string path = "/tmp/toponav_fuzz_home_" + std::to_string(getpid()) + ".sh3d";

@@ -3,13 +3,6 @@
 #include <string>
 
 #include "core/assets/image_decode.h"
-#include "core/common/log.h"
-
-// Warnings for every odd input would cost most of the time.
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  toponav::setLogLevel("off");
-  return 0;
-}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string bytes(reinterpret_cast<const char*>(data), size);

@@ -9,13 +9,7 @@
 #include <string>
 
 #include "core/common/check.h"
-#include "core/common/log.h"
 #include "core/session/recording.h"
-
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  toponav::setLogLevel("off");
-  return 0;
-}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::string path = "/tmp/toponav_fuzz_rec_" + std::to_string(getpid()) + ".sqlite";

@@ -190,7 +190,12 @@ void FurnitureCatalog::readCatalog(const std::string& path) {
   const auto props = parseJavaProperties(text);
   std::vector<int> indices;
   for (const auto& [key, value] : props)
-    if (key.rfind("id#", 0) == 0) indices.push_back(std::atoi(key.c_str() + 3));
+    if (key.rfind("id#", 0) == 0) {
+      // Digits only, and few: atoi would overflow on a long number (undefined behaviour).
+      const std::string n = key.substr(3);
+      if (!n.empty() && n.size() <= 9 && n.find_first_not_of("0123456789") == std::string::npos)
+        indices.push_back(std::stoi(n));
+    }
   std::sort(indices.begin(), indices.end());
   std::map<std::string, bool> mtlTextured;  // MTL entry -> uses an image
   auto get = [&](const std::string& field, int n) {

@@ -70,6 +70,7 @@ std::vector<QueuedTask> parseSqueueTasks(const std::string& text) {
     };
     if (!digits(t.jobId) || (us != std::string::npos && !digits(index)))
       throw bad("the job id is not numeric");
+    if (index.size() > 9) throw bad("the array index is too large");  // std::stoi would throw
     if (!index.empty()) t.arrayIndex = std::stoi(index);
     tasks.push_back(t);
   }

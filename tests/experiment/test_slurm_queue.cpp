@@ -71,6 +71,9 @@ TEST(SlurmQueue, MalformedLinesNameTheirLine) {
   EXPECT_EQ(parseError("1_0 PENDING\n\n123_[2-5] PENDING\n"), "line 3");
   EXPECT_EQ(parseError("1_0 PENDING extra\n"), "line 1");
   EXPECT_EQ(parseError("1_0 PENDING\n"), "no error");
+  // An index past int used to escape as std::out_of_range (abort); a 10-digit job id is fine.
+  EXPECT_EQ(parseError("1_0 PENDING\n1_99999999999 PENDING\n"), "line 2");
+  EXPECT_EQ(parseError("4294967295_3 PENDING\n"), "no error");
 }
 
 TEST(SlurmQueue, QueuedTasksMapBackToTheirCells) {
