@@ -342,7 +342,7 @@ class SceneBuilder {
         names += (i ? ", '" : "'") + overBudget_[i] + "'";
       table_.warn(std::to_string(overBudget_.size()) + " pieces skipped (" + names +
                   (overBudget_.size() > 5 ? ", ..." : "") +
-                  "): the furniture would exceed home.maxTriangles = " +
+                  "): the furniture would exceed sim.home.maxTriangles = " +
                   std::to_string(cfg_.maxTriangles) + " triangles");
     }
   }

@@ -17,7 +17,7 @@ bool readFile(const std::string& path, std::string& out, std::uintmax_t maxBytes
 /// or when it is larger than `maxBytes`.
 std::string readTextFile(const std::string& path, const std::string& what = "file",
                          std::uintmax_t maxBytes = kMaxTextFileBytes);
-/// "12 MiB" (rounded down), for the size limits' messages.
+/// "12 MiB" (rounded down; "300 bytes" below 1 MiB), for the size limits' messages.
 std::string mebibytes(std::uintmax_t bytes);
 /// Now as ISO 8601 UTC, e.g. "2026-12-17T15:35:04Z".
 std::string utcNow();

@@ -45,3 +45,27 @@ TEST(Files, UtcNowIsIso8601AndCurrent) {
   const std::time_t parsed = timegm(&tm);
   EXPECT_LE(std::abs(static_cast<double>(parsed - before)), 2.0);
 }
+
+// The 1 GB bound: a file above the limit is refused from its size, before it is read; a file
+// whose size the system does not know (/proc, a pipe) is read in chunks up to the limit.
+TEST(Files, LimitsAreCheckedBeforeAndWhileReading) {
+  const auto d = test::freshTempDir("files_limit");
+  const std::string path = (d / "big.json").string();
+  { std::ofstream(path) << std::string(3000, 'x'); }
+  std::string out = "kept";
+  try {
+    readFile(path, out, 2048);
+    FAIL() << "no LoadError";
+  } catch (const LoadError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              path + ": the file is 3000 bytes, above the 2048 bytes limit for it; not read");
+  }
+  EXPECT_EQ(out, "kept");
+  ASSERT_TRUE(readFile(path, out, 3000));
+  EXPECT_EQ(out.size(), 3000u);
+  // /proc files report size 0: read whole under the limit, refused past it.
+  ASSERT_TRUE(readFile("/proc/self/status", out));
+  EXPECT_NE(out.find("VmRSS"), std::string::npos);
+  EXPECT_THROW(readFile("/proc/self/status", out, 16), LoadError);
+  EXPECT_TRUE(out.empty());
+}
