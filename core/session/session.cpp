@@ -38,10 +38,11 @@ void validate(const Session& s, const std::string& file) {
   }
 }
 
-/// The copies of the simulator's step sizes, camera and radius that the episode runner
-/// overwrites with the originals: a value that differs changes nothing, so say so. (The copy of
-/// the condition in runner.localizer is overwritten too, but every saved session leaves it at
-/// its default, so it is not named.)
+/// The copies of the simulator's step sizes, camera, radius and height that the episode runner
+/// and the simulator overwrite with the originals: a value that differs changes nothing, so say
+/// so. Not named, because every saved session holds their defaults: the condition in
+/// runner.localizer, and the target counts in runner.targets and training.dqn.network, which
+/// the task overwrites (a saved 3-target session holds 1 there).
 std::vector<std::string> ignoredCopies(const Session& s, const std::string& file) {
   std::vector<std::string> out;
   auto check = [&](const char* copy, double value, const char* original, double used) {
@@ -65,6 +66,10 @@ std::vector<std::string> ignoredCopies(const Session& s, const std::string& file
         cam);
   check("runner.map.freeSpace.agentRadius", r.map.freeSpace.agentRadius, "sim.agent.radius",
         s.sim.agent.radius);
+  check("sim.navGrid.agentRadius", s.sim.navGrid.agentRadius, "sim.agent.radius",
+        s.sim.agent.radius);
+  check("sim.navGrid.agentHeight", s.sim.navGrid.agentHeight, "sim.agent.height",
+        s.sim.agent.height);
   return out;
 }
 

@@ -190,4 +190,13 @@ TEST(SessionFile, ACopyTheRunnerOverwritesIsNamedAsIgnored) {
       parseSession(R"({"schema": 1, "sim": {"actuation": {"turnDeg": 15}}})", "t");
   EXPECT_EQ(t.warnings.size(), 3u);  // localizer, map and controller copies of turnDeg
   EXPECT_TRUE(parseSession(R"({"schema": 1})", "d").warnings.empty());
+  // The simulator takes the nav grid's radius and height from the agent: those copies were
+  // overwritten without a word.
+  const LoadedSession u = parseSession(
+      R"({"schema": 1, "sim": {"navGrid": {"agentRadius": 0.3, "agentHeight": 1}}})", "u.json");
+  ASSERT_EQ(u.warnings.size(), 2u);
+  EXPECT_EQ(u.warnings[0],
+            "u.json: sim.navGrid.agentRadius: 0.3 is ignored; the agent's stack uses "
+            "sim.agent.radius (0.1)");
+  EXPECT_NE(u.warnings[1].find("sim.navGrid.agentHeight: 1 is ignored"), std::string::npos);
 }
