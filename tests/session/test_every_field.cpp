@@ -16,10 +16,12 @@
 #include "core/assets/furniture_catalog.h"
 #include "core/experiment/trainer.h"
 #include "core/session/session_run.h"
+#include "tests/session/field_pointer.h"
 #include "tests/temp_dir.h"
 
 using namespace toponav;
 using namespace toponav::session;
+using toponav::test::pointerOf;
 namespace fs = std::filesystem;
 
 namespace {
@@ -38,13 +40,6 @@ Session base() {
   s.policy = "oracle";
   s.seed = 5;
   return s;
-}
-
-Json::json_pointer pointerOf(std::string path) {
-  for (char& c : path) c = c == '.' ? '/' : c;
-  if (path.size() > 2 && path.substr(path.size() - 2) == "[]")
-    path = path.substr(0, path.size() - 2) + "/0";
-  return Json::json_pointer("/" + path);
 }
 
 /// What a run gives: the last step's hash and the final record without wall times.

@@ -19,10 +19,12 @@
 #include "core/experiment/trainer.h"
 #include "core/session/session_run.h"
 #include "tests/integration/two_rooms_home.h"
+#include "tests/session/field_pointer.h"
 #include "tests/temp_dir.h"
 
 using namespace toponav;
 using namespace toponav::session;
+using toponav::test::pointerOf;
 namespace fs = std::filesystem;
 
 namespace {
@@ -39,13 +41,6 @@ Session base(const fs::path& dir) {
   s.policy = "oracle";
   s.seed = 5;
   return s;
-}
-
-Json::json_pointer pointerOf(std::string path) {
-  for (char& c : path) c = c == '.' ? '/' : c;
-  if (path.size() > 2 && path.substr(path.size() - 2) == "[]")
-    path = path.substr(0, path.size() - 2) + "/0";
-  return Json::json_pointer("/" + path);
 }
 
 enum class Outcome { Ran, Refused, Crashed, Hung, OtherError };
