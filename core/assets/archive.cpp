@@ -14,22 +14,18 @@ namespace toponav::assets {
 
 namespace fs = std::filesystem;
 
-namespace {
-std::string mib(zip_uint64_t bytes) { return std::to_string(bytes >> 20) + " MiB"; }
-}  // namespace
-
 void ZipArchive::checkEntrySize(const std::string& name, const zip_stat_t& st,
                                 unsigned long long limit) const {
   if (st.size > limit)
-    throw LoadError(
-        path_, name,
-        "entry inflates to " + mib(st.size) + ", above the " + mib(limit) + " limit; not read");
+    throw LoadError(path_, name,
+                    "entry inflates to " + mebibytes(st.size) + ", above the " + mebibytes(limit) +
+                        " limit; not read");
   if ((st.valid & ZIP_STAT_COMP_SIZE) && st.size > kRatioCheckBytes &&
       st.size > kMaxRatio * std::max<zip_uint64_t>(st.comp_size, 1))
     throw LoadError(path_, name,
                     "entry inflates " +
                         std::to_string(st.size / std::max<zip_uint64_t>(st.comp_size, 1)) +
-                        " times its stored size (" + mib(st.size) + "), above the " +
+                        " times its stored size (" + mebibytes(st.size) + "), above the " +
                         std::to_string(kMaxRatio) + ":1 limit of a zip bomb check; not read");
 }
 
@@ -111,7 +107,7 @@ bool ZipArchive::readEntry(const std::string& entry, std::size_t maxBytes, unsig
       zip_fclose(f);
       out.clear();
       throw LoadError(path_, name,
-                      "entry inflates to more than the " + mib(limit) + " limit; not read");
+                      "entry inflates to more than the " + mebibytes(limit) + " limit; not read");
     }
   }
   zip_fclose(f);

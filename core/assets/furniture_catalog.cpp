@@ -13,6 +13,7 @@
 #include "core/assets/piece_mesh.h"
 #include "core/common/check.h"
 #include "core/common/log.h"
+#include "core/common/parse_digits.h"
 #include "core/common/paths.h"
 
 namespace toponav::assets {
@@ -190,12 +191,8 @@ void FurnitureCatalog::readCatalog(const std::string& path) {
   const auto props = parseJavaProperties(text);
   std::vector<int> indices;
   for (const auto& [key, value] : props)
-    if (key.rfind("id#", 0) == 0) {
-      // Digits only, and few: atoi would overflow on a long number (undefined behaviour).
-      const std::string n = key.substr(3);
-      if (!n.empty() && n.size() <= 9 && n.find_first_not_of("0123456789") == std::string::npos)
-        indices.push_back(std::stoi(n));
-    }
+    if (key.rfind("id#", 0) == 0)
+      if (const auto n = parseDigits(key.substr(3))) indices.push_back(*n);
   std::sort(indices.begin(), indices.end());
   std::map<std::string, bool> mtlTextured;  // MTL entry -> uses an image
   auto get = [&](const std::string& field, int n) {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/assets/image_decode.h"
+#include "core/common/files.h"
 #include "core/common/log.h"
 
 namespace toponav::assets {
@@ -49,7 +50,7 @@ int MaterialTable::texture(const ContentRef& image) {
     warn("texture '" + key + "': " + error + "; surface left untextured");
   } else if (textureBytes_ + t.rgba.size() > kMaxSceneTextureBytes) {
     warn("texture '" + key + "': the home's textures would exceed " +
-         std::to_string(kMaxSceneTextureBytes >> 20) + " MiB; surface left untextured");
+         mebibytes(kMaxSceneTextureBytes) + "; surface left untextured");
   } else {
     textureBytes_ += t.rgba.size();
     idx = static_cast<int>(scene_.textures.size());

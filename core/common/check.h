@@ -13,7 +13,12 @@
 
 namespace toponav {
 
-/// A file or config could not be read. what() is complete: "<file>:<where>: <problem>".
+/// "file: " to start a message about `file`, or nothing for text that came from no file (an
+/// option, a string): a made-up name would only send the user looking for it.
+inline std::string filePrefix(const std::string& file) { return file.empty() ? file : file + ": "; }
+
+/// A file or config could not be read. what() is complete: "<file>: <where>: <problem>" (the
+/// file left out when there is none).
 class LoadError : public std::runtime_error {
  public:
   LoadError(std::string file, std::string where, const std::string& problem)
@@ -26,9 +31,7 @@ class LoadError : public std::runtime_error {
 
  private:
   static std::string compose(const std::string& f, const std::string& w, const std::string& p) {
-    std::string s = f.empty() ? std::string("<input>") : f;
-    if (!w.empty()) s += ": " + w;
-    return s + ": " + p;
+    return filePrefix(f) + (w.empty() ? w : w + ": ") + p;
   }
   std::string file_, where_;
 };

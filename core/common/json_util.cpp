@@ -39,8 +39,7 @@ JsonReader::JsonReader(const Json& obj, std::string path, JsonReadContext& ctx)
 void JsonReader::finish() {
   for (auto it = obj_.begin(); it != obj_.end(); ++it) {
     if (std::find(seen_.begin(), seen_.end(), it.key()) != seen_.end()) continue;
-    std::string msg = (ctx_.file.empty() ? std::string("<input>") : ctx_.file) + ": " +
-                      join(it.key().c_str()) + ": unknown field, ignored";
+    std::string msg = filePrefix(ctx_.file) + join(it.key().c_str()) + ": unknown field, ignored";
     TOPONAV_LOG_WARN("{}", msg);
     ctx_.warnings.push_back(std::move(msg));
   }

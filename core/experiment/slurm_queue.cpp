@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/common/check.h"
+#include "core/common/parse_digits.h"
 
 extern char** environ;
 
@@ -65,13 +66,13 @@ std::vector<QueuedTask> parseSqueueTasks(const std::string& text) {
     const std::size_t us = id.find('_');
     t.jobId = id.substr(0, us);
     const std::string index = us == std::string::npos ? "" : id.substr(us + 1);
-    const auto digits = [](const std::string& s) {
-      return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
-    };
-    if (!digits(t.jobId) || (us != std::string::npos && !digits(index)))
+    if (!isDigits(t.jobId) || (us != std::string::npos && !isDigits(index)))
       throw bad("the job id is not numeric");
-    if (index.size() > 9) throw bad("the array index is too large");  // std::stoi would throw
-    if (!index.empty()) t.arrayIndex = std::stoi(index);
+    if (us != std::string::npos) {
+      const std::optional<int> n = parseDigits(index);
+      if (!n) throw bad("the array index is too large");
+      t.arrayIndex = *n;
+    }
     tasks.push_back(t);
   }
   return tasks;

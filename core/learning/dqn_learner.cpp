@@ -6,6 +6,8 @@
 #include <unordered_map>
 
 #include "core/common/check.h"
+#include "core/common/files.h"
+#include "core/common/log.h"
 #include "core/common/require_value.h"
 #include "core/learning/torch_q_network.h"
 
@@ -26,7 +28,8 @@ constexpr std::size_t kMaxCachedFeatures = 1'000'000;
 
 DqnLearner::DqnLearner(const DqnConfig& config)
     : config_(config),
-      replay_(static_cast<std::size_t>(std::max(1, config.replayCapacity))),
+      replay_(static_cast<std::size_t>(std::max(1, config.replayCapacity)),
+              static_cast<std::size_t>(std::max(1, config.replayMemoryMiB)) << 20),
       rng_(config.seed, "dqn-minibatch") {
   // Config values, not programming errors: a session or experiment file can hold them.
   checkRanges(config, "trainer.dqn");
@@ -46,6 +49,17 @@ DqnLearner::DqnLearner(const DqnConfig& config)
 }
 
 DqnLearner::~DqnLearner() = default;
+
+std::size_t DqnLearner::add(Transition t) {
+  const std::size_t before = replay_.evictedForMemory();
+  const std::size_t id = replay_.push(std::move(t));
+  if (before == 0 && replay_.evictedForMemory() > 0)
+    TOPONAV_LOG_WARN(
+        "trainer.dqn.replayMemoryMiB: the replay holds {} transitions in {} (bound {} MiB); "
+        "from now on the oldest go first",
+        replay_.size(), mebibytes(replay_.bytes()), config_.replayMemoryMiB);
+  return id;
+}
 
 bool DqnLearner::ready() const {
   return !replay_.empty() &&

@@ -28,6 +28,7 @@ struct DqnConfig {
   double gradClipNorm = 10.0;   ///< maximum global L2 norm of the gradient
   int batchSize = 16;           ///< transitions per update
   int replayCapacity = 20000;   ///< transitions kept
+  int replayMemoryMiB = 384;    ///< MiB the replay may keep alive; past it the oldest go first
   int warmupTransitions = 100;  ///< transitions before the first update
   int targetSyncEvery = 500;    ///< updates between copies into the target network
   bool doubleDqn = false;       ///< the online network picks a', the target network scores it
@@ -44,6 +45,7 @@ void describe(V& v, DqnConfig& c) {
   v("gradClipNorm", c.gradClipNorm, Range::within(0, 1e6));
   v("batchSize", c.batchSize, Range::within(1, 65536));
   v("replayCapacity", c.replayCapacity, Range::within(1, 1000000));
+  v("replayMemoryMiB", c.replayMemoryMiB, Range::within(1, 65536));
   v("warmupTransitions", c.warmupTransitions, Range::within(0, 1000000));
   v("targetSyncEvery", c.targetSyncEvery, Range::within(1, 10000000));
   v("doubleDqn", c.doubleDqn);
@@ -64,8 +66,9 @@ class DqnLearner {
   const QNetwork& target() const { return *target_; }
 
   ReplayBuffer& replay() { return replay_; }
-  /// Adds to the replay; returns the slot (for assignReturns).
-  std::size_t add(Transition t) { return replay_.push(std::move(t)); }
+  /// Adds to the replay; returns its id (for assignReturns). Says once when the replay's memory
+  /// bound starts to evict.
+  std::size_t add(Transition t);
   /// Whether the replay holds enough transitions for trainStep().
   bool ready() const;
   /// Samples a minibatch and makes one update; returns its loss (NaN if not ready).

@@ -4,7 +4,9 @@
 // decision state (or the episode's end).
 
 #include <cstddef>
+#include <deque>
 #include <limits>
+#include <unordered_map>
 #include <vector>
 
 #include "core/common/rng.h"
@@ -24,28 +26,51 @@ struct Transition {
   double mcReturn = std::numeric_limits<double>::quiet_NaN();
 };
 
+/// A FIFO of transitions bounded by count and by memory. A transition's id (returned by push)
+/// stays valid until it is evicted. Memory is the buffer's own count of what it keeps alive:
+/// each distinct state and patch once (states and patches are shared between transitions),
+/// with their pixels and containers.
 class ReplayBuffer {
  public:
-  explicit ReplayBuffer(std::size_t capacity);
+  explicit ReplayBuffer(std::size_t capacity,
+                        std::size_t maxBytes = std::numeric_limits<std::size_t>::max());
   std::size_t size() const { return items_.size(); }
   bool empty() const { return items_.empty(); }
-  /// Adds a transition; the oldest goes once the buffer is full. Returns its slot.
+  /// Bytes the stored transitions keep alive (see the class comment).
+  std::size_t bytes() const { return bytes_; }
+  /// Transitions evicted because of the memory bound (not the count).
+  std::size_t evictedForMemory() const { return evictedForMemory_; }
+  /// Adds a transition; the oldest go while the buffer is above its count or memory bound
+  /// (the newest always stays). Returns its id.
   std::size_t push(Transition t);
-  /// Sets the Monte-Carlo return of the transition in `slot`.
-  void setReturn(std::size_t slot, double g) { items_.at(slot).mcReturn = g; }
+  /// The transition with this id, or null once it has been evicted.
+  const Transition* find(std::size_t id) const;
+  /// Sets the Monte-Carlo return of the transition `id` (nothing once it is evicted).
+  void setReturn(std::size_t id, double g);
   /// `n` transitions drawn uniformly with replacement (size() must be > 0).
   std::vector<const Transition*> sample(std::size_t n, RandomStream& rng) const;
+  /// The i-th oldest transition.
   const Transition& at(std::size_t i) const { return items_.at(i); }
   void clear();
 
  private:
-  std::size_t capacity_;
-  std::vector<Transition> items_;
-  std::size_t next_ = 0;  ///< slot the next push overwrites once full
+  void hold(const StatePtr& s);
+  void release(const StatePtr& s);
+  void hold(const PatchPtr& p);
+  void release(const PatchPtr& p);
+  void evictOldest();
+
+  std::size_t capacity_, maxBytes_;
+  std::deque<Transition> items_;
+  std::size_t firstId_ = 0;  ///< id of items_.front()
+  std::size_t bytes_ = 0, evictedForMemory_ = 0;
+  std::unordered_map<const void*, std::size_t> refs_;  ///< state or patch → holds in the buffer
 };
 
 /// Monte-Carlo returns of one completed episode whose transitions sit in `slots`, in episode
-/// order: G_i = r_i + γ^{k_i} G_{i+1}, G of the terminal one = its reward.
+/// order: G_i = r_i + γ^{k_i} G_{i+1}, G of the terminal one = its reward. Transitions already
+/// evicted (the oldest of a long episode in a small buffer) end the chain: those before them get
+/// none.
 void assignReturns(ReplayBuffer& buffer, const std::vector<std::size_t>& slots, double gamma);
 
 }  // namespace toponav::learning

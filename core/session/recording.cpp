@@ -10,6 +10,7 @@
 #include <ostream>
 
 #include "core/common/check.h"
+#include "core/common/parse_digits.h"
 
 namespace toponav::session {
 
@@ -216,11 +217,7 @@ int readSchema(const Json& meta, const std::string& path) {
   if (meta.value("format", "") != "toponav recording")
     throw LoadError(path, "meta.format", "not a toponav recording");
   const std::string text = meta.value("schema", "0");
-  // Digits only, and few: atoi would read "2x" as 2 and overflow on a long number.
-  const bool digits =
-      !text.empty() && text.size() <= 3 &&
-      std::all_of(text.begin(), text.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
-  const int schema = digits ? std::stoi(text) : 0;
+  const int schema = parseDigits(text, 3).value_or(0);
   if (schema < 1 || schema > kRecordingSchema)
     throw LoadError(path, "meta.schema",
                     "recording schema " + meta.value("schema", "?") +

@@ -47,9 +47,9 @@ std::vector<std::string> ignoredCopies(const Session& s, const std::string& file
   std::vector<std::string> out;
   auto check = [&](const char* copy, double value, const char* original, double used) {
     if (value != used)
-      out.push_back((file.empty() ? std::string("<input>") : file) + ": " + copy + ": " +
-                    formatNumber(value) + " is ignored; the agent's stack uses " + original + " (" +
-                    formatNumber(used) + ")");
+      out.push_back(filePrefix(file) + copy + ": " + formatNumber(value) +
+                    " is ignored; the agent's stack uses " + original + " (" + formatNumber(used) +
+                    ")");
   };
   const auto& r = s.runner;
   const auto& a = s.sim.actuation;

@@ -182,3 +182,15 @@ TEST_F(MemoryBound, OversizedFilesAreRefusedBeforeTheyAreRead) {
   r = check("--offscreen --session " + path("huge.json"), TOPONAV_WORKBENCH);
   EXPECT_NE(r.out.find("above the 16 MiB limit"), std::string::npos) << r.out;
 }
+
+// Training's memory is its replay: with the bound at 1 MiB (about 44 transitions of the default
+// apartment at 64², reached in the fifth episode), the oldest go once it binds, and the run ends
+// normally.
+TEST_F(MemoryBound, TrainingStopsGrowingAtTheReplayMemoryBound) {
+  std::ofstream(path("replay1.json")) << "{\"dqn\": {\"replayMemoryMiB\": 1}}";
+  const Outcome r = check("train --size 64 --budget 1500 --episodes 6 --config " +
+                          path("replay1.json") + " --out " + path("out3"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("trainer.dqn.replayMemoryMiB: the replay holds"), std::string::npos)
+      << r.out;
+}

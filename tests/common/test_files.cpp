@@ -7,6 +7,7 @@
 
 #include "core/common/check.h"
 #include "core/common/files.h"
+#include "core/common/parse_digits.h"
 #include "tests/temp_dir.h"
 
 using namespace toponav;
@@ -68,4 +69,17 @@ TEST(Files, LimitsAreCheckedBeforeAndWhileReading) {
   EXPECT_NE(out.find("VmRSS"), std::string::npos);
   EXPECT_THROW(readFile("/proc/self/status", out, 16), LoadError);
   EXPECT_TRUE(out.empty());
+}
+
+TEST(ParseDigits, TakesDigitsOnlyAndNoMoreThanFitAnInt) {
+  EXPECT_EQ(parseDigits("0"), 0);
+  EXPECT_EQ(parseDigits("007"), 7);
+  EXPECT_EQ(parseDigits("999999999"), 999999999);
+  EXPECT_EQ(parseDigits("1234567890"), std::nullopt);  // 10 digits may not fit
+  EXPECT_EQ(parseDigits("12", 1), std::nullopt);
+  for (const char* bad : {"", "-1", "+1", "2x", " 1", "1 ", "0x10", "1e3"}) {
+    EXPECT_EQ(parseDigits(bad), std::nullopt) << bad;
+    EXPECT_FALSE(isDigits(bad)) << bad;
+  }
+  EXPECT_TRUE(isDigits("12345678901234567890"));  // any length; only parseDigits bounds it
 }

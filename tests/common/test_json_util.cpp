@@ -195,7 +195,7 @@ TEST(JsonUtil, CheckRangesFindsBadValuesBuiltInCode) {
     checkRanges(r, "cfg");
     ADD_FAILURE() << "NaN passed";
   } catch (const LoadError& e) {
-    EXPECT_EQ(std::string(e.what()), "<input>: cfg.inner.radius: must be a finite number, got NaN");
+    EXPECT_EQ(std::string(e.what()), "cfg.inner.radius: must be a finite number, got NaN");
   }
   r = demo::Ranged{};
   r.radius = std::numeric_limits<double>::infinity();

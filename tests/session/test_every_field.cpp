@@ -140,6 +140,7 @@ const std::set<std::string> kNotExercised = {
     "training.dqn.network.numTargets",
     "training.dqn.gradClipNorm",
     "training.dqn.replayCapacity",
+    "training.dqn.replayMemoryMiB",
     "training.dqn.targetSyncEvery",
     "training.dqn.mcMix",
     "training.dqn.threads",
