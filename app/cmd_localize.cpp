@@ -101,15 +101,12 @@ class LocalizeLog {
 int runLocalize(const LocalizeOpts& o) {
   localization::LocalizerConfig lc;
   if (!o.localizer.empty()) applyLocalizerConfigFile(o.localizer, lc);
-  lc.condition = enumFromName<localization::PoseCondition>(o.condition, "", "--condition");
-  const bool gtPose = lc.condition == localization::PoseCondition::GtPose;
+  const auto condition = enumFromName<localization::PoseCondition>(o.condition, "", "--condition");
+  const bool gtPose = condition == localization::PoseCondition::GtPose;
   sim::SimConfig sc;
   sc.scene = o.scene;
   sc.render.width = sc.render.height = o.size;
   if (gtPose) sc.actuation = sc.actuation.noiseless();
-  lc.forwardStep = sc.actuation.forwardStep;
-  lc.turnDeg = sc.actuation.turnDeg;
-  lc.cameraHeight = sc.agent.cameraHeight;
   sim::Simulator s(sc);
   const sim::EpisodeFactory factory = sim::EpisodeFactory::allTargets();
   factory.apply(s, factory.sample(s, o.seed));
@@ -119,7 +116,7 @@ int runLocalize(const LocalizeOpts& o) {
   fs::create_directories(o.out, ec);
   if (ec) throw LoadError(o.out, "", "cannot create directory: " + ec.message());
   LocalizeLog log(fs::path(o.out) / "steps.csv", gtPose);
-  localization::Localizer loc(lc);
+  localization::Localizer loc(lc, condition, sc.actions());
   ExplorationRoute route(o.seed);
   Pose2 t0 = start.between(s.truePose());
   loc.observeStart(s.observation(), &t0);

@@ -42,6 +42,7 @@ add_library(fuzz_readers STATIC
   ${TOPONAV_ROOT}/core/session/session.cpp
   ${TOPONAV_ROOT}/core/session/recording.cpp
   ${TOPONAV_ROOT}/core/experiment/experiment_config.cpp
+  ${TOPONAV_ROOT}/core/experiment/retired_fields.cpp
   ${TOPONAV_ROOT}/core/experiment/task.cpp)
 target_include_directories(fuzz_readers PUBLIC ${TOPONAV_ROOT} ${OpenCV_INCLUDE_DIRS}
                            ${BULLET_INCLUDE_DIRS})

@@ -161,7 +161,7 @@ HomingView homingView(const experiment::EpisodeRunner& r, const Intrinsics& k) {
   if (!obj) return h;
   // Camera frame of the estimated pose: x right, y down, z forward (Pose2 local z is backward).
   const Vec2 local = r.localizer().pose().inverseTransform({obj->position.x, obj->position.z});
-  const double zf = -local.z, yDown = r.localizer().config().cameraHeight - obj->position.y;
+  const double zf = -local.z, yDown = r.localizer().actions().cameraHeight - obj->position.y;
   if (zf < 0.1) return h;
   h.u = k.cx + k.fx * local.x / zf;
   h.v = k.cy + k.fy * yDown / zf;

@@ -32,7 +32,6 @@
 namespace toponav::control {
 
 struct ControllerConfig {
-  double turnDeg = 10.0;            ///< degrees, the commanded turn
   double faceToleranceDeg = 6.0;    ///< degrees; a waypoint farther off the heading is turned to
   double waypointReached = 0.2;     ///< metres
   double homingRange = 2.5;         ///< metres; a visible target this near switches to homing
@@ -52,7 +51,6 @@ struct ControllerConfig {
 };
 template <class V>
 void describe(V& v, ControllerConfig& c) {
-  v("turnDeg", c.turnDeg, Range::aboveUpTo(0, 180));
   v("faceToleranceDeg", c.faceToleranceDeg, Range::aboveUpTo(0, 180));
   v("waypointReached", c.waypointReached, Range::aboveUpTo(0, 100));
   v("homingRange", c.homingRange, Range::within(0, 100));

@@ -22,24 +22,15 @@ EpisodeRunner::EpisodeRunner(sim::Simulator& sim, const RunnerConfig& config)
     : sim_(sim),
       config_(checked(config)),
       actuation_(sim.config().actuation),
-      mapBuilder_(config.map),
+      mapBuilder_(config.map, sim.config().actions()),
       controller_(config.controller) {
   sim::TaskConfig targets = config_.targets;
   targets.numTargets = numTargets(config_.task);
   targets.successRadius = config_.targets.successRadius;
   factory_ = std::make_unique<sim::EpisodeFactory>(targets, assets::FurnitureCatalog());
-  // The agent's stack assumes the commanded step sizes and camera height of this simulator.
-  const sim::SimConfig& sc = sim.config();
-  localization::LocalizerConfig lc = config_.localizer;
-  lc.condition = config_.condition;
-  lc.forwardStep = config_.map.forwardStep = sc.actuation.forwardStep;
-  lc.turnDeg = config_.map.turnDeg = config_.controller.turnDeg = sc.actuation.turnDeg;
-  lc.cameraHeight = config_.map.cameraHeight = config_.map.freeSpace.cameraHeight =
-      sc.agent.cameraHeight;
-  config_.map.freeSpace.agentRadius = sc.agent.radius;
-  mapBuilder_.setConfig(config_.map);
-  controller_.setConfig(config_.controller);
-  localizer_ = std::make_unique<localization::Localizer>(lc);
+  // The agent's stack is given the action space of this simulator.
+  localizer_ = std::make_unique<localization::Localizer>(config_.localizer, config_.condition,
+                                                         sim.config().actions());
 }
 
 EpisodeRunner::~EpisodeRunner() = default;

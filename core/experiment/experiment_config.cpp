@@ -7,6 +7,8 @@
 #include <set>
 
 #include "core/common/check.h"
+#include "core/common/log.h"
+#include "core/experiment/retired_fields.h"
 
 namespace toponav::experiment {
 
@@ -183,8 +185,15 @@ void validate(const ExperimentConfig& c, const std::string& file) {
 ExperimentConfig loadExperimentConfig(const std::string& path, JsonReadContext& ctx) {
   ExperimentConfig c;
   ctx.file = path;
-  fromJson(readJsonFile(path), c, ctx);
+  Json j = readJsonFile(path);
+  const std::vector<RetiredField> retired = takeRetiredFields(j);
+  fromJson(j, c, ctx);
   validate(c, path);
+  // The cells' simulator is the default one at imageSize (cellSimConfig).
+  for (std::string& w : retiredFieldWarnings(retired, sim::SimConfig{}, c.runner.condition, path)) {
+    TOPONAV_LOG_WARN("{}", w);
+    ctx.warnings.push_back(std::move(w));
+  }
   return c;
 }
 

@@ -10,29 +10,15 @@ namespace toponav::localization {
 
 namespace {
 
-Motion commandedMotion(Action a, const LocalizerConfig& c) {
-  switch (a) {
-    case Action::MoveForward:
-      return {c.forwardStep, 0.0};
-    case Action::TurnLeft:
-      return {0.0, deg2rad(c.turnDeg)};
-    case Action::TurnRight:
-      return {0.0, -deg2rad(c.turnDeg)};
-    case Action::Found:
-      return {};
-  }
-  return {};
-}
-
 /// Camera frame (x right, y down, z forward) to the agent's Pose2-local ground plane
 /// (x right, z backward).
 Vec2 groundLocal(const double cam[3]) { return {cam[0], -cam[2]}; }
 
 bool usesVision(PoseCondition c) { return usesFilterUpdate(c) || c == PoseCondition::NoEkf; }
 
-EkfConfig effectiveEkf(const LocalizerConfig& c) {
+EkfConfig effectiveEkf(const LocalizerConfig& c, PoseCondition condition) {
   EkfConfig e = c.ekf;
-  if (c.condition == PoseCondition::FullPlus) e.bumpSensor = true;
+  if (condition == PoseCondition::FullPlus) e.bumpSensor = true;
   return e;
 }
 
@@ -45,9 +31,12 @@ const LocalizerConfig& checked(const LocalizerConfig& c) {
 }
 }  // namespace
 
-Localizer::Localizer(const LocalizerConfig& config)
+Localizer::Localizer(const LocalizerConfig& config, PoseCondition condition,
+                     const ActionSpace& actions)
     : config_(checked(config)),
-      filter_(makePoseFilter(config.filter, effectiveEkf(config))),
+      condition_(condition),
+      actions_(actions),
+      filter_(makePoseFilter(config.filter, effectiveEkf(config, condition))),
       orb_(config.orb),
       bank_(config.orb),
       gate_(config.gate),
@@ -61,15 +50,15 @@ Localizer::~Localizer() = default;
 void Localizer::setConfig(const LocalizerConfig& c) {
   checkRanges(c, "localizer");
   if (c.filter != config_.filter) {  // a new kind of filter takes over the belief
-    auto f = makePoseFilter(c.filter, effectiveEkf(c));
+    auto f = makePoseFilter(c.filter, effectiveEkf(c, condition_));
     f->reset(filter_->pose(), filter_->covariance());
     filter_ = std::move(f);
   }
   config_ = c;
-  filter_->setConfig(effectiveEkf(c));
+  filter_->setConfig(effectiveEkf(c, condition_));
   recovery_.setConfig(c.recovery);
   MapWriteGateConfig g = c.gate;
-  g.alwaysOpen = g.alwaysOpen || !usesVision(c.condition);
+  g.alwaysOpen = g.alwaysOpen || !usesVision(condition_);
   gate_.setConfig(g);
 }
 
@@ -94,8 +83,8 @@ const LocalizationStep& Localizer::step(Action commanded, const Observation& obs
                                         const Pose2* truth) {
   ++frame_;
   LocalizationStep s;
-  const Motion m = commandedMotion(commanded, config_);
-  switch (config_.condition) {
+  const Motion m{actions_.forward(commanded), actions_.turn(commanded)};
+  switch (condition_) {
     case PoseCondition::GtPose:
       TOPONAV_ASSERT_MSG(truth, "GT-Pose needs the true pose");
       s.estimate = *truth;
@@ -113,11 +102,11 @@ const LocalizationStep& Localizer::step(Action commanded, const Observation& obs
       break;
   }
   last_ = s;
-  if (usesVision(config_.condition)) measure(obs);
+  if (usesVision(condition_)) measure(obs);
   gate_.update(last_.accepted || last_.recovered, last_.covariance);
   last_.trustworthy = gate_.open();
   // Extend the banks only while the pose is trustworthy (anchors are never moved later).
-  if (usesVision(config_.condition) && gate_.open()) extendBanks();
+  if (usesVision(condition_) && gate_.open()) extendBanks();
   return last_;
 }
 
@@ -159,13 +148,13 @@ void Localizer::measure(const Observation& obs) {
     last_.measured = true;
     last_.measurement = k.pose;
     last_.rmsResidual = k.rmsResidual;
-    if (usesFilterUpdate(config_.condition)) {
+    if (usesFilterUpdate(condition_)) {
       const Pose2 before = filter_->pose();
       const Eigen::Matrix3d beforeCov = filter_->covariance();
       const UpdateResult u = filter_->update(k.pose, k.covariance);
       last_.accepted = u.accepted;
       last_.mahalanobis2 = u.mahalanobis2;
-      if (config_.condition == PoseCondition::FullPlus) {
+      if (condition_ == PoseCondition::FullPlus) {
         if (u.accepted) {
           recovery_.accepted();
         } else if (recovery_.rejected({frame_, before, beforeCov, k.pose, k.covariance, k.matches,
@@ -194,7 +183,7 @@ void Localizer::extendBanks() {
     Anchor a;
     a.descriptor = kps[i].descriptor;
     a.map[0] = w.x;
-    a.map[1] = config_.cameraHeight - kps[i].camera[1];
+    a.map[1] = actions_.cameraHeight - kps[i].camera[1];
     a.map[2] = w.z;
     a.created = frame_;
     fresh[kps[i].object].push_back(a);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/common/action.h"
+#include "core/common/action_space.h"
 #include "core/common/json_util.h"
 #include "core/common/observation.h"
 #include "core/common/pose2.h"
@@ -33,12 +34,10 @@ inline bool usesFilterUpdate(PoseCondition c) {
   return c == PoseCondition::Full || c == PoseCondition::FullPlus;
 }
 
+/// The localizer's own parameters. The condition and the action space (step sizes, camera
+/// height) are given beside it: they are the run's, not the localizer's to tune.
 struct LocalizerConfig {
-  PoseCondition condition = PoseCondition::Full;
   FilterKind filter = FilterKind::Ekf;  ///< the pose filter of Full, Full-Plus and Motion-Only
-  double forwardStep = 0.25;   ///< metres, the commanded forward step the motion model assumes
-  double turnDeg = 10.0;       ///< degrees, the commanded turn
-  double cameraHeight = 1.25;  ///< metres, for the anchors' height
   OrbConfig orb;
   KabschConfig kabsch;
   EkfConfig ekf;  ///< the filter's noise and gate; Full-Plus turns bumpSensor on
@@ -47,11 +46,7 @@ struct LocalizerConfig {
 };
 template <class V>
 void describe(V& v, LocalizerConfig& c) {
-  v("condition", c.condition);
   v("filter", c.filter);
-  v("forwardStep", c.forwardStep, Range::aboveUpTo(0, 10));
-  v("turnDeg", c.turnDeg, Range::aboveUpTo(0, 180));
-  v("cameraHeight", c.cameraHeight, Range::aboveUpTo(0, 10));
   v("orb", c.orb);
   v("kabsch", c.kabsch);
   v("ekf", c.ekf);
@@ -78,10 +73,16 @@ struct LocalizationStep {
 
 class Localizer {
  public:
-  explicit Localizer(const LocalizerConfig& config = {});
+  /// `actions`: the commanded steps the motion model predicts and the camera height of the
+  /// anchors.
+  explicit Localizer(const LocalizerConfig& config = {},
+                     PoseCondition condition = PoseCondition::Full,
+                     const ActionSpace& actions = {});
   ~Localizer();
 
   const LocalizerConfig& config() const { return config_; }
+  PoseCondition condition() const { return condition_; }
+  const ActionSpace& actions() const { return actions_; }
   /// Live tuning: EKF, Kabsch and gate parameters apply from the next step.
   void setConfig(const LocalizerConfig& config);
 
@@ -109,6 +110,8 @@ class Localizer {
   void extendBanks();
 
   LocalizerConfig config_;
+  PoseCondition condition_;
+  ActionSpace actions_;
   std::unique_ptr<PoseFilter> filter_;
   OrbExtractor orb_;
   LandmarkBank bank_;

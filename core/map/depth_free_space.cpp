@@ -20,8 +20,12 @@ namespace toponav::map {
 // z forward) is (a z, z) and its height cameraHeight - b z.
 
 DepthFreeSpace::DepthFreeSpace(const Observation& obs, const Pose2& cameraPose,
-                               const DepthFreeSpaceConfig& config)
-    : obs_(obs), pose_(cameraPose), config_(config) {}
+                               const DepthFreeSpaceConfig& config, const ActionSpace& actions)
+    : obs_(obs),
+      pose_(cameraPose),
+      config_(config),
+      cameraHeight_(actions.cameraHeight),
+      agentRadius_(actions.agentRadius) {}
 
 bool DepthFreeSpace::clear(const Vec2& from, const Vec2& to) const {
   TOPONAV_ASSERT_MSG(std::hypot(from.x - pose_.x(), from.z - pose_.z()) < 1e-6,
@@ -38,7 +42,7 @@ bool DepthFreeSpace::clear(const Vec2& from, const Vec2& to) const {
   if (tz <= 0.0 || d < config_.minDistance) return false;
   const double dirX = tx / d, dirZ = tz / d;  // along the segment
   const double perpX = dirZ, perpZ = -dirX;   // across it, to its right
-  const double r = config_.agentRadius;
+  const double r = agentRadius_;
 
   // The body's far edges must be in view, or the agent cannot tell.
   const double ex[2] = {tx + r * perpX, tx - r * perpX};
@@ -52,7 +56,7 @@ bool DepthFreeSpace::clear(const Vec2& from, const Vec2& to) const {
   }
   if (uMin < -0.5 || uMax > w - 0.5) return false;
 
-  const double camH = config_.cameraHeight;
+  const double camH = cameraHeight_;
   const double below = camH - config_.floorClearance;  // drop to the bottom face, metres
   const double above = config_.agentHeight - camH;     // rise to the top face, metres
   // Per column: where its vertical fan leaves the box through the far end or a side, and the

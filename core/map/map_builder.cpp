@@ -17,7 +17,8 @@ bool positioned(const perception::ObjectObservation& o, double maxDepth) {
 
 }  // namespace
 
-MapBuilder::MapBuilder(const MapBuilderConfig& config) : config_(config), map_(config.map) {}
+MapBuilder::MapBuilder(const MapBuilderConfig& config, const ActionSpace& actions)
+    : config_(config), actions_(actions), map_(config.map) {}
 
 void MapBuilder::setConfig(const MapBuilderConfig& c) {
   config_ = c;
@@ -38,20 +39,8 @@ Vec3 MapBuilder::toMapFrame(const Pose2& pose, double cameraHeight, const double
 }
 
 void MapBuilder::carryPending(Action commanded) {
-  Pose2 motion;  // the agent's new frame in its old one, as commanded (no noise)
-  switch (commanded) {
-    case Action::MoveForward:
-      motion = Pose2().moved(config_.forwardStep);
-      break;
-    case Action::TurnLeft:
-      motion = Pose2(0.0, 0.0, deg2rad(config_.turnDeg));
-      break;
-    case Action::TurnRight:
-      motion = Pose2(0.0, 0.0, -deg2rad(config_.turnDeg));
-      break;
-    case Action::Found:
-      return;
-  }
+  if (commanded == Action::Found) return;
+  const Pose2 motion = actions_.motion(commanded);  // the new frame in the old, as commanded
   const Pose2 inv = motion.inverse();
   for (Pending& p : pending_) p.cameraInAgent = inv * p.cameraInAgent;
 }
@@ -62,7 +51,7 @@ int MapBuilder::releasePending(const Pose2& estimate) {
     if (map_.knows(p.id)) {
       map_.updateKnownObject(p.id, std::move(p.patch), p.node);
     } else {
-      const Vec3 pos = toMapFrame(estimate * p.cameraInAgent, config_.cameraHeight, p.camPoint);
+      const Vec3 pos = toMapFrame(estimate * p.cameraInAgent, actions_.cameraHeight, p.camPoint);
       written += map_.writeObject(p.id, pos, std::move(p.patch), p.node, p.step) ? 1 : 0;
     }
   }
@@ -78,7 +67,7 @@ MapUpdate MapBuilder::update(int step, Action commanded, const Pose2& estimate, 
 
   const int before = map_.nodeCount();
   if (config_.seenEdges) {
-    const DepthFreeSpace view(obs, estimate, config_.freeSpace);
+    const DepthFreeSpace view(obs, estimate, config_.freeSpace, actions_);
     out.node = map_.addPose(estimate, step, &view);
   } else {
     out.node = map_.addPose(estimate, step, nullptr);
@@ -90,7 +79,7 @@ MapUpdate MapBuilder::update(int step, Action commanded, const Pose2& estimate, 
     // sighting of the same id then only adds its patch and node.
     for (const auto& o : objects) {
       if (positioned(o, config_.maxObjectDepth)) {
-        const Vec3 pos = toMapFrame(estimate, config_.cameraHeight, o.point);
+        const Vec3 pos = toMapFrame(estimate, actions_.cameraHeight, o.point);
         out.objectsWritten += map_.writeObject(o.id, pos, patchOf(o, step), out.node, step) ? 1 : 0;
       } else if (map_.knows(o.id)) {
         map_.updateKnownObject(o.id, patchOf(o, step), out.node);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/common/action.h"
+#include "core/common/action_space.h"
 #include "core/common/json_util.h"
 #include "core/common/observation.h"
 #include "core/common/pose2.h"
@@ -20,12 +21,11 @@
 
 namespace toponav::map {
 
+/// The map builder's own parameters; the camera height and the commanded steps (which carry
+/// pending sightings) come from the action space.
 struct MapBuilderConfig {
   MapConfig map;
   DepthFreeSpaceConfig freeSpace;
-  double cameraHeight = 1.25;   ///< metres, camera above the floor
-  double forwardStep = 0.25;    ///< metres, commanded forward step (carries pending sightings)
-  double turnDeg = 10.0;        ///< degrees, commanded turn
   double maxObjectDepth = 5.0;  ///< metres; farther sightings give no position (too coarse)
   int pendingCapacity = 256;    ///< queued sightings while the gate is closed
   bool seenEdges = true;        ///< link nearby nodes the depth image shows free
@@ -34,9 +34,6 @@ template <class V>
 void describe(V& v, MapBuilderConfig& c) {
   v("map", c.map);
   v("freeSpace", c.freeSpace);
-  v("cameraHeight", c.cameraHeight, Range::aboveUpTo(0, 5));
-  v("forwardStep", c.forwardStep, Range::aboveUpTo(0, 5));
-  v("turnDeg", c.turnDeg, Range::aboveUpTo(0, 180));
   v("maxObjectDepth", c.maxObjectDepth, Range::within(0, 100));
   v("pendingCapacity", c.pendingCapacity, Range::within(0, 100000));
   v("seenEdges", c.seenEdges);
@@ -53,8 +50,9 @@ struct MapUpdate {
 
 class MapBuilder {
  public:
-  explicit MapBuilder(const MapBuilderConfig& config = {});
+  explicit MapBuilder(const MapBuilderConfig& config = {}, const ActionSpace& actions = {});
   const MapBuilderConfig& config() const { return config_; }
+  const ActionSpace& actions() const { return actions_; }
   void setConfig(const MapBuilderConfig& c);
 
   void reset();  ///< empty map and queue
@@ -86,6 +84,7 @@ class MapBuilder {
   int releasePending(const Pose2& estimate);
 
   MapBuilderConfig config_;
+  ActionSpace actions_;
   TopologicalMap map_;
   std::vector<Pending> pending_;
 };

@@ -4,6 +4,7 @@
 
 #include "core/common/files.h"
 #include "core/common/log.h"
+#include "core/experiment/retired_fields.h"
 
 namespace toponav::session {
 
@@ -38,41 +39,6 @@ void validate(const Session& s, const std::string& file) {
   }
 }
 
-/// The copies of the simulator's step sizes, camera, radius and height that the episode runner
-/// and the simulator overwrite with the originals: a value that differs changes nothing, so say
-/// so. Not named, because every saved session holds their defaults: the condition in
-/// runner.localizer, and the target counts in runner.targets and training.dqn.network, which
-/// the task overwrites (a saved 3-target session holds 1 there).
-std::vector<std::string> ignoredCopies(const Session& s, const std::string& file) {
-  std::vector<std::string> out;
-  auto check = [&](const char* copy, double value, const char* original, double used) {
-    if (value != used)
-      out.push_back(filePrefix(file) + copy + ": " + formatNumber(value) +
-                    " is ignored; the agent's stack uses " + original + " (" + formatNumber(used) +
-                    ")");
-  };
-  const auto& r = s.runner;
-  const auto& a = s.sim.actuation;
-  check("runner.localizer.forwardStep", r.localizer.forwardStep, "sim.actuation.forwardStep",
-        a.forwardStep);
-  check("runner.map.forwardStep", r.map.forwardStep, "sim.actuation.forwardStep", a.forwardStep);
-  check("runner.localizer.turnDeg", r.localizer.turnDeg, "sim.actuation.turnDeg", a.turnDeg);
-  check("runner.map.turnDeg", r.map.turnDeg, "sim.actuation.turnDeg", a.turnDeg);
-  check("runner.controller.turnDeg", r.controller.turnDeg, "sim.actuation.turnDeg", a.turnDeg);
-  const double cam = s.sim.agent.cameraHeight;
-  check("runner.localizer.cameraHeight", r.localizer.cameraHeight, "sim.agent.cameraHeight", cam);
-  check("runner.map.cameraHeight", r.map.cameraHeight, "sim.agent.cameraHeight", cam);
-  check("runner.map.freeSpace.cameraHeight", r.map.freeSpace.cameraHeight, "sim.agent.cameraHeight",
-        cam);
-  check("runner.map.freeSpace.agentRadius", r.map.freeSpace.agentRadius, "sim.agent.radius",
-        s.sim.agent.radius);
-  check("sim.navGrid.agentRadius", s.sim.navGrid.agentRadius, "sim.agent.radius",
-        s.sim.agent.radius);
-  check("sim.navGrid.agentHeight", s.sim.navGrid.agentHeight, "sim.agent.height",
-        s.sim.agent.height);
-  return out;
-}
-
 }  // namespace
 
 bool isScenePath(const std::string& scene) {
@@ -88,7 +54,7 @@ std::string resolveSessionPath(const std::string& sessionFile, const std::string
 }
 
 LoadedSession parseSession(const std::string& text, const std::string& file) {
-  const Json j = parseJson(text, file);
+  Json j = parseJson(text, file);
   if (!j.is_object()) throw LoadError(file, "", "a session is a JSON object");
   const auto schema = j.find("schema");
   if (schema == j.end())
@@ -107,10 +73,12 @@ LoadedSession parseSession(const std::string& text, const std::string& file) {
   out.file = file;
   JsonReadContext ctx;
   ctx.file = file;
+  const std::vector<experiment::RetiredField> retired = experiment::takeRetiredFields(j);
   fromJson(j, out.session, ctx);
   out.warnings = std::move(ctx.warnings);
   validate(out.session, file);
-  for (std::string& w : ignoredCopies(out.session, file)) {
+  for (std::string& w : experiment::retiredFieldWarnings(retired, out.session.sim,
+                                                         out.session.runner.condition, file)) {
     TOPONAV_LOG_WARN("{}", w);
     out.warnings.push_back(std::move(w));
   }

@@ -40,11 +40,12 @@ bool nearOutline(const Vec2& p, const std::vector<Vec2>& poly, double margin) {
 
 }  // namespace
 
-NavGrid::NavGrid(const assets::Scene& scene, const NavGridConfig& config) : config_(config) {
+NavGrid::NavGrid(const assets::Scene& scene, const NavGridConfig& config, const AgentConfig& agent)
+    : config_(config), agentRadius_(agent.radius), agentHeight_(agent.height) {
   if (!(config_.cellSize > 0.0))
     throw LoadError({}, "cellSize", "must be > 0, got " + std::to_string(config_.cellSize));
-  if (!(config_.agentRadius >= 0.0))
-    throw LoadError({}, "agentRadius", "must be >= 0, got " + std::to_string(config_.agentRadius));
+  if (!(agentRadius_ >= 0.0))
+    throw LoadError({}, "agent.radius", "must be >= 0, got " + std::to_string(agentRadius_));
   if (!(config_.roomMargin >= 0.0))
     throw LoadError({}, "roomMargin", "must be >= 0, got " + std::to_string(config_.roomMargin));
 
@@ -106,12 +107,11 @@ void NavGrid::rasteriseRooms(const assets::Scene& scene) {
 }
 
 void NavGrid::rasteriseObstacles(const std::vector<assets::SceneObject>& objects) {
-  const double r = config_.agentRadius, r2 = r * r;
+  const double r = agentRadius_, r2 = r * r;
   for (const auto& obj : objects)
     for (const auto& f : obj.collision) {
       // Same vertical rule as CollisionWorld: real overlap with the agent's [0, height].
-      if (!(std::min(f.yMin, f.yMax) < config_.agentHeight && std::max(f.yMin, f.yMax) > 0.0))
-        continue;
+      if (!(std::min(f.yMin, f.yMax) < agentHeight_ && std::max(f.yMin, f.yMax) > 0.0)) continue;
       const double c = std::cos(f.angle), s = std::sin(f.angle);
       const double ex = std::abs(c) * f.halfWidth + std::abs(s) * f.halfDepth + r;
       const double ez = std::abs(s) * f.halfWidth + std::abs(c) * f.halfDepth + r;

@@ -14,20 +14,19 @@
 #include "core/common/pose2.h"
 #include "core/common/range.h"
 #include "core/common/rng.h"
+#include "core/sim/agent.h"
 
 namespace toponav::sim {
 
+/// The grid's own parameters; the agent's radius (obstacles are inflated by it) and height
+/// (footprints above it do not block) come from its AgentConfig.
 struct NavGridConfig {
   double cellSize = 0.05;    ///< metres
-  double agentRadius = 0.1;  ///< metres, obstacles are inflated by this
-  double agentHeight = 1.5;  ///< metres, footprints above this do not block
   double roomMargin = 0.15;  ///< metres, cells this close to a room outline count as indoors
 };
 template <class V>
 void describe(V& v, NavGridConfig& c) {
   v("cellSize", c.cellSize, Range::aboveUpTo(0, 2));
-  v("agentRadius", c.agentRadius, Range::within(0, 2));
-  v("agentHeight", c.agentHeight, Range::aboveUpTo(0, 5));
   v("roomMargin", c.roomMargin, Range::within(0, 2));
 }
 
@@ -40,7 +39,8 @@ class NavGrid {
  public:
   static constexpr float kUnreachable = std::numeric_limits<float>::infinity();
 
-  explicit NavGrid(const assets::Scene& scene, const NavGridConfig& config = {});
+  explicit NavGrid(const assets::Scene& scene, const NavGridConfig& config = {},
+                   const AgentConfig& agent = {});
 
   const NavGridConfig& config() const { return config_; }
   int width() const { return width_; }
@@ -107,6 +107,7 @@ class NavGrid {
   static std::vector<float> toField(const std::vector<double>& dist);
 
   NavGridConfig config_;
+  double agentRadius_, agentHeight_;  ///< metres, from the AgentConfig
   int width_ = 0, height_ = 0;
   Vec2 origin_;
   std::vector<std::uint8_t> indoors_;             ///< per cell

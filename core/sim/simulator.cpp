@@ -39,10 +39,7 @@ Simulator::~Simulator() = default;
 void Simulator::build() {
   renderer_ = std::make_unique<Renderer>(scene_, config_.render);
   collision_ = CollisionWorld(scene_);
-  NavGridConfig g = config_.navGrid;
-  g.agentRadius = config_.agent.radius;
-  g.agentHeight = config_.agent.height;
-  navGrid_ = std::make_unique<NavGrid>(scene_, g);
+  navGrid_ = std::make_unique<NavGrid>(scene_, config_.navGrid, config_.agent);
   // Terraces without walls would let the agent walk off: fence the indoor region.
   const int fenceId = scene_.nextId();
   collision_.addObject(navGrid_->fenceObject(fenceId, config_.agent.height + 1.0));

@@ -8,6 +8,7 @@
 
 #include "core/assets/home_loader.h"
 #include "core/assets/scene.h"
+#include "core/common/action_space.h"
 #include "core/common/json_util.h"
 #include "core/common/observation.h"
 #include "core/common/rng.h"
@@ -25,6 +26,10 @@ struct SimConfig {
   AgentConfig agent;
   ActuationConfig actuation;
   NavGridConfig navGrid;
+  /// The action space this simulator executes: what the agent's stack is given.
+  ActionSpace actions() const {
+    return {actuation.forwardStep, actuation.turnDeg, agent.cameraHeight, agent.radius};
+  }
 };
 template <class V>
 void describe(V& v, SimConfig& c) {

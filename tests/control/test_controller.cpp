@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/common/action_space.h"
 #include "core/control/controller.h"
 
 using namespace toponav;
@@ -48,6 +49,7 @@ perception::ObjectObservation seen(const Pose2& pose, const Vec2& object) {
 
 struct Rig {
   ControllerConfig cfg;
+  ActionSpace actions;  // the steps the world executes
   map::TopologicalMap map;
   Controller ctl;
   World world;
@@ -78,7 +80,7 @@ struct Rig {
     if (visible) objects = {seen(world.pose, object)};
     const ControlInput in{world.pose, &world.obs, &objects, &map};
     const ControlStep s = ctl.next(in);
-    world.apply(s.action, cfg.turnDeg);
+    world.apply(s.action, actions.turnDeg);
     if (writePoses) map.addPose(world.pose, 0);
     return s;
   }
@@ -109,7 +111,7 @@ void expectGaveUp(const ControlStep& s, const std::string& reason) {
 }
 
 std::string rep(int n, char c) { return std::string(static_cast<std::size_t>(n), c); }
-int turnsFor(double deg, const ControllerConfig& c) { return int(std::lround(deg / c.turnDeg)); }
+int turnsFor(double deg, const ActionSpace& a) { return int(std::lround(deg / a.turnDeg)); }
 
 // A 64×64 frame, 90° HFOV, with the target's mask in columns [u0, u1) at one depth.
 Observation maskFrame(int u0, int u1, float depth) {
@@ -134,10 +136,10 @@ TEST(ControllerRoute, TurnsToFaceEachWaypointThenStepsAndSearchesAtTheGoal) {
   r.chain({{-1, -1}, {0, -1}, {0, 0}});
   r.target({-2, -1}, {0});
   // Facing 3 turns to the left of the first waypoint: 3 right turns bring it dead ahead.
-  r.start(Pose2(0, 0, deg2rad(3 * r.cfg.turnDeg)));
+  r.start(Pose2(0, 0, deg2rad(3 * r.actions.turnDeg)));
   const int leg = int(std::lround(1.0 / kStep));
   const std::string expected =
-      rep(3, 'R') + rep(leg, 'F') + rep(turnsFor(90, r.cfg), 'L') + rep(leg, 'F');
+      rep(3, 'R') + rep(leg, 'F') + rep(turnsFor(90, r.actions), 'L') + rep(leg, 'F');
   EXPECT_EQ(r.run(int(expected.size())), expected);
   EXPECT_EQ(r.ctl.route(), (std::vector<int>{2, 1, 0}));
   EXPECT_NEAR(r.world.pose.x(), -1.0, 1e-9);
@@ -258,7 +260,7 @@ TEST(ControllerHoming, TurnsTowardsTheMaskSideAndArrivesWithinArriveDistance) {
 TEST(ControllerHoming, ClosedLoopCentresAdvancesArrivesThenLooksAround) {
   Rig r;
   r.chain({{0, 0}});
-  const double d0 = 2.0, b0 = deg2rad(4 * r.cfg.turnDeg);  // 4 turns to the left of ahead
+  const double d0 = 2.0, b0 = deg2rad(4 * r.actions.turnDeg);  // 4 turns to the left of ahead
   ASSERT_LE(d0, r.cfg.homingRange);
   r.target({-d0 * std::sin(b0), -d0 * std::cos(b0)}, {0});
   r.visible = true;

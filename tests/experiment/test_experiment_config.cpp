@@ -157,3 +157,20 @@ TEST(ExperimentConfig, ShippedConfigsLoadWithoutWarnings) {
   ASSERT_EQ(tt.size(), 6u);
   for (const Cell& c : tt) EXPECT_EQ(c.trainEpisodes, 100) << c.name;
 }
+
+// An experiment.json written before the action space had one source (docs/results/lite-v2
+// holds one) still loads: its copies are taken out, and only one that disagrees is named.
+TEST(ExperimentConfig, AnOldConfigsActionSpaceCopiesLoadAndADisagreeingOneIsNamed) {
+  JsonReadContext ctx;
+  loadExperimentConfig("docs/results/lite-v2/experiment.json", ctx);
+  EXPECT_TRUE(ctx.warnings.empty()) << ctx.warnings.front();
+  const std::string path = writeTemp(
+      "toponav_old_experiment.json",
+      R"({"runner": {"localizer": {"cameraHeight": 1.25}, "map": {"forwardStep": 0.5}}})");
+  JsonReadContext old;
+  loadExperimentConfig(path, old);
+  ASSERT_EQ(old.warnings.size(), 1u);
+  EXPECT_EQ(old.warnings[0], path +
+                                 ": runner.map.forwardStep: 0.5 is no longer read; the run uses "
+                                 "sim.actuation.forwardStep (0.25)");
+}

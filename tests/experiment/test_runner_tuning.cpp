@@ -49,7 +49,7 @@ TEST(RunnerTuning, ActuationAndLocalizerChangesApplyFromTheNextStep) {
   localization::MapWriteGateConfig gate;
   gate.maxStepsSinceAccepted = 7;
   runner.setLocalizerTuning(ekf, kabsch, gate);
-  EXPECT_EQ(runner.localizer().config().condition, localization::PoseCondition::MotionOnly);
+  EXPECT_EQ(runner.localizer().condition(), localization::PoseCondition::MotionOnly);
   EXPECT_DOUBLE_EQ(runner.localizer().config().kabsch.sigmaFloor, 0.2);
   EXPECT_EQ(runner.localizer().gate().config().maxStepsSinceAccepted, 7);
   EXPECT_TRUE(runner.localizer().gate().config().alwaysOpen);  // no vision: stays open

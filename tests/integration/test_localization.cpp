@@ -50,9 +50,7 @@ Errors run(localization::PoseCondition condition, const fs::path& home) {
   sim::Simulator s(sc);
   const Pose2 start(3.0, 4.2, 0.0);  // facing -z, toward box A
   s.reset(start, 4242);
-  localization::LocalizerConfig lc;
-  lc.condition = condition;
-  localization::Localizer loc(lc);
+  localization::Localizer loc({}, condition, sc.actions());
   loc.observeStart(s.observation());
   // A loop: 6 steps forward, 9 turns left (90°), four times, repeated.
   std::string pattern;
@@ -90,9 +88,7 @@ Kidnap kidnapped(localization::PoseCondition condition, const fs::path& home, in
   sim::Simulator s(sc);
   const Pose2 start(3.0, 4.2, 0.0);
   s.reset(start, 4242);
-  localization::LocalizerConfig lc;
-  lc.condition = condition;
-  localization::Localizer loc(lc);
+  localization::Localizer loc({}, condition, sc.actions());
   loc.observeStart(s.observation());
   std::string pattern;
   for (int side = 0; side < 4; ++side) pattern += "FFFFFFLLLLLLLLL";

@@ -51,7 +51,6 @@ Observation blankView() {
 
 LocalizerConfig motionOnly(double forwardSd) {
   LocalizerConfig c;
-  c.condition = PoseCondition::MotionOnly;
   c.ekf.noiseInflation = 1.0;
   c.ekf.forwardSd = forwardSd;
   c.ekf.slipSd = 0.0;
@@ -63,7 +62,7 @@ LocalizerConfig motionOnly(double forwardSd) {
 }  // namespace
 
 TEST(LocalizerTuning, ProcessNoiseChangeAppliesFromTheNextStep) {
-  Localizer loc(motionOnly(0.02));
+  Localizer loc(motionOnly(0.02), PoseCondition::MotionOnly);
   const Observation none;
   loc.observeStart(none);
   // At ψ = 0 a forward step moves along −z: its variance lands in P(z, z) only.

@@ -59,8 +59,7 @@ TEST(PoseFilter, KindIsAConfigFieldThatRoundTrips) {
 
 TEST(PoseFilter, LiveTuningReachesTheFilter) {
   LocalizerConfig c;
-  c.condition = PoseCondition::MotionOnly;
-  Localizer loc(c);
+  Localizer loc(c, PoseCondition::MotionOnly);
   Observation o;
   o.intrinsics = Intrinsics::fromHfov(16, 16, deg2rad(90));
   o.rgb.assign(16 * 16 * 3, 0);

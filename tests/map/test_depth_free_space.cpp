@@ -111,7 +111,7 @@ TEST(DepthFreeSpace, LeftAndRightFollowThePoseConvention) {
 }
 
 TEST(DepthFreeSpace, AnObstacleAtTheBodysEdgeBlocks) {
-  const double r = DepthFreeSpaceConfig().agentRadius;
+  const double r = ActionSpace().agentRadius;
   // Thin poles 0.6 m ahead on the way to a node 1.0 m ahead: one just inside the body's
   // half-width, one just outside it.
   const Box inside{r - 0.05, r - 0.01, 0.6, 0.64, 1.0};
@@ -154,8 +154,6 @@ TEST(DepthFreeSpace, FloorClearanceAndBodyHeightBoundTheTestedVolume) {
 
 TEST(DepthFreeSpace, ConfigRoundTripsThroughJson) {
   DepthFreeSpaceConfig c;
-  c.cameraHeight = 0.9;
-  c.agentRadius = 0.2;
   c.agentHeight = 1.1;
   c.margin = 0.05;
   c.minDistance = 0.4;
@@ -165,8 +163,6 @@ TEST(DepthFreeSpace, ConfigRoundTripsThroughJson) {
   JsonReadContext ctx;
   fromJson(j, back, ctx);
   EXPECT_TRUE(ctx.warnings.empty());
-  EXPECT_EQ(back.cameraHeight, c.cameraHeight);
-  EXPECT_EQ(back.agentRadius, c.agentRadius);
   EXPECT_EQ(back.agentHeight, c.agentHeight);
   EXPECT_EQ(back.margin, c.margin);
   EXPECT_EQ(back.minDistance, c.minDistance);

@@ -208,11 +208,7 @@ TEST(MapBuilder, ConfigRoundTripsThroughJson) {
   MapBuilderConfig c;
   c.map.linkRadius = 1.2;
   c.map.maxPatches = 3;
-  c.freeSpace.agentRadius = 0.25;
   c.freeSpace.margin = 0.2;
-  c.cameraHeight = 0.8;
-  c.forwardStep = 0.3;
-  c.turnDeg = 15.0;
   c.maxObjectDepth = 4.0;
   c.pendingCapacity = 12;
   c.seenEdges = false;
@@ -223,11 +219,7 @@ TEST(MapBuilder, ConfigRoundTripsThroughJson) {
   EXPECT_TRUE(ctx.warnings.empty());
   EXPECT_EQ(back.map.linkRadius, 1.2);
   EXPECT_EQ(back.map.maxPatches, 3);
-  EXPECT_EQ(back.freeSpace.agentRadius, 0.25);
   EXPECT_EQ(back.freeSpace.margin, 0.2);
-  EXPECT_EQ(back.cameraHeight, 0.8);
-  EXPECT_EQ(back.forwardStep, 0.3);
-  EXPECT_EQ(back.turnDeg, 15.0);
   EXPECT_EQ(back.maxObjectDepth, 4.0);
   EXPECT_EQ(back.pendingCapacity, 12);
   EXPECT_FALSE(back.seenEdges);

@@ -3,7 +3,8 @@
 // training.* the rows of a 2-episode training) or is reported as ignored at load; a field that
 // does neither must be on the list of fields this run does not exercise (issue: one source, "a
 // session field that is ignored"). Found this way: sim.navGrid.agentRadius and agentHeight
-// (the simulator takes them from the agent), now reported.
+// (the simulator took them from the agent); they and the other copies of the action space are
+// no longer session fields (core/experiment/retired_fields.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -174,29 +174,43 @@ TEST(SessionFile, InitialTuningComesFromTheConfigs) {
   EXPECT_EQ(toJson(initialTuning(s).gate), toJson(t.gate));
 }
 
-TEST(SessionFile, ACopyTheRunnerOverwritesIsNamedAsIgnored) {
-  // runner.localizer.forwardStep is a copy of sim.actuation.forwardStep: editing it alone changes
-  // nothing, and the load says so.
+TEST(SessionFile, AnOldFilesCopiesOfTheActionSpaceAreFoldedInAndNamedWhenTheyDisagree) {
+  // Sessions saved before the action space had one source hold copies of the step sizes, camera
+  // height, radius and condition in the runner's parts and the nav grid. They load without an
+  // "unknown field" warning; a copy that disagrees with the value the run uses is named (it
+  // never changed a run: the runner overwrote it).
   const LoadedSession s = parseSession(
-      R"({"schema": 1, "runner": {"localizer": {"forwardStep": 0.3}, "controller": {"turnDeg": 15}}})",
+      R"({"schema": 1, "runner": {"localizer": {"forwardStep": 0.3, "turnDeg": 10,
+          "condition": "full"}, "controller": {"turnDeg": 15}}})",
       "c.json");
   ASSERT_EQ(s.warnings.size(), 2u);
   EXPECT_EQ(s.warnings[0],
-            "c.json: runner.localizer.forwardStep: 0.3 is ignored; the agent's stack uses "
+            "c.json: runner.localizer.forwardStep: 0.3 is no longer read; the run uses "
             "sim.actuation.forwardStep (0.25)");
-  EXPECT_NE(s.warnings[1].find("runner.controller.turnDeg: 15 is ignored"), std::string::npos);
-  // Changing the original changes what the stack uses: the copies' old values are then named.
-  const LoadedSession t =
-      parseSession(R"({"schema": 1, "sim": {"actuation": {"turnDeg": 15}}})", "t");
-  EXPECT_EQ(t.warnings.size(), 3u);  // localizer, map and controller copies of turnDeg
-  EXPECT_TRUE(parseSession(R"({"schema": 1})", "d").warnings.empty());
-  // The simulator takes the nav grid's radius and height from the agent: those copies were
-  // overwritten without a word.
+  EXPECT_NE(s.warnings[1].find("runner.controller.turnDeg: 15 is no longer read"),
+            std::string::npos);
+  // Copies that agree with their source, as every saved session's do, load silently.
+  const LoadedSession t = parseSession(
+      R"({"schema": 1, "sim": {"actuation": {"turnDeg": 15}, "navGrid": {"agentHeight": 1.5}},
+          "runner": {"condition": "no-ekf", "localizer": {"turnDeg": 15, "condition": "no-ekf"},
+          "map": {"turnDeg": 15, "freeSpace": {"agentRadius": 0.1}}}})",
+      "t");
+  EXPECT_TRUE(t.warnings.empty()) << t.warnings.front();
+  EXPECT_DOUBLE_EQ(t.session.sim.actions().turnDeg, 15);
   const LoadedSession u = parseSession(
-      R"({"schema": 1, "sim": {"navGrid": {"agentRadius": 0.3, "agentHeight": 1}}})", "u.json");
+      R"({"schema": 1, "sim": {"navGrid": {"agentRadius": 0.3}},
+          "runner": {"localizer": {"condition": "gt-pose"}}})",
+      "u.json");
   ASSERT_EQ(u.warnings.size(), 2u);
   EXPECT_EQ(u.warnings[0],
-            "u.json: sim.navGrid.agentRadius: 0.3 is ignored; the agent's stack uses "
+            "u.json: runner.localizer.condition: \"gt-pose\" is no longer read; the run uses "
+            "runner.condition (\"full\")");
+  EXPECT_EQ(u.warnings[1],
+            "u.json: sim.navGrid.agentRadius: 0.3 is no longer read; the run uses "
             "sim.agent.radius (0.1)");
-  EXPECT_NE(u.warnings[1].find("sim.navGrid.agentHeight: 1 is ignored"), std::string::npos);
+  // A saved session holds each of them once, at its source.
+  const std::string saved = sessionToJson(u.session).dump();
+  for (const char* gone : {"agentRadius", "forwardStep\":0.25,\"turnDeg\":10.0,\"cameraHeight"})
+    EXPECT_EQ(saved.find(gone), std::string::npos) << gone;
+  EXPECT_EQ(sessionToJson(u.session)["sim"]["agent"]["radius"], 0.1);
 }

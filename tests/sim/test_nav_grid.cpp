@@ -284,9 +284,9 @@ TEST(NavGrid, FootprintsAboveTheAgentDoNotBlock) {
   const NavGrid g(s);
   EXPECT_TRUE(g.navigable(Vec2{0.75, 0.75}));
   EXPECT_FALSE(g.navigable(Vec2{2.25, 2.25}));
-  NavGridConfig tall;
-  tall.agentHeight = 1.8;
-  EXPECT_FALSE(NavGrid(s, tall).navigable(Vec2{0.75, 0.75}));
+  AgentConfig tall;
+  tall.height = 1.8;
+  EXPECT_FALSE(NavGrid(s, {}, tall).navigable(Vec2{0.75, 0.75}));
 }
 
 TEST(NavGrid, FenceKeepsTheAgentInARoomWithoutWalls) {
@@ -336,15 +336,11 @@ TEST(NavGrid, SceneWithoutRoomsIsEmpty) {
 TEST(NavGridConfigs, JsonRoundTripAndBadValues) {
   NavGridConfig c;
   c.cellSize = 0.1;
-  c.agentRadius = 0.2;
-  c.agentHeight = 1.1;
   c.roomMargin = 0.05;
   NavGridConfig d;
   JsonReadContext ctx;
   fromJson(toJson(c), d, ctx);
   EXPECT_EQ(d.cellSize, c.cellSize);
-  EXPECT_EQ(d.agentRadius, c.agentRadius);
-  EXPECT_EQ(d.agentHeight, c.agentHeight);
   EXPECT_EQ(d.roomMargin, c.roomMargin);
   EXPECT_TRUE(ctx.warnings.empty());
   NavGridConfig zero;
