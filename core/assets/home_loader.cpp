@@ -227,6 +227,7 @@ class SceneBuilder {
   }
 
   void buildRoomSurfaces() {
+    std::uint64_t budget = kTriangulationBudget;
     for (std::size_t i = 0; i < home_.rooms.size(); ++i) {
       const XmlRoom& r = home_.rooms[i];
       if (r.points.size() > kMaxFaceVertices) {  // ear clipping is quadratic in the points
@@ -235,7 +236,13 @@ class SceneBuilder {
                     "; no floor or ceiling");
         continue;
       }
-      const auto tris = triangulatePolygon(r.points);
+      const auto tris = triangulatePolygon(r.points, &budget);
+      if (tris.empty() && budget == 0) {
+        table_.warn(r.where + ": room outline of " + std::to_string(r.points.size()) +
+                    " points too complex to triangulate within the home's budget of " +
+                    std::to_string(kTriangulationBudget) + " tests; no floor or ceiling");
+        continue;
+      }
       if (tris.empty()) {
         if (r.points.size() >= 3 || r.floorVisible || r.ceilingVisible)
           table_.warn(r.where + ": room outline has no area; no floor or ceiling");

@@ -1,6 +1,7 @@
 #include "core/assets/polygon.h"
 
 #include <cmath>
+#include <cstdint>
 
 namespace toponav::assets {
 
@@ -37,7 +38,15 @@ double cross2(const Vec2& a, const Vec2& b, const Vec2& c) {
   return (b.x - a.x) * (c.z - a.z) - (b.z - a.z) * (c.x - a.x);
 }
 
-std::vector<std::array<int, 3>> triangulatePolygon(const std::vector<Vec2>& poly) {
+std::vector<std::array<int, 3>> triangulatePolygon(const std::vector<Vec2>& poly,
+                                                   std::uint64_t* budget) {
+  // One unit per corner or point test; running out abandons the outline.
+  auto spend = [budget]() {
+    if (!budget) return true;
+    if (*budget == 0) return false;
+    --*budget;
+    return true;
+  };
   std::vector<int> idx;
   for (int i = 0; i < static_cast<int>(poly.size()); ++i) {
     if (!std::isfinite(poly[i].x) || !std::isfinite(poly[i].z)) continue;
@@ -57,6 +66,7 @@ std::vector<std::array<int, 3>> triangulatePolygon(const std::vector<Vec2>& poly
     const std::size_t n = idx.size();
     bool changed = false;
     for (std::size_t i = 0; i < n && !changed; ++i) {
+      if (!spend()) return {};
       if (collinear(at((i + n - 1) % n), at(i), at((i + 1) % n))) {
         idx.erase(idx.begin() + static_cast<long>(i));
         changed = true;
@@ -77,6 +87,7 @@ std::vector<std::array<int, 3>> triangulatePolygon(const std::vector<Vec2>& poly
       bool empty = true;
       for (std::size_t j = 0; j < n && empty; ++j) {
         if (j == ip || j == i || j == in) continue;
+        if (!spend()) return {};
         const Vec2& p = at(j);
         if (dist(p, a) <= kPointEps || dist(p, b) <= kPointEps || dist(p, c) <= kPointEps) continue;
         if (inTriangle(p, a, b, c, sign)) empty = false;

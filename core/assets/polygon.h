@@ -3,6 +3,7 @@
 // the convex clipping that finds where a door or window overlaps a wall.
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "core/common/pose2.h"
@@ -18,8 +19,16 @@ double cross2(const Vec2& a, const Vec2& b, const Vec2& c);
 /// Ear-clipping triangulation of a simple polygon given clockwise or counter-clockwise;
 /// repeated points (and a closing copy of the first) are dropped, collinear points are skipped.
 /// Returns index triples into `poly`, wound like the polygon. A self-intersecting outline still
-/// terminates (the leftover is clipped at its most convex corner).
-std::vector<std::array<int, 3>> triangulatePolygon(const std::vector<Vec2>& poly);
+/// terminates (the leftover is clipped at its most convex corner). Ear clipping costs up to n³
+/// corner and point tests on a self-intersecting outline (10 s at 4096 random points): with
+/// `budget`, each test spends one unit of it, and an outline that runs it out gives no
+/// triangles (and leaves it at 0).
+std::vector<std::array<int, 3>> triangulatePolygon(const std::vector<Vec2>& poly,
+                                                   std::uint64_t* budget = nullptr);
+
+/// Tests the rooms of one home may spend on their outlines (about 1.3 s at worst; a star of 4096
+/// points needs 17 M, the example homes' largest room a few thousand).
+constexpr std::uint64_t kTriangulationBudget = 20'000'000;
 
 /// Intersection of two convex polygons (Sutherland-Hodgman; either winding). Empty if disjoint.
 std::vector<Vec2> clipConvex(const std::vector<Vec2>& subject, const std::vector<Vec2>& clip);

@@ -225,3 +225,36 @@ TEST(BoundedLoaders, TheSanityPassDropsWhatNoHomeCanHold) {
   ASSERT_FALSE(empty.warnings.empty());
   EXPECT_NE(empty.warnings.back().find("no room with a floor area"), std::string::npos);
 }
+
+// Ear clipping is cubic at worst (10 s for one room of 4096 random points): the rooms of a home
+// share a budget of tests, so fifty such rooms cost one budget, not fifty times ten seconds.
+TEST(BoundedLoaders, TangledRoomOutlinesShareOneTriangulationBudget) {
+  TempDir d;
+  std::string rooms;
+  std::uint64_t x = 7;
+  for (int r = 0; r < 50; ++r) {
+    rooms += "  <room name='T" + std::to_string(r) + "'>";
+    for (int i = 0; i < 4096; ++i) {
+      x = x * 6364136223846793005ull + 1442695040888963407ull;
+      rooms += "<point x='" + std::to_string(500 + (x >> 40) % 300) + "' y='" +
+               std::to_string(500 + (x >> 16) % 300) + "'/>";
+    }
+    rooms += "</room>\n";
+  }
+  writeFile(d.file("Home.xml"),
+            "<?xml version='1.0'?>\n<home version='5500' name='Tangle' "
+            "wallHeight='250.0'>\n  <room name='A'><point x='0' y='0'/>"
+            "<point x='400' y='0'/><point x='400' y='400'/>"
+            "<point x='0' y='400'/></room>\n" +
+                rooms + "</home>\n");
+  const Scene s = loadScene(d.file("Home.xml"));
+  int skipped = 0;
+  for (const std::string& w : s.warnings)
+    if (w.find("points too complex to triangulate within the home's budget of 20000000 tests") !=
+        std::string::npos)
+      ++skipped;
+  EXPECT_EQ(skipped, 50);
+  bool floorA = false;
+  for (const SceneObject& o : s.objects) floorA = floorA || o.name == "A floor";
+  EXPECT_TRUE(floorA);  // the plain room before them keeps its floor
+}

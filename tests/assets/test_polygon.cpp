@@ -63,6 +63,32 @@ TEST(Polygon, SelfIntersectingOutlineTerminates) {
   EXPECT_LE(t.size(), 2u);
 }
 
+// Ear clipping is cubic at worst: a budget of tests bounds the time an outline may take.
+TEST(Polygon, ABudgetBoundsTheTestsAnOutlineMaySpend) {
+  std::uint64_t budget = 1000;
+  EXPECT_EQ(triangulatePolygon(kL, &budget).size(), 4u);
+  const std::uint64_t spentOnL = 1000 - budget;
+  EXPECT_GT(spentOnL, 0u);
+  EXPECT_LT(spentOnL, 100u);
+  // 512 random points (self-intersecting): far more than the budget allows.
+  std::vector<Vec2> tangle;
+  std::uint64_t x = 1;
+  for (int i = 0; i < 512; ++i) {
+    x = x * 6364136223846793005ull + 1442695040888963407ull;
+    tangle.push_back(
+        {double(x >> 40) / (1 << 24) * 10, double((x >> 16) & 0xffffff) / (1 << 24) * 10});
+  }
+  budget = 10000;
+  EXPECT_TRUE(triangulatePolygon(tangle, &budget).empty());
+  EXPECT_EQ(budget, 0u);
+  std::uint64_t plenty = kTriangulationBudget;
+  const auto within = triangulatePolygon(tangle, &plenty);  // within the home's budget
+  EXPECT_GT(within.size(), 500u);
+  EXPECT_GT(plenty, 0u);
+  // Without a budget the same outline is triangulated as before.
+  EXPECT_EQ(triangulatePolygon(tangle), within);
+}
+
 TEST(Polygon, ConvexClipOfOverlappingSquares) {
   const std::vector<Vec2> a{{0, 0}, {2, 0}, {2, 2}, {0, 2}};
   const std::vector<Vec2> b{{1, 1}, {1, 3}, {3, 3}, {3, 1}};  // other winding
