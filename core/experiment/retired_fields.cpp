@@ -1,7 +1,5 @@
 #include "core/experiment/retired_fields.h"
 
-#include <functional>
-
 #include "core/common/check.h"
 
 namespace toponav::experiment {
@@ -11,39 +9,29 @@ namespace {
 struct Retired {
   const char* path;    ///< below the file's root
   const char* source;  ///< the field the run uses instead
-  std::function<Json(const sim::SimConfig&, localization::PoseCondition)> used;
 };
 
-const std::vector<Retired>& retired() {
-  using C = localization::PoseCondition;
-  using S = sim::SimConfig;
-  static const std::vector<Retired> list = {
-      {"runner.localizer.condition", "runner.condition",
-       [](const S&, C c) { return Json(enumName(c)); }},
-      {"runner.localizer.forwardStep", "sim.actuation.forwardStep",
-       [](const S& s, C) { return Json(s.actuation.forwardStep); }},
-      {"runner.localizer.turnDeg", "sim.actuation.turnDeg",
-       [](const S& s, C) { return Json(s.actuation.turnDeg); }},
-      {"runner.localizer.cameraHeight", "sim.agent.cameraHeight",
-       [](const S& s, C) { return Json(s.agent.cameraHeight); }},
-      {"runner.map.forwardStep", "sim.actuation.forwardStep",
-       [](const S& s, C) { return Json(s.actuation.forwardStep); }},
-      {"runner.map.turnDeg", "sim.actuation.turnDeg",
-       [](const S& s, C) { return Json(s.actuation.turnDeg); }},
-      {"runner.map.cameraHeight", "sim.agent.cameraHeight",
-       [](const S& s, C) { return Json(s.agent.cameraHeight); }},
-      {"runner.map.freeSpace.cameraHeight", "sim.agent.cameraHeight",
-       [](const S& s, C) { return Json(s.agent.cameraHeight); }},
-      {"runner.map.freeSpace.agentRadius", "sim.agent.radius",
-       [](const S& s, C) { return Json(s.agent.radius); }},
-      {"runner.controller.turnDeg", "sim.actuation.turnDeg",
-       [](const S& s, C) { return Json(s.actuation.turnDeg); }},
-      {"sim.navGrid.agentRadius", "sim.agent.radius",
-       [](const S& s, C) { return Json(s.agent.radius); }},
-      {"sim.navGrid.agentHeight", "sim.agent.height",
-       [](const S& s, C) { return Json(s.agent.height); }},
-  };
-  return list;
+const Retired kRetired[] = {
+    {"runner.localizer.condition", "runner.condition"},
+    {"runner.localizer.forwardStep", "sim.actuation.forwardStep"},
+    {"runner.localizer.turnDeg", "sim.actuation.turnDeg"},
+    {"runner.localizer.cameraHeight", "sim.agent.cameraHeight"},
+    {"runner.map.forwardStep", "sim.actuation.forwardStep"},
+    {"runner.map.turnDeg", "sim.actuation.turnDeg"},
+    {"runner.map.cameraHeight", "sim.agent.cameraHeight"},
+    {"runner.map.freeSpace.cameraHeight", "sim.agent.cameraHeight"},
+    {"runner.map.freeSpace.agentRadius", "sim.agent.radius"},
+    {"runner.controller.turnDeg", "sim.actuation.turnDeg"},
+    {"sim.navGrid.agentRadius", "sim.agent.radius"},
+    {"sim.navGrid.agentHeight", "sim.agent.height"},
+};
+
+/// "a.b.c" as a JSON pointer "/a/b/c".
+Json::json_pointer pointer(const std::string& path) {
+  std::string p = "/" + path;
+  for (char& c : p)
+    if (c == '.') c = '/';
+  return Json::json_pointer(p);
 }
 
 /// The object holding the last part of `path`, or null where a part is missing or no object.
@@ -69,7 +57,7 @@ bool same(const Json& a, const Json& b) {
 
 std::vector<RetiredField> takeRetiredFields(Json& root) {
   std::vector<RetiredField> out;
-  for (const Retired& r : retired()) {
+  for (const Retired& r : kRetired) {
     std::string leaf;
     Json* parent = parentOf(root, r.path, leaf);
     if (!parent) continue;
@@ -86,13 +74,15 @@ std::vector<std::string> retiredFieldWarnings(const std::vector<RetiredField>& r
                                               localization::PoseCondition condition,
                                               const std::string& file) {
   std::vector<std::string> out;
+  // What the run uses, where the retired copies' sources stand in a session.
+  const Json used = {{"sim", toJson(sim)}, {"runner", {{"condition", enumName(condition)}}}};
   for (const RetiredField& f : removed)
-    for (const Retired& r : retired()) {
+    for (const Retired& r : kRetired) {
       if (f.path != r.path) continue;
-      const Json used = r.used(sim, condition);
-      if (!same(f.value, used))
+      const Json& value = used.at(pointer(r.source));
+      if (!same(f.value, value))
         out.push_back(filePrefix(file) + f.path + ": " + f.value.dump() +
-                      " is no longer read; the run uses " + r.source + " (" + used.dump() + ")");
+                      " is no longer read; the run uses " + r.source + " (" + value.dump() + ")");
     }
   return out;
 }

@@ -27,32 +27,33 @@ ReplayBuffer::ReplayBuffer(std::size_t capacity, std::size_t maxBytes)
   TOPONAV_ASSERT(capacity > 0);
 }
 
+bool ReplayBuffer::firstHold(const void* p) { return refs_[p]++ == 0; }
+
+bool ReplayBuffer::lastRelease(const void* p) {
+  auto it = refs_.find(p);
+  TOPONAV_ASSERT(it != refs_.end() && it->second > 0);
+  if (--it->second > 0) return false;
+  refs_.erase(it);
+  return true;
+}
+
 void ReplayBuffer::hold(const PatchPtr& p) {
-  if (p && refs_[p.get()]++ == 0) bytes_ += ownBytes(*p);
+  if (p && firstHold(p.get())) bytes_ += ownBytes(*p);
 }
 
 void ReplayBuffer::release(const PatchPtr& p) {
-  if (!p) return;
-  auto it = refs_.find(p.get());
-  TOPONAV_ASSERT(it != refs_.end() && it->second > 0);
-  if (--it->second > 0) return;
-  refs_.erase(it);
-  bytes_ -= ownBytes(*p);
+  if (p && lastRelease(p.get())) bytes_ -= ownBytes(*p);
 }
 
 void ReplayBuffer::hold(const StatePtr& s) {
-  if (!s || refs_[s.get()]++ > 0) return;
+  if (!s || !firstHold(s.get())) return;
   bytes_ += ownBytes(*s);
   for (const ObjectState& o : s->objects)
     for (const PatchPtr& p : o.patches) hold(p);
 }
 
 void ReplayBuffer::release(const StatePtr& s) {
-  if (!s) return;
-  auto it = refs_.find(s.get());
-  TOPONAV_ASSERT(it != refs_.end() && it->second > 0);
-  if (--it->second > 0) return;
-  refs_.erase(it);
+  if (!s || !lastRelease(s.get())) return;
   bytes_ -= ownBytes(*s);
   for (const ObjectState& o : s->objects)
     for (const PatchPtr& p : o.patches) release(p);

@@ -54,6 +54,8 @@ class ReplayBuffer {
   void clear();
 
  private:
+  bool firstHold(const void* p);    ///< counts a hold; true for the first
+  bool lastRelease(const void* p);  ///< drops a hold; true for the last
   void hold(const StatePtr& s);
   void release(const StatePtr& s);
   void hold(const PatchPtr& p);
