@@ -3,9 +3,7 @@
 namespace toponav::localization {
 
 void MapWriteGate::update(bool accepted, const Eigen::Matrix3d& P) {
-  everAccepted_ = everAccepted_ || accepted;
-  const bool clockRuns = everAccepted_ || !config_.clockFromFirstAccept;
-  stepsSinceAccepted_ = accepted ? 0 : stepsSinceAccepted_ + (clockRuns ? 1 : 0);
+  stepsSinceAccepted_ = accepted ? 0 : stepsSinceAccepted_ + 1;
   if (config_.alwaysOpen) {
     open_ = true;
     return;

@@ -18,11 +18,6 @@ struct MapWriteGateConfig {
   double maxPositionVariance = 0.09;  ///< m², trace of the position block (sd ≈ 0.2 m per axis)
   double maxYawVariance = 0.03;       ///< rad² (sd ≈ 10°)
   bool alwaysOpen = false;            ///< conditions without measurements (Motion-Only, GT-Pose)
-  /// (ours) The staleness limit counts from the episode's first accepted measurement: before it
-  /// the banks hold no anchor to re-find, so no measurement can come, and a start that sees no
-  /// object for maxStepsSinceAccepted steps would otherwise close the gate for good (no anchors
-  /// are written while it is closed). The variance limits apply throughout.
-  bool clockFromFirstAccept = false;
 };
 template <class V>
 void describe(V& v, MapWriteGateConfig& c) {
@@ -30,7 +25,6 @@ void describe(V& v, MapWriteGateConfig& c) {
   v("maxPositionVariance", c.maxPositionVariance, Range::aboveUpTo(0, 1e4));
   v("maxYawVariance", c.maxYawVariance, Range::aboveUpTo(0, 100));
   v("alwaysOpen", c.alwaysOpen);
-  v("clockFromFirstAccept", c.clockFromFirstAccept);
 }
 
 class MapWriteGate {
@@ -41,7 +35,6 @@ class MapWriteGate {
 
   void reset() {
     stepsSinceAccepted_ = 0;
-    everAccepted_ = false;
     open_ = true;
   }
   /// After each localizer step: was a measurement accepted, and the covariance now.
@@ -51,7 +44,6 @@ class MapWriteGate {
  private:
   MapWriteGateConfig config_;
   int stepsSinceAccepted_ = 0;
-  bool everAccepted_ = false;  ///< this episode
   bool open_ = true;
 };
 

@@ -59,30 +59,6 @@ TEST(MapWriteGate, ClosesWithoutRecentMeasurementsEvenIfCertain) {
   EXPECT_TRUE(gate.open());
 }
 
-// Ours: before the first accepted measurement there is nothing to re-find, so waiting for one
-// cannot close the gate; the variance limit still does, and from the first acceptance on the
-// staleness limit counts as before.
-TEST(MapWriteGate, WithClockFromFirstAcceptAStartWithoutMeasurementsKeepsItOpen) {
-  MapWriteGateConfig cfg;
-  cfg.maxStepsSinceAccepted = 5;
-  cfg.clockFromFirstAccept = true;
-  MapWriteGate gate(cfg);
-  gate.reset();
-  const Eigen::Matrix3d tiny = Eigen::Matrix3d::Identity() * 1e-6;
-  for (int k = 0; k < 100; ++k) gate.update(false, tiny);
-  EXPECT_TRUE(gate.open());
-  gate.update(false, Eigen::Matrix3d::Identity());  // the variance limit holds throughout
-  EXPECT_FALSE(gate.open());
-  gate.update(true, tiny);
-  for (int k = 0; k < 5; ++k) gate.update(false, tiny);
-  EXPECT_TRUE(gate.open());
-  gate.update(false, tiny);
-  EXPECT_FALSE(gate.open());  // the sixth step without one, as without the option
-  gate.reset();               // a new episode starts without an acceptance again
-  for (int k = 0; k < 100; ++k) gate.update(false, tiny);
-  EXPECT_TRUE(gate.open());
-}
-
 TEST(MapWriteGate, PendingQueueIsBounded) {
   PendingWrites<int> p(3);
   for (int i = 0; i < 5; ++i) p.push(i);
