@@ -1,8 +1,8 @@
 #pragma once
 // The agent's commanded motion and body as its own stack assumes them: one struct, defined by
 // the simulator's configuration (sim.actuation.forwardStep / turnDeg, sim.agent.cameraHeight /
-// radius) and handed to the localizer, the map builder and the controller, so that no copy of
-// a step size or height can disagree with what the simulator executes.
+// radius) and handed to the localizer and the map builder, so that no copy of a step size or
+// height can disagree with what the simulator executes (the controller needs none of it).
 
 #include "core/common/action.h"
 #include "core/common/pose2.h"
