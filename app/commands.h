@@ -57,6 +57,8 @@ Command addExperiment(CLI::App& app);
 Command addBenchExperiment(CLI::App& bench);
 /// `bench workbench`, registered under the bench subcommand.
 Command addBenchWorkbench(CLI::App& bench);
+/// `bench triangulate`, registered under the bench subcommand.
+Command addBenchTriangulate(CLI::App& bench);
 
 /// "a, b or c" from a list of names (a choice list's help text).
 inline std::string choiceText(const std::vector<std::string>& names) {

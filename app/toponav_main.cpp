@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
                                          addBenchTrain(*app.get_subcommand("bench")),
                                          addExperiment(app),
                                          addBenchExperiment(*app.get_subcommand("bench")),
-                                         addBenchWorkbench(*app.get_subcommand("bench"))};
+                                         addBenchWorkbench(*app.get_subcommand("bench")),
+                                         addBenchTriangulate(*app.get_subcommand("bench"))};
 
   // CLI11 reports a mistyped subcommand only as "a subcommand is required"; name it instead.
   for (int i = 1; i < argc; ++i) {

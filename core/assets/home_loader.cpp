@@ -230,7 +230,7 @@ class SceneBuilder {
     std::uint64_t budget = kTriangulationBudget;
     for (std::size_t i = 0; i < home_.rooms.size(); ++i) {
       const XmlRoom& r = home_.rooms[i];
-      if (r.points.size() > kMaxFaceVertices) {  // ear clipping is cubic at worst
+      if (r.points.size() > kMaxFaceVertices) {  // the same bound as an OBJ face
         table_.warn(r.where + ": room outline of " + std::to_string(r.points.size()) +
                     " points, above the limit of " + std::to_string(kMaxFaceVertices) +
                     "; no floor or ceiling");

@@ -1,7 +1,10 @@
 #include "core/assets/polygon.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+
+#include "core/assets/sweep_triangulation.h"
 
 namespace toponav::assets {
 
@@ -22,6 +25,40 @@ bool collinear(const Vec2& a, const Vec2& b, const Vec2& c) {
   return std::abs(cross2(a, b, c)) <= 1e-12 + 1e-9 * dist(a, b) * dist(b, c);
 }
 
+// Large outlines: drop collinear corners, then the O(n log n) sweep. False if not simple.
+bool sweepTriangulation(const std::vector<Vec2>& poly, const std::vector<int>& idx, double sign,
+                        std::vector<std::array<int, 3>>* out) {
+  std::vector<int> keep;  // a dropped corner can make its neighbours collinear: hence the stack
+  for (int i : idx) {
+    keep.push_back(i);
+    while (keep.size() >= 3 &&
+           collinear(poly[keep[keep.size() - 3]], poly[keep[keep.size() - 2]], poly[keep.back()]))
+      keep.erase(keep.end() - 2);
+  }
+  for (bool changed = true; changed && keep.size() >= 3;) {  // the same across the closing edge
+    const std::size_t n = keep.size();
+    changed = true;
+    if (collinear(poly[keep[n - 2]], poly[keep[n - 1]], poly[keep[0]]))
+      keep.pop_back();
+    else if (collinear(poly[keep[n - 1]], poly[keep[0]], poly[keep[1]]))
+      keep.erase(keep.begin());
+    else
+      changed = false;
+  }
+  if (keep.size() < 3) return false;
+  if (sign < 0) std::reverse(keep.begin(), keep.end());
+  std::vector<Vec2> pts;
+  for (int i : keep) pts.push_back(poly[i]);
+  std::vector<std::array<int, 3>> local;
+  if (!triangulateSimplePolygon(pts, &local)) return false;
+  for (const auto& t : local) {
+    std::array<int, 3> g{keep[t[0]], keep[t[1]], keep[t[2]]};
+    if (sign < 0) std::swap(g[1], g[2]);  // wound like the polygon
+    out->push_back(g);
+  }
+  return true;
+}
+
 }  // namespace
 
 double signedArea(const std::vector<Vec2>& poly) {
@@ -39,7 +76,7 @@ double cross2(const Vec2& a, const Vec2& b, const Vec2& c) {
 }
 
 std::vector<std::array<int, 3>> triangulatePolygon(const std::vector<Vec2>& poly,
-                                                   std::uint64_t* budget) {
+                                                   std::uint64_t* budget, Triangulator how) {
   // One unit per corner or point test; running out abandons the outline.
   auto spend = [budget]() {
     if (!budget) return true;
@@ -60,6 +97,9 @@ std::vector<std::array<int, 3>> triangulatePolygon(const std::vector<Vec2>& poly
   const double area = signedArea(clean);
   if (std::abs(area) < 1e-12) return out;
   const double sign = area > 0 ? 1.0 : -1.0;
+  if (how == Triangulator::Auto && idx.size() > kEarClippingMaxPoints &&
+      sweepTriangulation(poly, idx, sign, &out))
+    return out;
   auto at = [&](std::size_t k) -> const Vec2& { return poly[idx[k]]; };
 
   while (idx.size() > 3) {

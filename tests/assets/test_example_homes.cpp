@@ -12,6 +12,7 @@
 #include "core/assets/home_loader.h"
 #include "core/assets/obj_model.h"
 #include "core/assets/polygon.h"
+#include "core/assets/sweep_triangulation.h"
 
 namespace toponav::assets {
 namespace {
@@ -35,6 +36,7 @@ TEST(ExampleHomes, AllNineLoadWithSaneContent) {
   SKIP_WITHOUT_JAR();
   const auto names = exampleHomeNames();
   ASSERT_EQ(names.size(), 9u);
+  int rooms = 0, simpleRooms = 0;
   for (const auto& name : names) {
     SCOPED_TRACE(name);
     const Scene s = loadExampleHome(name);
@@ -47,6 +49,17 @@ TEST(ExampleHomes, AllNineLoadWithSaneContent) {
       for (const auto& t : triangulatePolygon(r.polygon))
         tri += 0.5 * std::abs(cross2(r.polygon[t[0]], r.polygon[t[1]], r.polygon[t[2]]));
       EXPECT_NEAR(tri, r.area(), 1e-6 * r.area()) << r.name;
+      // The plane sweep that takes over above kEarClippingMaxPoints tiles the real rooms too.
+      std::vector<Vec2> ccw;
+      for (const Vec2& q : r.polygon)
+        if (ccw.empty() || q.x != ccw.back().x || q.z != ccw.back().z) ccw.push_back(q);
+      if (signedArea(ccw) < 0) std::reverse(ccw.begin(), ccw.end());
+      std::vector<std::array<int, 3>> sweep;
+      if (isSimplePolygon(ccw)) {
+        ++simpleRooms;
+        ASSERT_TRUE(triangulateSimplePolygon(ccw, &sweep)) << r.name;
+      }
+      ++rooms;
     }
     std::set<int> ids;
     int walls = 0, furniture = 0, doors = 0;
@@ -85,6 +98,8 @@ TEST(ExampleHomes, AllNineLoadWithSaneContent) {
               << " open doors\n";
     for (const auto& w : s.warnings) std::cout << "  warning: " << w << "\n";
   }
+  std::cout << simpleRooms << " of " << rooms << " room outlines are simple\n";
+  EXPECT_GT(simpleRooms, rooms / 2);
 }
 
 TEST(ExampleHomes, DefaultMaterialLibraryComesFromTheJar) {
