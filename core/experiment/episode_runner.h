@@ -28,7 +28,7 @@ struct RunnerConfig {
   TaskType task = TaskType::One;
   localization::PoseCondition condition = localization::PoseCondition::Full;
   int stepBudget = 10000;   ///< elementary actions per episode
-  sim::TaskConfig targets;  ///< target models and placement (numTargets comes from `task`)
+  sim::TaskConfig targets;  ///< target models and placement (the count comes from `task`)
   perception::PerceptionConfig perception;
   localization::LocalizerConfig localizer;  ///< its condition is set from `condition`
   map::MapBuilderConfig map;

@@ -190,7 +190,8 @@ ExperimentConfig loadExperimentConfig(const std::string& path, JsonReadContext& 
   fromJson(j, c, ctx);
   validate(c, path);
   // The cells' simulator is the default one at imageSize (cellSimConfig).
-  for (std::string& w : retiredFieldWarnings(retired, sim::SimConfig{}, c.runner.condition, path)) {
+  for (std::string& w :
+       retiredFieldWarnings(retired, sim::SimConfig{}, c.runner.condition, std::nullopt, path)) {
     TOPONAV_LOG_WARN("{}", w);
     ctx.warnings.push_back(std::move(w));
   }

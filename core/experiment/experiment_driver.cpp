@@ -18,6 +18,7 @@
 
 #include "core/common/log.h"
 #include "core/common/stopwatch.h"
+#include "core/experiment/retired_fields.h"
 
 extern char** environ;
 
@@ -143,7 +144,7 @@ void prepareExperimentDir(const ExperimentConfig& config, const std::string& out
                       "resume it without --preset/--config");
     return;
   }
-  writeJsonFile(file, toJson(config));
+  writeJsonFile(file, withoutRetiredFields(toJson(config)));
 }
 
 namespace {

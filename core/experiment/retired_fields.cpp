@@ -6,6 +6,9 @@ namespace toponav::experiment {
 
 namespace {
 
+// The target counts: the task (runner.task, or each cell's task) sets them.
+constexpr const char* kTaskSource = "runner.task";
+
 struct Retired {
   const char* path;    ///< below the file's root
   const char* source;  ///< the field the run uses instead
@@ -24,6 +27,9 @@ const Retired kRetired[] = {
     {"runner.controller.turnDeg", "sim.actuation.turnDeg"},
     {"sim.navGrid.agentRadius", "sim.agent.radius"},
     {"sim.navGrid.agentHeight", "sim.agent.height"},
+    {"runner.targets.numTargets", kTaskSource},
+    {"training.dqn.network.numTargets", kTaskSource},
+    {"trainer.dqn.network.numTargets", kTaskSource},  // an experiment config's trainer
 };
 
 /// "a.b.c" as a JSON pointer "/a/b/c".
@@ -69,19 +75,35 @@ std::vector<RetiredField> takeRetiredFields(Json& root) {
   return out;
 }
 
+Json withoutRetiredFields(Json root) {
+  takeRetiredFields(root);
+  return root;
+}
+
 std::vector<std::string> retiredFieldWarnings(const std::vector<RetiredField>& removed,
                                               const sim::SimConfig& sim,
                                               localization::PoseCondition condition,
+                                              std::optional<TaskType> task,
                                               const std::string& file) {
   std::vector<std::string> out;
+  const std::string prefix = filePrefix(file);
   // What the run uses, where the retired copies' sources stand in a session.
   const Json used = {{"sim", toJson(sim)}, {"runner", {{"condition", enumName(condition)}}}};
   for (const RetiredField& f : removed)
     for (const Retired& r : kRetired) {
       if (f.path != r.path) continue;
+      if (r.source == kTaskSource) {  // older files wrote the default 1 whatever the task
+        const int count = task ? numTargets(*task) : 1;
+        if (!same(f.value, Json(count)) && !same(f.value, Json(1)))
+          out.push_back(prefix + f.path + ": " + f.value.dump() + " is no longer read; " +
+                        (task ? std::string("the run uses runner.task (") + enumName(*task) + ", " +
+                                    std::to_string(count) + " target(s))"
+                              : std::string("each cell's task sets the target count")));
+        continue;
+      }
       const Json& value = used.at(pointer(r.source));
       if (!same(f.value, value))
-        out.push_back(filePrefix(file) + f.path + ": " + f.value.dump() +
+        out.push_back(prefix + f.path + ": " + f.value.dump() +
                       " is no longer read; the run uses " + r.source + " (" + value.dump() + ")");
     }
   return out;

@@ -77,8 +77,8 @@ LoadedSession parseSession(const std::string& text, const std::string& file) {
   fromJson(j, out.session, ctx);
   out.warnings = std::move(ctx.warnings);
   validate(out.session, file);
-  for (std::string& w : experiment::retiredFieldWarnings(retired, out.session.sim,
-                                                         out.session.runner.condition, file)) {
+  for (std::string& w : experiment::retiredFieldWarnings(
+           retired, out.session.sim, out.session.runner.condition, out.session.runner.task, file)) {
     TOPONAV_LOG_WARN("{}", w);
     out.warnings.push_back(std::move(w));
   }
@@ -89,7 +89,7 @@ LoadedSession loadSession(const std::string& file) {
   return parseSession(readTextFile(file, "session file"), file);
 }
 
-Json sessionToJson(const Session& s) { return toJson(s); }
+Json sessionToJson(const Session& s) { return experiment::withoutRetiredFields(toJson(s)); }
 
 void saveSession(const Session& s, const std::string& file) {
   Session out = s;

@@ -58,10 +58,12 @@ double cutOffArea(const NavGrid& before, const NavGrid& after) {
 
 EpisodeFactory::EpisodeFactory(const TaskConfig& task, const assets::FurnitureCatalog& catalog)
     : task_(task) {
-  if (task.numTargets < 1 || task.numTargets > static_cast<int>(task.targetModels.size()))
-    throw LoadError("", "task.numTargets",
-                    "expected 1.." + std::to_string(task.targetModels.size()) + ", got " +
-                        std::to_string(task.numTargets));
+  TOPONAV_ASSERT(task.numTargets >= 1);  // set from the task, never read from a file
+  if (task.numTargets > static_cast<int>(task.targetModels.size()))
+    throw LoadError("", "targets.targetModels",
+                    "the task has " + std::to_string(task.numTargets) +
+                        " targets, the list names " + std::to_string(task.targetModels.size()) +
+                        " model(s)");
   if (!(task.maxCutOffArea >= 0.0))
     throw LoadError("", "task.maxCutOffArea",
                     "expected >= 0 m², got " + std::to_string(task.maxCutOffArea));

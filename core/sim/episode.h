@@ -20,7 +20,8 @@ struct TaskConfig {
   /// Catalog ids (or names) of the target models, in task order; the first numTargets are used.
   std::vector<std::string> targetModels = {"Blend Swap CC-0#barrel", "Scopia#dog-house",
                                            "Blend Swap CC-0#crate"};
-  int numTargets = 1;                ///< N_T
+  /// N_T; not a config field: the episode runner sets it from the task (runner.task).
+  int numTargets = 1;
   double minTargetSeparation = 1.5;  ///< metres between target centres
   double successRadius = 1.0;        ///< metres; a target needs navigable space this close
   double minStartDistance = 1.5;     ///< metres from the start to every target
@@ -34,7 +35,6 @@ struct TaskConfig {
 template <class V>
 void describe(V& v, TaskConfig& c) {
   v("targetModels", c.targetModels);
-  v("numTargets", c.numTargets, Range::within(1, 64));
   v("minTargetSeparation", c.minTargetSeparation, Range::within(0, 100));
   v("successRadius", c.successRadius, Range::aboveUpTo(0, 10));
   v("minStartDistance", c.minStartDistance, Range::within(0, 100));

@@ -173,4 +173,15 @@ TEST(ExperimentConfig, AnOldConfigsActionSpaceCopiesLoadAndADisagreeingOneIsName
   EXPECT_EQ(old.warnings[0], path +
                                  ": runner.map.forwardStep: 0.5 is no longer read; the run uses "
                                  "sim.actuation.forwardStep (0.25)");
+  // Each cell's task sets the target counts: an edited one is named, the default 1 is not.
+  const std::string counts =
+      writeTemp("toponav_old_counts.json",
+                R"({"runner": {"targets": {"numTargets": 1}}, "trainer": {"dqn": {"network":
+          {"numTargets": 2}}}})");
+  JsonReadContext c;
+  loadExperimentConfig(counts, c);
+  ASSERT_EQ(c.warnings.size(), 1u);
+  EXPECT_EQ(c.warnings[0], counts +
+                               ": trainer.dqn.network.numTargets: 2 is no longer read; each "
+                               "cell's task sets the target count");
 }

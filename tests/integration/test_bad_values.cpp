@@ -68,6 +68,17 @@ TEST(BadValues, OrbAndDqnFieldsAreNamed) {
             std::string::npos);
 }
 
+TEST(BadValues, ATaskWithMoreTargetsThanModelsNamesTheModelList) {
+  const assets::FurnitureCatalog catalog;
+  sim::TaskConfig t;
+  t.numTargets = 3;  // as the runner sets it for a 3-target task
+  t.targetModels = {"Blend Swap CC-0#barrel"};
+  const std::string m = errorOf([&] { sim::EpisodeFactory f(t, catalog); });
+  EXPECT_NE(m.find("targets.targetModels: the task has 3 targets, the list names 1 model(s)"),
+            std::string::npos)
+      << m;
+}
+
 TEST(BadValues, AHomeWithoutRoomsHasNoEpisodes) {
   const assets::FurnitureCatalog catalog;
   if (catalog.entries().empty()) GTEST_SKIP() << "furniture catalogs missing";

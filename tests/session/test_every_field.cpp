@@ -91,7 +91,7 @@ std::vector<Json> otherValues(const NumericField& f, double v) {
 // give-ups, a full replay, a target sync), limits it stays inside (budget, bank, texture and
 // triangle sizes, ORB features at 96²), render settings that change only cost (LOD levels,
 // occlusion cells), settings read only by another condition or the DQN (patch size), metadata
-// (episodes, checkpoints, evaluation seeds), and the target counts the task overwrites. Measured
+// (episodes, checkpoints, evaluation seeds). Measured
 // 2026-12-20; a field that leaves this list, or one not on it that changes nothing, fails.
 const std::set<std::string> kNotExercised = {
     "sim.home.doorMaxElevation",
@@ -105,7 +105,6 @@ const std::set<std::string> kNotExercised = {
     "sim.render.glassOpacity",
     "sim.render.occlusionCells",
     "runner.stepBudget",
-    "runner.targets.numTargets",
     "runner.targets.minTargetSeparation",
     "runner.targets.minStartDistance",
     "runner.targets.maxPlacementTries",
@@ -138,7 +137,6 @@ const std::set<std::string> kNotExercised = {
     "runner.controller.recoverSteps",
     "runner.controller.lostPatience",
     "runner.controller.exploreSteps",
-    "training.dqn.network.numTargets",
     "training.dqn.gradClipNorm",
     "training.dqn.replayCapacity",
     "training.dqn.replayMemoryMiB",

@@ -214,3 +214,27 @@ TEST(SessionFile, AnOldFilesCopiesOfTheActionSpaceAreFoldedInAndNamedWhenTheyDis
     EXPECT_EQ(saved.find(gone), std::string::npos) << gone;
   EXPECT_EQ(sessionToJson(u.session)["sim"]["agent"]["radius"], 0.1);
 }
+
+TEST(SessionFile, TheTargetCountsComeFromTheTaskOnly) {
+  // Older sessions hold the count twice more (the targets' and the network's); the runner and
+  // trainer set both from runner.task. An old file's default 1 loads silently whatever the task.
+  const LoadedSession old = parseSession(
+      R"({"schema": 1, "runner": {"task": "3-terminal", "targets": {"numTargets": 1}},
+          "training": {"dqn": {"network": {"numTargets": 3, "patchSize": 8}}}})",
+      "old.json");
+  EXPECT_TRUE(old.warnings.empty()) << old.warnings.front();
+  EXPECT_EQ(old.session.training.dqn.network.patchSize, 8);
+  const LoadedSession edited = parseSession(
+      R"({"schema": 1, "runner": {"task": "2-immediate", "targets": {"numTargets": 3}},
+          "training": {"dqn": {"network": {"numTargets": 2}}}})",
+      "e.json");
+  ASSERT_EQ(edited.warnings.size(), 1u);
+  EXPECT_EQ(edited.warnings[0],
+            "e.json: runner.targets.numTargets: 3 is no longer read; the run uses runner.task "
+            "(2-immediate, 2 target(s))");
+  // Saved sessions hold the count once, as the task.
+  const Json saved = sessionToJson(edited.session);
+  EXPECT_FALSE(saved["runner"]["targets"].contains("numTargets"));
+  EXPECT_FALSE(saved["training"]["dqn"]["network"].contains("numTargets"));
+  EXPECT_EQ(saved["runner"]["task"], "2-immediate");
+}
