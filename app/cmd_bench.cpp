@@ -147,12 +147,8 @@ Command addBench(CLI::App& app) {
   simCmd->add_option("--sizes", *sizes, "image sizes (square), pixels")
       ->delimiter(',')
       ->capture_default_str();
-  simCmd->add_option("--frames", *frames, "route length, steps")
-      ->capture_default_str()
-      ->check(CLI::Range(10, 100000));
-  simCmd->add_option("--repeats", *repeats, "repeats; the median is reported")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 100));
+  addRanged(simCmd, "--frames", *frames, "route length, steps", 10, 100000);
+  addRepeats(simCmd, *repeats);
   simCmd->add_option("--json", *json, "also write the results as JSON");
   simCmd->add_option("--render-config", *renderFile,
                      "JSON file with RenderConfig fields to change (width and height come from "

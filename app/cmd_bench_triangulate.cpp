@@ -129,9 +129,7 @@ Command addBenchTriangulate(CLI::App& bench) {
       ->delimiter(',')
       ->capture_default_str()
       ->check(CLI::Range(8, 16384));
-  sub->add_option("--repeats", *repeats, "repeats; the median is reported")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 100));
+  addRepeats(sub, *repeats);
   sub->add_option("--json", *json, "also write the results as JSON");
   return {sub, [=] { return run(*sizes, *repeats, *json); }};
 }

@@ -157,6 +157,15 @@ void report(const Options& o, const std::vector<Repeat>& reps) {
   }
 }
 
+void printRepeat(int r, const Repeat& rep) {
+  std::cout << std::fixed << std::setprecision(1) << "  repeat " << r + 1 << ": shown "
+            << rep.shownPerSecond << " snapshots/s, " << rep.stepsPerSecond
+            << " steps/s; UI latency ms run " << std::setprecision(2) << rep.run.median << " / "
+            << rep.run.p95 << " / " << rep.run.max << ", idle " << rep.idle.median << " / "
+            << rep.idle.p95 << " / " << rep.idle.max << "; GUI thread busy " << std::setprecision(0)
+            << 100 * rep.guiCpu << " %\n";
+}
+
 int runBench(const Options& o) {
   // The window needs a platform: without a display, Qt's offscreen one.
   if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY"))
@@ -227,12 +236,7 @@ int runBench(const Options& o) {
     waitUntil([&] { return !w.running(); }, 10);
     spin(0.2);
     reps.push_back(rep);
-    std::cout << std::fixed << std::setprecision(1) << "  repeat " << r + 1 << ": shown "
-              << rep.shownPerSecond << " snapshots/s, " << rep.stepsPerSecond
-              << " steps/s; UI latency ms run " << std::setprecision(2) << rep.run.median << " / "
-              << rep.run.p95 << " / " << rep.run.max << ", idle " << rep.idle.median << " / "
-              << rep.idle.p95 << " / " << rep.idle.max << "; GUI thread busy "
-              << std::setprecision(0) << 100 * rep.guiCpu << " %\n";
+    printRepeat(r, rep);
   }
   report(o, reps);
   w.close();
@@ -246,18 +250,10 @@ Command addBenchWorkbench(CLI::App& bench) {
       "workbench", "Steps/s the workbench window shows at full speed and its UI event latency");
   auto o = std::make_shared<Options>();
   sub->add_option("--scene", o->scene, "example home name or path")->capture_default_str();
-  sub->add_option("--size", o->size, "camera image size, pixels")
-      ->capture_default_str()
-      ->check(CLI::Range(16, 2048));
-  sub->add_option("--seconds", o->seconds, "run phase per repeat, seconds")
-      ->capture_default_str()
-      ->check(CLI::Range(0.5, 600.0));
-  sub->add_option("--idle-seconds", o->idleSeconds, "idle phase per repeat, seconds")
-      ->capture_default_str()
-      ->check(CLI::Range(0.2, 600.0));
-  sub->add_option("--repeats", o->repeats, "repeats; the median is reported")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 100));
+  addRanged(sub, "--size", o->size, "camera image size, pixels", 16, 2048);
+  addRanged(sub, "--seconds", o->seconds, "run phase per repeat, seconds", 0.5, 600.0);
+  addRanged(sub, "--idle-seconds", o->idleSeconds, "idle phase per repeat, seconds", 0.2, 600.0);
+  addRepeats(sub, o->repeats);
   sub->add_option("--seed", o->seed, "episode seed")->check(unsignedText())->capture_default_str();
   sub->add_option("--condition", o->condition, "pose condition")->capture_default_str();
   sub->add_option("--task", o->task, "task type (long episodes keep the run going)")

@@ -23,12 +23,8 @@ void addEpisodeSetupOptions(CLI::App* sub, EpisodeSetup& o) {
   sub->add_option("--task", o.task, choiceText(enumNames<experiment::TaskType>()))
       ->capture_default_str()
       ->check(CLI::IsMember(enumNames<experiment::TaskType>()));
-  sub->add_option("--size", o.size, "image size, pixels")
-      ->capture_default_str()
-      ->check(CLI::Range(32, 1024));
-  sub->add_option("--budget", o.budget, "elementary actions per episode")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000000));
+  addRanged(sub, "--size", o.size, "image size, pixels", 32, 1024);
+  addRanged(sub, "--budget", o.budget, "elementary actions per episode", 1, 1000000);
 }
 
 sim::SimConfig simConfig(const EpisodeSetup& o) {
@@ -192,14 +188,11 @@ Command addEpisode(CLI::App& app) {
                   "or all (A_t = O_t)")
       ->capture_default_str()
       ->check(CLI::IsMember(enumNames<control::CandidateRule>()));
-  sub->add_option("--give-up-limit", o->giveUpLimit,
-                  "not-arrived: give-ups on one object after which it is left out like an "
-                  "arrival (0: never)")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 1000000));
-  sub->add_option("--episodes", o->episodes, "number of episodes")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000000));
+  addRanged(
+      sub, "--give-up-limit", o->giveUpLimit,
+      "not-arrived: give-ups on one object after which it is left out like an arrival (0: never)",
+      0, 1000000);
+  addRanged(sub, "--episodes", o->episodes, "number of episodes", 1, 1000000);
   sub->add_option("--out", o->out, "output directory (episodes.jsonl, summary.txt)");
   sub->add_option("--session", o->session,
                   "run this session file's episodes instead (its configs, seed and policy)");
@@ -231,9 +224,7 @@ Command addBenchEpisode(CLI::App& bench) {
   o->episodes = 3;
   o->budget = 3000;
   addCommonOptions(sub, *o);
-  sub->add_option("--episodes", o->episodes, "episodes per condition")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000));
+  addRanged(sub, "--episodes", o->episodes, "episodes per condition", 1, 1000);
   auto conditions =
       std::make_shared<std::vector<std::string>>(enumNames<localization::PoseCondition>());
   sub->add_option("--conditions", *conditions, "conditions to run")

@@ -321,9 +321,7 @@ Command addExperiment(CLI::App& app) {
       ->check(CLI::IsMember({"quick", "lite", "paper"}));
   sub->add_option("--config", o->config, "experiment config JSON (ExperimentConfig fields)");
   sub->add_option("--out", o->out, "experiment directory (a rerun resumes it)");
-  sub->add_option("--jobs", o->jobs, "cells in parallel (child processes)")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 256));
+  addRanged(sub, "--jobs", o->jobs, "cells in parallel (child processes)", 1, 256);
   sub->add_option("--max-cells", o->maxCells, "start at most this many unfinished cells");
   sub->add_option("--cell", o->cells,
                   "run only this cell, in this process (used by the parent); with --slurm, "
@@ -337,10 +335,8 @@ Command addExperiment(CLI::App& app) {
   sub->add_option("--partition", o->slurmOpts.partition, "with --slurm: sbatch --partition");
   sub->add_option("--time", o->slurmOpts.time, "with --slurm: sbatch --time per cell")
       ->capture_default_str();
-  sub->add_option("--cpus-per-task", o->slurmOpts.cpusPerTask,
-                  "with --slurm: sbatch --cpus-per-task")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1024));
+  addRanged(sub, "--cpus-per-task", o->slurmOpts.cpusPerTask,
+            "with --slurm: sbatch --cpus-per-task", 1, 1024);
   sub->add_option("--collect", o->collect,
                   "report the Slurm cells of DIR (failed ones with their logs), then tabulate");
   return {sub, [o] {
@@ -459,18 +455,11 @@ Command addBenchExperiment(CLI::App& bench) {
   auto* sub = bench.add_subcommand(
       "experiment", "Per-cell wall time by phase on small cells; projected lite / paper time");
   auto o = std::make_shared<BenchExperimentOpts>();
-  sub->add_option("--episodes", o->episodes, "training and evaluation episodes per measured cell")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 100));
-  sub->add_option("--size", o->size, "image size, pixels (lite and paper use 128)")
-      ->capture_default_str()
-      ->check(CLI::Range(32, 1024));
-  sub->add_option("--budget", o->budget, "elementary actions per episode")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000000));
-  sub->add_option("--jobs", o->jobs, "parallel cells assumed for the projection")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 64));
+  addRanged(sub, "--episodes", o->episodes, "training and evaluation episodes per measured cell", 1,
+            100);
+  addRanged(sub, "--size", o->size, "image size, pixels (lite and paper use 128)", 32, 1024);
+  addRanged(sub, "--budget", o->budget, "elementary actions per episode", 1, 1000000);
+  addRanged(sub, "--jobs", o->jobs, "parallel cells assumed for the projection", 1, 64);
   sub->add_option("--out", o->out, "scratch directory (default: a temporary one)");
   return {sub, [o] { return runBenchExperiment(*o); }};
 }

@@ -161,15 +161,11 @@ Command addLocalize(CLI::App& app) {
   auto o = std::make_shared<LocalizeOpts>();
   sub->add_option("--scene", o->scene, "example home name or path")->capture_default_str();
   sub->add_option("--seed", o->seed, "episode seed")->check(unsignedText())->capture_default_str();
-  sub->add_option("--steps", o->steps, "elementary actions")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000000));
+  addRanged(sub, "--steps", o->steps, "elementary actions", 1, 1000000);
   sub->add_option("--condition", o->condition, choiceText(enumNames<localization::PoseCondition>()))
       ->capture_default_str()
       ->check(CLI::IsMember(enumNames<localization::PoseCondition>()));
-  sub->add_option("--size", o->size, "image size, pixels")
-      ->capture_default_str()
-      ->check(CLI::Range(32, 1024));
+  addRanged(sub, "--size", o->size, "image size, pixels", 32, 1024);
   sub->add_option(
       "--localizer", o->localizer,
       "JSON file with LocalizerConfig fields to change, e.g. {\"ekf\": {\"bumpSensor\": "
@@ -294,12 +290,8 @@ Command addBenchLocalize(CLI::App& bench) {
   sub->add_option("--sizes", o->sizes, "image sizes, pixels")
       ->delimiter(',')
       ->capture_default_str();
-  sub->add_option("--frames", o->frames, "route length")
-      ->capture_default_str()
-      ->check(CLI::Range(10, 100000));
-  sub->add_option("--repeats", o->repeats, "repeats; medians are reported")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 100));
+  addRanged(sub, "--frames", o->frames, "route length", 10, 100000);
+  addRanged(sub, "--repeats", o->repeats, "repeats; medians are reported", 1, 100);
   return {sub, [o] { return benchLocalize(*o); }};
 }
 

@@ -72,9 +72,8 @@ Command addRelearn(CLI::App& app) {
   sub->add_option("--variants", o->variants,
                   "JSON {\"variants\": [{\"name\", \"dqn\": {...}, \"updatesPerMacro\"}, ...]}; "
                   "the live run's learner is always the first row");
-  sub->add_option("--held-out", o->heldOut, "fraction of the episodes scored but not trained on")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 0.9));
+  addRanged(sub, "--held-out", o->heldOut, "fraction of the episodes scored but not trained on",
+            0.0, 0.9);
   sub->add_flag("--partial", o->partial,
                 "read a dump still being written: its complete records (else: truncated)");
   sub->add_option("--out", o->out, "directory for relearn.md and relearn.json");

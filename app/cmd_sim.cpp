@@ -110,9 +110,7 @@ Command addRender(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--pose", *pose, "camera pose x,z,yaw_deg (metres, metres, degrees)")->required();
   sub->add_option("--out", *out, "output directory")->required();
-  sub->add_option("--size", *size, "image width and height, pixels")
-      ->capture_default_str()
-      ->check(CLI::Range(16, 2048));
+  addRanged(sub, "--size", *size, "image width and height, pixels", 16, 2048);
   return {sub, [=] {
             double x, z, yawDeg;
             parsePoseArg(*pose, x, z, yawDeg);
@@ -146,9 +144,7 @@ Command addDrive(CLI::App& app) {
   sub->add_option("--actions", *actions, "F forward, L left, R right, D found; e.g. FFLRRF")
       ->required();
   sub->add_option("--out", *out, "output directory")->required();
-  sub->add_option("--size", *size, "image width and height, pixels")
-      ->capture_default_str()
-      ->check(CLI::Range(16, 2048));
+  addRanged(sub, "--size", *size, "image width and height, pixels", 16, 2048);
   sub->add_flag("--no-frames", *noFrames, "write poses.csv only");
   return {sub, [=] {
             const auto acts = parseActions(*actions, "--actions");

@@ -36,9 +36,7 @@ void addOptions(CLI::App* sub, TrainOpts& o) {
   sub->add_option("--seed", o.seed, "training seed (weights, exploration, episodes)")
       ->capture_default_str()
       ->check(unsignedText());
-  sub->add_option("--threads", o.threads, "torch threads")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 64));
+  addRanged(sub, "--threads", o.threads, "torch threads", 1, 64);
 }
 
 experiment::TrainerConfig trainerConfig(const TrainOpts& o) {
@@ -74,9 +72,7 @@ Command addTrain(CLI::App& app) {
       "train", "Train the macro-action DQN; learning_curve.csv and checkpoints in --out");
   auto o = std::make_shared<TrainOpts>();
   addOptions(sub, *o);
-  sub->add_option("--episodes", o->episodes, "training episodes")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 10000000));
+  addRanged(sub, "--episodes", o->episodes, "training episodes", 1, 10000000);
   sub->add_option("--eval-every", o->evalEvery,
                   "episodes between greedy evaluations (default: the config's, 50)");
   sub->add_option("--eval-episodes", o->evalEpisodes,
@@ -128,12 +124,8 @@ Command addBenchTrain(CLI::App& bench) {
   o->budget = 3000;
   auto repeats = std::make_shared<int>(3);
   addOptions(sub, *o);
-  sub->add_option("--episodes", o->episodes, "episodes per mode and repeat")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000));
-  sub->add_option("--repeats", *repeats, "repeats; the median ratio is reported")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 100));
+  addRanged(sub, "--episodes", o->episodes, "episodes per mode and repeat", 1, 1000);
+  addRanged(sub, "--repeats", *repeats, "repeats; the median ratio is reported", 1, 100);
   return {
       sub, [o, repeats] {
         sim::Simulator s(simConfig(*o));

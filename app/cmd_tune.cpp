@@ -169,13 +169,9 @@ Command addTune(CLI::App& app) {
                   "tunable: " +
                       choiceText(experiment::tunablePaths()))
       ->required();
-  sub->add_option("--evaluations", o->evaluations, "trials (each runs every seed)")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 10000));
-  sub->add_option("--min-nees-share", o->minNeesShare,
-                  "consistency floor: median share of steps with NEES in the chi2 95 % band")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
+  addRanged(sub, "--evaluations", o->evaluations, "trials (each runs every seed)", 1, 10000);
+  addRanged(sub, "--min-nees-share", o->minNeesShare,
+            "consistency floor: median share of steps with NEES in the chi2 95 % band", 0.0, 1.0);
   sub->add_option("--out", o->out, "output directory")->required();
   return {sub, [o, sub] { return runTune(*o, sub); }};
 }

@@ -60,6 +60,18 @@ Command addBenchWorkbench(CLI::App& bench);
 /// `bench triangulate`, registered under the bench subcommand.
 Command addBenchTriangulate(CLI::App& bench);
 
+/// An option whose default the help shows and whose value must lie in [lo, hi].
+template <class T, class B>
+CLI::Option* addRanged(CLI::App* sub, const std::string& name, T& value, const std::string& help,
+                       B lo, B hi) {
+  return sub->add_option(name, value, help)->capture_default_str()->check(CLI::Range(lo, hi));
+}
+
+/// --repeats of a benchmark, 1..100.
+inline CLI::Option* addRepeats(CLI::App* sub, int& repeats) {
+  return addRanged(sub, "--repeats", repeats, "repeats; the median is reported", 1, 100);
+}
+
 /// "a, b or c" from a list of names (a choice list's help text).
 inline std::string choiceText(const std::vector<std::string>& names) {
   std::string out;
