@@ -75,9 +75,41 @@ void makeDir(const fs::path& dir) {
 
 }  // namespace
 
+// The levels of a multi-level home, one line each; the loaded one is marked "*". Navigable area
+// per level: each other level with rooms is loaded too.
+void printLevels(const std::string& name, const assets::Scene& scene, double navigable) {
+  if (scene.levels.size() < 2) return;
+  for (std::size_t i = 0; i < scene.levels.size(); ++i) {
+    const assets::Level& l = scene.levels[i];
+    const bool chosen = static_cast<int>(i) == scene.level;
+    std::cout << (chosen ? "  * " : "    ") << std::left << std::setw(8) << l.id << std::setw(12)
+              << ("'" + l.name + "'") << std::right << std::fixed << std::setprecision(2)
+              << std::setw(7) << l.elevation << " m" << std::setw(4) << l.rooms << " rooms"
+              << std::setprecision(1) << std::setw(8) << l.roomArea << " m² of rooms";
+    if (chosen) {
+      std::cout << ", navigable " << navigable << " m² (the default)\n";
+      continue;
+    }
+    if (l.rooms == 0) {
+      std::cout << "\n";
+      continue;
+    }
+    try {
+      assets::HomeLoadConfig cfg;
+      cfg.level = l.id;
+      std::cout << ", navigable "
+                << sim::NavGrid(assets::loadExampleHome(name, cfg)).navigableArea() << " m²\n";
+    } catch (const LoadError& e) {
+      std::cout << ": " << e.what() << "\n";
+    }
+  }
+}
+
 Command addScenes(CLI::App& app) {
-  auto* sub =
-      app.add_subcommand("scenes", "List the example homes: rooms, furniture, navigable area");
+  auto* sub = app.add_subcommand(
+      "scenes",
+      "List the example homes: rooms, furniture, navigable area; every level of the houses ('*': "
+      "the one loaded by default, `sim.home.level` picks another)");
   return {sub, [] {
             std::cout << std::left << std::setw(34) << "scene" << std::right << std::setw(6)
                       << "rooms" << std::setw(11) << "furniture" << std::setw(11) << "triangles"
@@ -95,6 +127,7 @@ Command addScenes(CLI::App& app) {
                         << scene.rooms.size() << std::setw(11) << furniture << std::setw(11)
                         << scene.triangleCount() << std::setw(15) << std::fixed
                         << std::setprecision(1) << grid.navigableArea() << "\n";
+              printLevels(name, scene, grid.navigableArea());
             }
             return 0;
           }};

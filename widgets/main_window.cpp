@@ -285,16 +285,18 @@ void MainWindow::setTuning(const Tuning& t) {
 
 void MainWindow::setRunSpeed(double stepsPerSecond) { speed_->setValue(stepsPerSecond); }
 
-void MainWindow::openScene(const QString& scene, int imageSize, quint64 seed) {
+void MainWindow::openScene(const QString& scene, int imageSize, quint64 seed,
+                           const QString& level) {
   statusBar()->showMessage(tr("Loading %1 ...").arg(scene));
   tuning_->setScene(scene);
   tuning_->setImageSize(imageSize);
   tuning_->setSeed(seed + 1);
   loadedScene_ = scene;
+  loadedLevel_ = level;
   loadedSize_ = imageSize;
   emit tuningRequested(tuning_->tuning());
   emit settingsRequested(settings());
-  emit loadRequested(scene, imageSize, seed);
+  emit loadRequested(scene, level, imageSize, seed);
   savePreferences();
 }
 
@@ -307,8 +309,9 @@ void MainWindow::toggleRun() {
 
 void MainWindow::newEpisode() {
   const quint64 seed = tuning_->seed();
-  if (tuning_->scene() != loadedScene_ || tuning_->imageSize() != loadedSize_) {
-    openScene(tuning_->scene(), tuning_->imageSize(), seed);
+  if (tuning_->scene() != loadedScene_ || tuning_->imageSize() != loadedSize_ ||
+      tuning_->level() != loadedLevel_) {
+    openScene(tuning_->scene(), tuning_->imageSize(), seed, tuning_->level());
     return;
   }
   tuning_->setSeed(seed + 1);
@@ -374,6 +377,10 @@ void MainWindow::takeSnapshot() {
 void MainWindow::showSnapshot(SnapshotPtr s) {
   const bool newEpisode = !last_ || last_->episode != s->episode;
   last_ = s;
+  if (s->plan && s->plan != shownPlan_) {  // a new home: list its levels
+    shownPlan_ = s->plan;
+    tuning_->setLevels(s->plan->levelIds, s->plan->levelLabels, s->plan->level);
+  }
   history_.add(*s);
   if (s->sessionOpened != sessionOpened_) {
     sessionOpened_ = s->sessionOpened;

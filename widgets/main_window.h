@@ -44,7 +44,8 @@ class MainWindow : public QMainWindow {
   void setSettings(const EpisodeSettings& s);
   EpisodeSettings settings() const;
   /// Loads a scene in the worker (asynchronously); snapshotShown() or errorShown() follow.
-  void openScene(const QString& scene, int imageSize, quint64 seed);
+  /// `level`: a level id or name of a multi-level home, empty for its default.
+  void openScene(const QString& scene, int imageSize, quint64 seed, const QString& level = {});
   /// Live parameters, applied from the next step (as if edited in the panel).
   void setTuning(const Tuning& t);
   /// Run speed in steps/s (0 = as fast as possible), used by the next Run.
@@ -128,7 +129,7 @@ class MainWindow : public QMainWindow {
   void errorShown(const QString& message);
   void settingsRequested(const toponav::widgets::EpisodeSettings& s);
   void tuningRequested(const toponav::widgets::Tuning& t);
-  void loadRequested(const QString& scene, int imageSize, quint64 seed);
+  void loadRequested(const QString& scene, const QString& level, int imageSize, quint64 seed);
   void resetRequested(quint64 seed);
   void stepManyRequested(int n);
   void macroRequested();
@@ -191,8 +192,9 @@ class MainWindow : public QMainWindow {
   QMenu* recentMenu_ = nullptr;
   std::function<UnsavedChoice()> askUnsaved_;
   Preferences prefs_;
-  QString loadedScene_;
+  QString loadedScene_, loadedLevel_;
   int loadedSize_ = 0;
+  std::shared_ptr<const FloorPlan> shownPlan_;  ///< whose levels the panel lists
   SnapshotPtr last_;
   EpisodeHistory history_;
   QAction* recordAction_ = nullptr;

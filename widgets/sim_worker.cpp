@@ -74,8 +74,17 @@ QImage toIds(const Observation& o) {
   return img;
 }
 
-std::shared_ptr<const FloorPlan> makePlan(const sim::NavGrid& g) {
+std::shared_ptr<const FloorPlan> makePlan(const sim::NavGrid& g, const assets::Scene& scene) {
   auto plan = std::make_shared<FloorPlan>();
+  for (const assets::Level& l : scene.levels) {
+    plan->levelIds << QString::fromStdString(l.id);
+    plan->levelLabels << QStringLiteral("%1 (%2 m, %3 rooms, %4 m²)")
+                             .arg(QString::fromStdString(l.name.empty() ? l.id : l.name))
+                             .arg(l.elevation, 0, 'f', 2)
+                             .arg(l.rooms)
+                             .arg(l.roomArea, 0, 'f', 0);
+  }
+  plan->level = scene.level;
   int w = 0, h = 0;
   const std::vector<std::uint8_t> grey = g.occupancyImage(w, h);
   QImage img(w, h, QImage::Format_Grayscale8);
@@ -195,7 +204,7 @@ bool SimWorker::start(const session::Session& s, const QString& file, int upTo,
   endRecording(false, QStringLiteral("another run started"));
   run_ = std::move(run);
   records_.assign(1, run_->last());
-  plan_ = makePlan(run_->simulator().navGrid());
+  plan_ = makePlan(run_->simulator().navGrid(), run_->simulator().scene());
   session_ = s;
   file_ = file;
   shared_.reset();
@@ -231,11 +240,12 @@ void SimWorker::newEpisode(session::Session s, quint64 seed, const QString& what
   if (start(s, file_, 0, what)) publish();
 }
 
-void SimWorker::load(const QString& scene, int imageSize, quint64 seed) {
+void SimWorker::load(const QString& scene, const QString& level, int imageSize, quint64 seed) {
   stopRun();
   session::Session s = session_;
   const std::string name = scene.toStdString();
   s.sim.scene = spell(s.sim.scene, file_.toStdString(), name, session::isScenePath(name));
+  s.sim.home.level = level.toStdString();
   s.sim.render.width = s.sim.render.height = imageSize;
   newEpisode(std::move(s), seed, QStringLiteral("Cannot load %1").arg(scene));
 }

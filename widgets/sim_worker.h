@@ -49,7 +49,8 @@ class SimWorker : public QObject {
   /// event, drawn as a marker there), and the initial tuning of every later episode.
   void setTuning(const toponav::widgets::Tuning& t);
   /// Sets the session's scene (example name or path) and image size, then resets with `seed`.
-  void load(const QString& scene, int imageSize, quint64 seed);
+  /// `level`: a level id or name, empty for the home's default.
+  void load(const QString& scene, const QString& level, int imageSize, quint64 seed);
   /// A new episode of the session with `seed` and the current settings and tuning.
   void reset(quint64 seed);
   /// Opens a session file and runs its first episode (with its tuning events).

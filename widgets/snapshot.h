@@ -100,10 +100,13 @@ struct TargetTruth {
 
 /// The floor plan, made once per load and shared by every snapshot of that scene.
 struct FloorPlan {
-  QImage occupancy;        ///< row 0 = lowest z; 255 free, 110 blocked indoors, 0 outdoors
-  double originX = 0;      ///< metres, corner of cell (0, 0)
-  double originZ = 0;      ///< metres
-  double cellSize = 0.05;  ///< metres
+  QImage occupancy;         ///< row 0 = lowest z; 255 free, 110 blocked indoors, 0 outdoors
+  double originX = 0;       ///< metres, corner of cell (0, 0)
+  double originZ = 0;       ///< metres
+  double cellSize = 0.05;   ///< metres
+  QStringList levelIds;     ///< every level of the home; empty if it has none
+  QStringList levelLabels;  ///< "1st floor (1.12 m, 9 rooms, 85 m²)", in the same order
+  int level = -1;           ///< index of the level loaded
 };
 
 struct FrameSnapshot {

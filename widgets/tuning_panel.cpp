@@ -180,6 +180,13 @@ QWidget* TuningPanel::buildEpisode() {
   pick(scene_, "2BedroomApartment");  // the command line's default
   form->addRow(tr("scene"), withButton(scene_, tr("Open a .sh3d or Home.xml file"),
                                        [this] { chooseSceneFile(); }));
+  level_ = new QComboBox(group);
+  level_->setObjectName("level");
+  level_->setFocusPolicy(Qt::ClickFocus);
+  level_->setToolTip(tr("Level of a multi-level home (sim.home.level); New episode loads it"));
+  form->addRow(tr("level"), level_);
+  setLevels({}, {}, -1);
+  connect(scene_, &QComboBox::currentTextChanged, this, [this] { setLevels({}, {}, -1); });
   size_ = new QSpinBox(group);
   size_->setObjectName("imageSize");
   size_->setRange(16, 2048);
@@ -268,6 +275,20 @@ void TuningPanel::setCheckpoint(const QString& p) {
 
 QString TuningPanel::scene() const { return scene_->currentText(); }
 void TuningPanel::setScene(const QString& s) { pick(scene_, s); }
+QString TuningPanel::level() const { return level_->currentData().toString(); }
+void TuningPanel::setLevels(const QStringList& ids, const QStringList& labels, int loaded) {
+  const QString chosen = level();
+  level_->clear();
+  const QString def = loaded >= 0 && loaded < labels.size() && chosen.isEmpty()
+                          ? tr("default: %1").arg(labels[loaded])
+                          : tr("default");
+  level_->addItem(def, QString());
+  for (int i = 0; i < ids.size() && i < labels.size(); ++i)
+    level_->addItem(i == loaded ? tr("%1 (loaded)").arg(labels[i]) : labels[i], ids[i]);
+  const int keep = level_->findData(chosen);
+  level_->setCurrentIndex(keep >= 0 ? keep : 0);
+  level_->setEnabled(!ids.isEmpty());
+}
 int TuningPanel::imageSize() const { return size_->value(); }
 void TuningPanel::setImageSize(int px) { size_->setValue(px); }
 quint64 TuningPanel::seed() const { return static_cast<quint64>(seed_->value()); }

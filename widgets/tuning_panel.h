@@ -36,6 +36,11 @@ class TuningPanel : public QWidget {
   void setSettings(const EpisodeSettings& s);
   QString scene() const;
   void setScene(const QString& scene);
+  /// The level to load next: an id, or empty for the home's default.
+  QString level() const;
+  /// Lists the loaded home's levels after "default"; `loaded` (an index) is marked. A choice
+  /// that is still among them stays selected. Empty lists: a home without levels.
+  void setLevels(const QStringList& ids, const QStringList& labels, int loaded);
   int imageSize() const;
   void setImageSize(int px);
   quint64 seed() const;
@@ -65,6 +70,7 @@ class TuningPanel : public QWidget {
   std::vector<Live> live_;
   QSpinBox* maxSteps_ = nullptr;
   QComboBox* scene_ = nullptr;
+  QComboBox* level_ = nullptr;
   QSpinBox* size_ = nullptr;
   QComboBox* condition_ = nullptr;
   QComboBox* task_ = nullptr;

@@ -434,6 +434,9 @@ Scene buildScene(const std::string& xml, const std::string& file, const std::str
   Scene scene;
   scene.name = name;
   scene.sourceFile = file;
+  for (const XmlLevel& l : home.levels)
+    scene.levels.push_back({l.id, l.name, l.elevation, l.rooms, l.roomArea});
+  scene.level = home.level;
   SceneBuilder(home, res, cfg, scene).build();
   sanityPass(scene);
   return scene;

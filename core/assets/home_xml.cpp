@@ -7,6 +7,7 @@
 #include <pugixml.hpp>
 #include <sstream>
 
+#include "core/assets/polygon.h"
 #include "core/common/check.h"
 
 namespace toponav::assets {
@@ -241,9 +242,11 @@ int chooseLevel(const std::vector<XmlLevel>& levels, const std::string& wanted,
     }
     throw LoadError(file, "level", "unknown level '" + wanted + "', the home has: " + names);
   }
-  // Ground: elevation 0, else the lowest non-negative one; a basement is never ground.
+  // The most room floor; among equals the ground: elevation 0, else the lowest non-negative one
+  // (a basement is never ground).
   int best = -1;
   auto better = [&](const XmlLevel& a, const XmlLevel& b) {
+    if (std::abs(a.roomArea - b.roomArea) > 1e-9) return a.roomArea > b.roomArea;
     const bool az = std::abs(a.elevation) < 1e-6, bz = std::abs(b.elevation) < 1e-6;
     if (az != bz) return az;
     const bool an = a.elevation >= 0, bn = b.elevation >= 0;
@@ -280,6 +283,19 @@ HomeXml parseHomeXml(const std::string& text, const std::string& file, const std
     l.elevationIndex = static_cast<int>(r.number(n, "elevationIndex", false, 0.0));
     l.visible = Reader::flag(n, "visible", true);
     h.levels.push_back(l);
+  }
+  for (const auto& n : home.children("room")) {  // every level's rooms, for the choice
+    std::vector<Vec2> outline;
+    for (const auto& p : n.children("point"))
+      outline.push_back(
+          {p.attribute("x").as_double(NAN) * kCm, p.attribute("y").as_double(NAN) * kCm});
+    double area = std::abs(signedArea(outline));
+    if (!std::isfinite(area)) area = 0.0;  // a broken room is reported when its level loads
+    for (XmlLevel& l : h.levels)
+      if (onLevel(n, l.id)) {
+        ++l.rooms;
+        l.roomArea += area;
+      }
   }
   h.level = chooseLevel(h.levels, level, file);
   const std::string levelId = h.level >= 0 ? h.levels[h.level].id : "";

@@ -77,6 +77,8 @@ struct XmlLevel {
   double height = 2.5;   ///< metres (floor to ceiling)
   int elevationIndex = 0;
   bool visible = true;
+  int rooms = 0;          ///< rooms drawn on this level
+  double roomArea = 0.0;  ///< m², the floor those rooms cover (where the nav grid can lie)
 };
 
 struct HomeXml {
@@ -96,7 +98,9 @@ struct HomeXml {
 /// an unknown level, or a missing / non-finite coordinate.
 HomeXml parseHomeXml(const std::string& text, const std::string& file, const std::string& level);
 
-/// Index of the level to load: `wanted` by id or name, or the ground level; -1 if none.
+/// Index of the level to load: `wanted` by id or name; by default the level whose rooms cover
+/// the most floor, ties (and homes whose levels have no rooms) going to the ground level
+/// (elevation 0, else the lowest non-negative one). -1 if the home has no levels.
 int chooseLevel(const std::vector<XmlLevel>& levels, const std::string& wanted,
                 const std::string& file);
 

@@ -103,9 +103,19 @@ struct Room {
   bool contains(const Vec2& p) const;
 };
 
+/// One level (floor) of a multi-level home; a scene holds the objects of one of them.
+struct Level {
+  std::string id, name;
+  double elevation = 0.0;  ///< metres
+  int rooms = 0;
+  double roomArea = 0.0;  ///< m² of floor its rooms cover
+};
+
 struct Scene {
-  std::string name;        ///< e.g. "2BedroomApartment"
-  std::string sourceFile;  ///< where it was loaded from
+  std::string name;           ///< e.g. "2BedroomApartment"
+  std::string sourceFile;     ///< where it was loaded from
+  std::vector<Level> levels;  ///< every level of the home; empty if it has none
+  int level = -1;             ///< index into levels of the one loaded
   std::vector<Texture> textures;
   std::vector<Material> materials;
   std::vector<SceneObject> objects;

@@ -2,6 +2,7 @@
 #include <qcustomplot.h>
 
 #include <QApplication>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QImage>
@@ -98,6 +99,34 @@ TEST(MainWindow, BadSceneShowsAnErrorAndKeepsRunning) {
   w.newEpisode();
   ASSERT_TRUE(errors.wait(5000));
   EXPECT_EQ(w.lastSnapshot(), nullptr);
+}
+
+TEST(MainWindow, AMultiLevelHomesLevelsAreListedAndAChosenOneLoads) {
+  if (!haveData()) GTEST_SKIP() << "Sweet Home 3D data missing";
+  MainWindow w;
+  w.openScene("3BedroomHouseWithAttic", 32, 0);
+  ASSERT_TRUE(waitFor(
+      w, [](const auto& s) { return s.plan && s.step == 0; }, 120000));
+  auto* level = w.findChild<QComboBox*>("level");
+  ASSERT_NE(level, nullptr);
+  ASSERT_EQ(level->count(), 5);  // default + 1st floor, 2nd floor, Attic, Roof
+  EXPECT_TRUE(level->isEnabled());
+  EXPECT_TRUE(level->itemText(0).startsWith("default: 1st floor"))
+      << level->itemText(0).toStdString();
+  EXPECT_TRUE(level->itemText(1).endsWith("(loaded)")) << level->itemText(1).toStdString();
+  EXPECT_EQ(w.lastSnapshot()->plan->level, 0);
+  level->setCurrentIndex(level->findData("level2"));  // the attic
+  w.newEpisode();
+  ASSERT_TRUE(waitFor(
+      w, [](const auto& s) { return s.plan && s.plan->level == 2; }, 120000));
+  EXPECT_EQ(level->currentData().toString(), "level2");
+  EXPECT_TRUE(level->currentText().endsWith("(loaded)")) << level->currentText().toStdString();
+  // A home without levels: only "default", disabled.
+  w.openScene("Studio", 32, 0);
+  ASSERT_TRUE(waitFor(
+      w, [](const auto& s) { return s.plan && s.plan->levelIds.isEmpty(); }, 120000));
+  EXPECT_EQ(level->count(), 1);
+  EXPECT_FALSE(level->isEnabled());
 }
 
 TEST(MainWindow, BadSettingsShowAnError) {
