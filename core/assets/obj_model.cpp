@@ -8,6 +8,8 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "core/assets/obj_faces.h"
+
 namespace toponav::assets {
 
 namespace {
@@ -151,8 +153,9 @@ std::string extractDefaultMaterials(const std::string& b) {
 
 namespace {
 /// "" or why the model is too large to parse: the first face line with more than
-/// kMaxFaceVertices corners (the triangulation of a face is quadratic in its corners, and one
-/// face of 200 000 would take hours), or more triangles or vertices than the model limits.
+/// kMaxFaceVertices corners (tinyobjloader's triangulation is quadratic in a face's corners,
+/// and one face of 200 000 took hours; faces above kEarClippingMaxPoints corners now go to the
+/// plane sweep first, splitLargeFaces), or more triangles or vertices than the model limits.
 std::string oversizedModel(const std::string& text) {
   std::size_t line = 1, start = 0, triangles = 0, vertices = 0;
   while (start < text.size()) {
@@ -335,7 +338,7 @@ std::shared_ptr<const ModelData> parseObjModel(const std::string& objText, const
   std::vector<tinyobj::shape_t> shapes;
   std::vector<tinyobj::material_t> mats;
   std::string warn, err;
-  std::istringstream in(std::string("mtllib ") + kDefaultLibName + "\n" + objText);
+  std::istringstream in(std::string("mtllib ") + kDefaultLibName + "\n" + splitLargeFaces(objText));
   ContentMaterialReader reader(ref, defaultMtl);
   if (!tinyobj::LoadObj(&attrib, &shapes, &mats, &warn, &err, &in, &reader, true, false)) {
     error = err.empty() ? "cannot parse the OBJ file" : firstLine(err);

@@ -69,7 +69,7 @@ ContentRef resolveTexture(const ContentRef& mtl, const std::string& mapKd);
 /// True if the MTL at `mtl` has a map_Kd whose image exists.
 bool mtlHasTexture(const ContentRef& mtl);
 
-/// Corners of one OBJ face beyond which the model is refused (triangulation is quadratic).
+/// Corners of one OBJ face beyond which the model is refused (bounds the text and the work).
 constexpr std::size_t kMaxFaceVertices = 4096;
 /// Triangles and vertex lines of one OBJ beyond which it is refused before it is parsed: a
 /// loaded triangle costs about 600 bytes down to the renderer (issue: hardening, the 1 GB bound).

@@ -11,6 +11,7 @@
 #include "core/assets/archive.h"
 #include "core/assets/home_loader.h"
 #include "core/assets/image_decode.h"
+#include "core/assets/obj_faces.h"
 #include "core/assets/obj_model.h"
 #include "core/common/check.h"
 #include "tests/assets/asset_test_util.h"
@@ -190,6 +191,57 @@ TEST(BoundedLoaders, AnOversizedObjFaceIsRefusedBeforeTriangulation) {
   EXPECT_NE(error.find("line 200001: a face with 200000 corners, above the limit of 4096"),
             std::string::npos)
       << error;
+}
+
+// A face of many corners goes to the plane sweep before tinyobjloader: a star of 4000 corners
+// in a tilted plane comes back as 3998 triangles wound like the face, covering its area.
+TEST(BoundedLoaders, ALargeObjFaceIsTriangulatedByThePlaneSweep) {
+  const int n = 4000;
+  std::string obj;
+  double area2 = 0;  // twice the star's area in its own plane
+  std::vector<std::array<double, 2>> star;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n, r = 1.0 + 0.5 * ((i * 7919) % 13) / 13.0;
+    star.push_back({r * std::cos(a), r * std::sin(a)});
+  }
+  for (int i = 0; i < n; ++i) {
+    const auto& p = star[i];
+    const auto& q = star[(i + 1) % n];
+    area2 += p[0] * q[1] - q[0] * p[1];
+    // The plane x' = x, y' = 0.6 y, z' = 0.8 y: tilted 53 degrees about the x axis.
+    obj += "v " + std::to_string(p[0]) + " " + std::to_string(0.6 * p[1]) + " " +
+           std::to_string(0.8 * p[1]) + "\n";
+  }
+  obj += "vn 0 -0.8 0.6\nf";
+  for (int i = 1; i <= n; ++i) obj += " " + std::to_string(i) + "//1";
+  obj += "\n";
+  const std::string split = splitLargeFaces(obj);  // what tinyobjloader is given
+  std::size_t faces = 0;
+  for (std::size_t at = split.find("\nf "); at != std::string::npos;
+       at = split.find("\nf ", at + 1))
+    ++faces;
+  EXPECT_EQ(faces, std::size_t(n - 2));
+  EXPECT_NE(split.find("//1 "), std::string::npos);  // the normal references are kept
+  const std::string small = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
+  EXPECT_EQ(splitLargeFaces(small), small);  // small faces stay tinyobjloader's
+  std::string error;
+  const auto m = parseObjModel(obj, ContentRef{}, "", error);
+  ASSERT_NE(m, nullptr) << error;
+  ASSERT_EQ(m->triangles.size(), std::size_t(n - 2));
+  double area = 0;
+  for (const auto& t : m->triangles) {
+    const auto& a = m->positions[m->corners[t[0]].position];
+    const auto& b = m->positions[m->corners[t[1]].position];
+    const auto& c = m->positions[m->corners[t[2]].position];
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double cr[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                          u[0] * w[1] - u[1] * w[0]};
+    // Wound like the face: the cross product points along the face's own normal (0, -0.8, 0.6).
+    EXPECT_GT(-0.8 * cr[1] + 0.6 * cr[2], 0.0);
+    area += 0.5 * std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
+  }
+  EXPECT_NEAR(area, 0.5 * area2, 1e-3 * area);
 }
 
 TEST(BoundedLoaders, TheSanityPassDropsWhatNoHomeCanHold) {
