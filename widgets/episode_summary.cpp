@@ -28,7 +28,9 @@ QString episodeSummaryHtml(const FrameSnapshot& s) {
              "<i>(start frame)</i><br>error %22 m, %23° · σ %24 m, %25°<br>%26 matches, %27<br>"
              "RMSE so far %28 m, %29°<br><br>%30 · objects in view %31<br>map: %32 nodes, %33 "
              "objects")
-      .arg(s.scene)
+      .arg(s.plan && !s.plan->levelName.isEmpty()
+               ? s.scene + QObject::tr("</b> · level <b>%1").arg(s.plan->levelName)
+               : s.scene)
       .arg(s.seed)
       .arg(QString::fromStdString(s.settings.condition), QString::fromStdString(s.settings.task),
            QString::fromStdString(s.settings.policy))

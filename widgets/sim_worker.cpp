@@ -85,6 +85,10 @@ std::shared_ptr<const FloorPlan> makePlan(const sim::NavGrid& g, const assets::S
                              .arg(l.roomArea, 0, 'f', 0);
   }
   plan->level = scene.level;
+  if (scene.level >= 0) {
+    const assets::Level& l = scene.levels[static_cast<std::size_t>(scene.level)];
+    plan->levelName = QString::fromStdString(l.name.empty() ? l.id : l.name);
+  }
   int w = 0, h = 0;
   const std::vector<std::uint8_t> grey = g.occupancyImage(w, h);
   QImage img(w, h, QImage::Format_Grayscale8);

@@ -107,6 +107,7 @@ struct FloorPlan {
   QStringList levelIds;     ///< every level of the home; empty if it has none
   QStringList levelLabels;  ///< "1st floor (1.12 m, 9 rooms, 85 m²)", in the same order
   int level = -1;           ///< index of the level loaded
+  QString levelName;        ///< its name (empty for a home without levels)
 };
 
 struct FrameSnapshot {

@@ -1,5 +1,7 @@
 #include "core/experiment/retired_fields.h"
 
+#include <string_view>
+
 #include "core/common/check.h"
 
 namespace toponav::experiment {
@@ -92,7 +94,8 @@ std::vector<std::string> retiredFieldWarnings(const std::vector<RetiredField>& r
   for (const RetiredField& f : removed)
     for (const Retired& r : kRetired) {
       if (f.path != r.path) continue;
-      if (r.source == kTaskSource) {  // older files wrote the default 1 whatever the task
+      if (std::string_view(r.source) ==
+          kTaskSource) {  // older files wrote the default 1 whatever the task
         const int count = task ? numTargets(*task) : 1;
         if (!same(f.value, Json(count)) && !same(f.value, Json(1)))
           out.push_back(prefix + f.path + ": " + f.value.dump() + " is no longer read; " +

@@ -115,6 +115,11 @@ TEST(EpisodeSummary, ShowsTheLatestSampleAndTheOutcome) {
   EXPECT_TRUE(episodeSummaryHtml(s).contains("(won by a give-up)"));
   s.success = false;
   EXPECT_TRUE(episodeSummaryHtml(s).contains("failed"));
+  // A multi-level home names the level loaded.
+  auto plan = std::make_shared<FloorPlan>();
+  plan->levelName = "Attic";
+  s.plan = plan;
+  EXPECT_TRUE(episodeSummaryHtml(s).contains("<b>Flat</b> · level <b>Attic</b>"));
 }
 
 TEST(HeadlessDriver, TuneItemsAreParsedSortedAndCheckedByName) {
