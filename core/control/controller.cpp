@@ -32,6 +32,8 @@ void Controller::reset(std::uint64_t episodeSeed) {
   path_.clear();
   macroSteps_ = 0;
   lastAction_ = Action::Found;
+  walk_.clear();
+  triedFrontiers_.clear();
 }
 
 bool Controller::startMacro(std::uint32_t objectId, const map::TopologicalMap& map) {
@@ -52,6 +54,7 @@ bool Controller::startMacro(std::uint32_t objectId, const map::TopologicalMap& m
 
 void Controller::explore() {
   phase_ = Phase::Explore;
+  walk_.clear();
   turnsLeft_ = static_cast<int>(rng_.index(static_cast<std::uint64_t>(config_.lookAroundTurns)));
   counter_ = config_.exploreSteps;
 }
@@ -278,7 +281,48 @@ ControlStep Controller::recoverStep(const ControlInput& in) {
   return {Action::MoveForward};
 }
 
+void Controller::exploreTo(std::vector<Vec2> path) {
+  TOPONAV_ASSERT(!path.empty());
+  triedFrontiers_.push_back(path.back());
+  // Every cell but the start's: skipping cells would cut corners through cells never seen.
+  walk_.assign(path.begin() + 1, path.end());
+  if (walk_.empty()) walk_.push_back(path.back());
+  phase_ = Phase::Explore;
+  waypoint_ = 0;
+  counter_ = config_.macroTimeout;
+  bumps_ = 0;
+}
+
+ControlStep Controller::endWalk() {
+  walk_.clear();
+  phase_ = Phase::LookAround;
+  counter_ = config_.lookAroundTurns - 1;
+  if (counter_ <= 0) phase_ = Phase::Idle;
+  return {Action::TurnLeft};
+}
+
+ControlStep Controller::frontierStep(const ControlInput& in) {
+  if (lastAction_ == Action::MoveForward) bumps_ = in.observation->collided ? bumps_ + 1 : 0;
+  if (--counter_ <= 0 || bumps_ >= config_.maxBumps) return endWalk();
+  const Vec2 here = in.estimate.position();
+  // Past a waypoint once within reach of it, or nearer the next one than it is (no turning
+  // back for a point a step overshot); the last one is reached within twice the reach.
+  const std::size_t n = walk_.size();
+  while (waypoint_ < n) {
+    const double d = dist(here, walk_[waypoint_]);
+    const bool last = waypoint_ + 1 == n;
+    if (d <= config_.waypointReached * (last ? 2 : 1) ||
+        (!last && dist(here, walk_[waypoint_ + 1]) < dist(walk_[waypoint_], walk_[waypoint_ + 1])))
+      ++waypoint_;
+    else
+      break;
+  }
+  if (waypoint_ == walk_.size()) return endWalk();
+  return face(bearingTo(in.estimate, walk_[waypoint_]), deg2rad(config_.faceToleranceDeg));
+}
+
 ControlStep Controller::exploreStep(const ControlInput& in) {
+  if (!walk_.empty()) return frontierStep(in);
   if (turnsLeft_ > 0) {
     --turnsLeft_;
     return {Action::TurnLeft};

@@ -48,6 +48,9 @@ struct ControllerConfig {
   int recoverSteps = 2;             ///< forward steps of a recovery
   int lostPatience = 40;            ///< homing steps without seeing the target before re-planning
   int exploreSteps = 30;            ///< longest straight leg of an exploration walk
+  /// A policy may ask for a walk to the frontier of the explored floor (the oracle does); off
+  /// reproduces the runs made before 2026-12-20.
+  bool frontierWalks = true;
 };
 template <class V>
 void describe(V& v, ControllerConfig& c) {
@@ -67,6 +70,7 @@ void describe(V& v, ControllerConfig& c) {
   v("recoverSteps", c.recoverSteps, Range::within(0, 100000));
   v("lostPatience", c.lostPatience, Range::within(0, 1000000));
   v("exploreSteps", c.exploreSteps, Range::within(1, 1000000));
+  v("frontierWalks", c.frontierWalks);
 }
 
 enum class FoundCause { Arrived, GaveUp };
@@ -106,6 +110,12 @@ class Controller {
   bool startMacro(std::uint32_t objectId, const map::TopologicalMap& map);
   /// No object known yet: walk to find some.
   void explore();
+  /// Walks `path` (map frame, from map::ExploredGrid::pathToFrontier) to a frontier of the
+  /// explored floor, then looks around; a blocked walk (maxBumps consecutive bumps) or one of
+  /// macroTimeout steps ends early. Its goal joins triedFrontiers(). No FOUND: it is no macro.
+  void exploreTo(std::vector<Vec2> path);
+  /// Frontier goals walked to this episode (not to be chosen again).
+  const std::vector<Vec2>& triedFrontiers() const { return triedFrontiers_; }
   /// The next elementary action. After a FOUND the controller is idle, or looks around first
   /// if it arrived.
   ControlStep next(const ControlInput& in);
@@ -125,6 +135,9 @@ class Controller {
   ControlStep homeBlind(const ControlInput& in);
   ControlStep recoverStep(const ControlInput& in);
   ControlStep exploreStep(const ControlInput& in);
+  ControlStep frontierStep(const ControlInput& in);
+  /// Ends an exploration walk with a look-around (its first turn returned).
+  ControlStep endWalk();
   ControlStep found(FoundCause cause, const char* reason);
   ControlStep stall(const ControlInput& in, const char* reason);
   bool plan(const ControlInput& in);
@@ -154,6 +167,8 @@ class Controller {
   Vec2 homeGoal_;                      ///< where the target was last seen, map frame
   double lastDistance_ = 0.0;          ///< to the waypoint or target, the previous step
   Action lastAction_ = Action::Found;  ///< what the previous next() commanded
+  std::vector<Vec2> walk_;             ///< frontier walk waypoints; empty: a random walk
+  std::vector<Vec2> triedFrontiers_;
 };
 
 /// Bearing (radians, positive = to the left) of a map-frame point seen from `pose`.

@@ -20,12 +20,17 @@ struct MacroOutcome {
   bool arrived = false;      ///< its FOUND was `arrived` (else `gave_up`)
 };
 
+/// What a policy returns to ask for a walk to the explored floor's frontier instead of a macro
+/// (instance id 0 is no object). Only when DecisionInput::canExplore; the DQN never does.
+constexpr std::uint32_t kExploreChoice = 0;
+
 struct DecisionInput {
   std::vector<const map::ObjectNode*> objects;  ///< known objects, in map order; never empty
   std::vector<float> progress;                  ///< one-hot g_t, length N_T
   int progressIndex = 0;                        ///< the active entry of g_t
   int step = 0;                                 ///< elementary steps so far
   MacroOutcome last;                            ///< the previous macro
+  bool canExplore = false;  ///< a frontier of the explored floor is reachable (kExploreChoice)
 };
 
 /// What a policy offered and how it scored it at its latest decision (for the evaluator's
@@ -46,6 +51,8 @@ class Policy {
   virtual void reset(std::uint64_t episodeSeed) = 0;
   /// One of input.objects' ids.
   virtual std::uint32_t choose(const DecisionInput& input) = 0;
+  /// Whether it may return kExploreChoice (the runner then plans a frontier walk per decision).
+  virtual bool mayExplore() const { return false; }
   /// The latest decision's candidates and scores; nullptr if the policy keeps none.
   virtual const DecisionTrace* lastTrace() const { return nullptr; }
 };

@@ -150,7 +150,18 @@ void EpisodeRunner::decide() {
     in.last.chosen = f.chosen;
     in.last.arrived = f.cause == enumName(control::FoundCause::Arrived);
   }
+  std::vector<Vec2> walk;
+  if (config_.controller.frontierWalks && policy_->mayExplore()) {
+    walk = mapBuilder_.explored().pathToFrontier(localizer_->pose().position(),
+                                                 controller_.triedFrontiers());
+    in.canExplore = !walk.empty();
+  }
   const std::uint32_t chosen = policy_->choose(in);
+  if (chosen == control::kExploreChoice && in.canExplore) {
+    controller_.exploreTo(std::move(walk));
+    ++record_.frontierWalks;
+    return;
+  }
   if (!controller_.startMacro(chosen, m)) {
     TOPONAV_LOG_WARN("policy {} chose unknown object {}; exploring instead", policy_->name(),
                      chosen);

@@ -88,6 +88,7 @@ struct EpisodeRecord {
   double pathLength = 0;     ///< metres the agent really walked
   int actions = 0;           ///< elementary actions, FOUND included
   int macros = 0;
+  int frontierWalks = 0;  ///< walks to the explored floor's frontier (not macros)
   double reward = 0;      ///< sum of rewards of the task type
   double posRmse = 0;     ///< metres, estimate vs truth in the start-aligned frame
   double yawRmseDeg = 0;  ///< degrees, wrapped
@@ -120,6 +121,7 @@ void describe(V& v, EpisodeRecord& c) {
   v("pathLength", c.pathLength);
   v("actions", c.actions);
   v("macros", c.macros);
+  v("frontierWalks", c.frontierWalks);
   v("reward", c.reward);
   v("posRmse", c.posRmse);
   v("yawRmseDeg", c.yawRmseDeg);

@@ -13,6 +13,7 @@ void OraclePolicy::reset(std::uint64_t episodeSeed) {
   rng_ = RandomStream(episodeSeed, "oracle-policy");
   chosen_.clear();
   last_ = 0;
+  sinceWalk_ = 0;
 }
 
 std::uint32_t OraclePolicy::choose(const control::DecisionInput& input) {
@@ -26,14 +27,24 @@ std::uint32_t OraclePolicy::choose(const control::DecisionInput& input) {
     if (o->id == target && !failedOnTarget) return last_ = target;
   std::vector<std::uint32_t> fresh;
   std::vector<std::uint32_t> others;
+  bool targetKnown = false;
   for (const auto* o : input.objects) {
+    targetKnown = targetKnown || o->id == target;
     if (o->id == target && input.objects.size() > 1) continue;
     others.push_back(o->id);
     if (!chosen_.count(o->id)) fresh.push_back(o->id);
   }
+  // The target not seen yet: besides visiting known objects (each ends with a look-around),
+  // walk to the frontier of the explored floor, after every kObjectsPerWalk objects and
+  // whenever no known object is left to visit; the target may be where no known object leads.
+  if (!targetKnown && input.canExplore && (fresh.empty() || sinceWalk_ >= kObjectsPerWalk)) {
+    sinceWalk_ = 0;
+    return last_ = control::kExploreChoice;
+  }
   const std::vector<std::uint32_t>& from = fresh.empty() ? others : fresh;
   const std::uint32_t pick = from[rng_.index(from.size())];
   chosen_.insert(pick);
+  ++sinceWalk_;
   return last_ = pick;
 }
 

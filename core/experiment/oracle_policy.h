@@ -1,9 +1,11 @@
 #pragma once
 // The oracle (issue: episode runner): picks the true current target once the map knows it;
 // until then it explores by picking, uniformly, a known object it has not chosen yet this
-// episode (any known object once all were chosen); after a failed macro on the target it explores
-// once before trying again. A ceiling for the learned policy and a
-// check of the controller; it reads the truth, so it lives here and not in core/control.
+// episode (any known object once all were chosen), and, where the runner offers one, by a walk
+// to the frontier of the explored floor after every few objects or when none is left to visit
+// (issue 22); after a failed macro on the target it explores once before trying again. A
+// ceiling for the learned policy and a check of the controller; it reads the truth, so it
+// lives here and not in core/control.
 
 #include <cstdint>
 #include <functional>
@@ -22,12 +24,16 @@ class OraclePolicy : public control::Policy {
   std::string name() const override { return "oracle"; }
   void reset(std::uint64_t episodeSeed) override;
   std::uint32_t choose(const control::DecisionInput& input) override;
+  bool mayExplore() const override { return true; }
 
  private:
   std::function<std::uint32_t()> currentTarget_;
   RandomStream rng_;
   std::set<std::uint32_t> chosen_;
   std::uint32_t last_ = 0;  ///< the previous choice
+  int sinceWalk_ = 0;       ///< objects chosen since the last frontier walk
+  /// Object macros between two frontier walks while the target is unknown (docs/control.md).
+  static constexpr int kObjectsPerWalk = 3;
 };
 
 }  // namespace toponav::experiment

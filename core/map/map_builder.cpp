@@ -18,17 +18,19 @@ bool positioned(const perception::ObjectObservation& o, double maxDepth) {
 }  // namespace
 
 MapBuilder::MapBuilder(const MapBuilderConfig& config, const ActionSpace& actions)
-    : config_(config), actions_(actions), map_(config.map) {}
+    : config_(config), actions_(actions), map_(config.map), explored_(config.explored) {}
 
 void MapBuilder::setConfig(const MapBuilderConfig& c) {
   config_ = c;
   map_.setConfig(c.map);
+  explored_.setConfig(c.explored);
   const std::size_t cap = static_cast<std::size_t>(std::max(c.pendingCapacity, 0));
   if (pending_.size() > cap) pending_.erase(pending_.begin(), pending_.end() - cap);
 }
 
 void MapBuilder::reset() {
   map_.clear();
+  explored_.clear();
   pending_.clear();
 }
 
@@ -75,6 +77,7 @@ MapUpdate MapBuilder::update(int step, Action commanded, const Pose2& estimate, 
   out.newNode = map_.nodeCount() > before;
 
   if (trustworthy) {
+    explored_.integrate(obs, estimate, actions_.cameraHeight);
     // This step's sightings first: seen from a trusted pose they beat a carried one; a queued
     // sighting of the same id then only adds its patch and node.
     for (const auto& o : objects) {

@@ -16,6 +16,7 @@
 #include "core/common/observation.h"
 #include "core/common/pose2.h"
 #include "core/map/depth_free_space.h"
+#include "core/map/explored_grid.h"
 #include "core/map/topological_map.h"
 #include "core/perception/perception.h"
 
@@ -29,6 +30,7 @@ struct MapBuilderConfig {
   double maxObjectDepth = 5.0;  ///< metres; farther sightings give no position (too coarse)
   int pendingCapacity = 256;    ///< queued sightings while the gate is closed
   bool seenEdges = true;        ///< link nearby nodes the depth image shows free
+  ExploredGridConfig explored;  ///< the floor seen so far, for frontier walks
 };
 template <class V>
 void describe(V& v, MapBuilderConfig& c) {
@@ -37,6 +39,7 @@ void describe(V& v, MapBuilderConfig& c) {
   v("maxObjectDepth", c.maxObjectDepth, Range::within(0, 100));
   v("pendingCapacity", c.pendingCapacity, Range::within(0, 100000));
   v("seenEdges", c.seenEdges);
+  v("explored", c.explored);
 }
 
 /// What one update did, for recordings and the workbench.
@@ -55,7 +58,7 @@ class MapBuilder {
   const ActionSpace& actions() const { return actions_; }
   void setConfig(const MapBuilderConfig& c);
 
-  void reset();  ///< empty map and queue
+  void reset();  ///< empty map, queue and explored grid
   /// One step: `commanded` is the action just executed (MoveForward, TurnLeft, TurnRight; Found
   /// and the first call of an episode move nothing), `estimate` the localizer's pose after it,
   /// `trustworthy` the map-write gate's verdict, `obs` the new observation (depth for seen
@@ -65,6 +68,8 @@ class MapBuilder {
                    const std::vector<perception::ObjectObservation>& objects);
 
   const TopologicalMap& map() const { return map_; }
+  /// The floor seen from trusted poses (written while the map-write gate is open).
+  const ExploredGrid& explored() const { return explored_; }
   int pending() const { return static_cast<int>(pending_.size()); }
 
   /// The map-frame position of a camera-frame point (x right, y down, z forward) seen from a
@@ -86,6 +91,7 @@ class MapBuilder {
   MapBuilderConfig config_;
   ActionSpace actions_;
   TopologicalMap map_;
+  ExploredGrid explored_;
   std::vector<Pending> pending_;
 };
 

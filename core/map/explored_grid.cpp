@@ -1,0 +1,146 @@
+#include "core/map/explored_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+
+namespace toponav::map {
+
+void ExploredGrid::setConfig(const ExploredGridConfig& c) {
+  if (c.cellSize != config_.cellSize) cells_.clear();
+  config_ = c;
+}
+
+std::int64_t ExploredGrid::key(const Index& c) {
+  const std::uint64_t i = static_cast<std::uint32_t>(c.i), k = static_cast<std::uint32_t>(c.k);
+  return static_cast<std::int64_t>((i << 32) | k);
+}
+
+ExploredGrid::Index ExploredGrid::indexOf(const Vec2& p) const {
+  return {static_cast<int>(std::floor(p.x / config_.cellSize)),
+          static_cast<int>(std::floor(p.z / config_.cellSize))};
+}
+
+Vec2 ExploredGrid::centre(const Index& c) const {
+  return {(c.i + 0.5) * config_.cellSize, (c.k + 0.5) * config_.cellSize};
+}
+
+ExploredGrid::Cell ExploredGrid::at(const Index& c) const {
+  const auto it = cells_.find(key(c));
+  return it == cells_.end() ? Cell::Unknown : it->second;
+}
+
+void ExploredGrid::mark(const Index& c, Cell kind) {
+  Cell& cell = cells_[key(c)];
+  if (cell != Cell::Occupied) cell = kind;
+}
+
+void ExploredGrid::integrate(const Observation& obs, const Pose2& camera, double cameraHeight) {
+  const Intrinsics& k = obs.intrinsics;
+  const int w = k.width, h = k.height;
+  if (w <= 0 || h <= 0 || k.fx <= 0 || k.fy <= 0) return;
+  if (obs.depth.size() != static_cast<std::size_t>(w) * h) return;
+  const double step = 0.5 * config_.cellSize;
+  for (int u = 0; u < w; u += config_.columnStride) {
+    const double a = (u - k.cx) / k.fx;
+    const double slant = std::sqrt(1.0 + a * a);  // horizontal metres per metre of depth
+    // The nearest return at body height in this column; nothing nearer than it blocks.
+    double hit = std::numeric_limits<double>::infinity();
+    for (int v = 0; v < h; ++v) {
+      const float z = obs.depth[static_cast<std::size_t>(v) * w + u];
+      if (!(z > 0.0f)) continue;  // nothing hit (or NaN)
+      const double height = cameraHeight - (v - k.cy) / k.fy * z;
+      if (height >= config_.obstacleMin && height <= config_.obstacleMax)
+        hit = std::min(hit, z * slant);
+    }
+    const double freeTo = std::min(hit, config_.maxRange);
+    // Ground direction of the column in the camera's local frame (x right, z backward).
+    const double dx = a / slant, dz = -1.0 / slant;
+    for (double t = 0.0; t < freeTo - step; t += step)
+      mark(indexOf(camera.transform({dx * t, dz * t})), Cell::Free);
+    if (hit <= config_.maxRange)
+      cells_[key(indexOf(camera.transform({dx * hit, dz * hit})))] = Cell::Occupied;
+  }
+}
+
+bool ExploredGrid::frontier(const Index& c) const {
+  if (at(c) != Cell::Free) return false;
+  const Index n[4] = {{c.i + 1, c.k}, {c.i - 1, c.k}, {c.i, c.k + 1}, {c.i, c.k - 1}};
+  for (const Index& m : n)
+    if (at(m) == Cell::Unknown) return true;
+  return false;
+}
+
+int ExploredGrid::count(Cell kind) const {
+  if (kind == Cell::Unknown) return 0;  // unbounded
+  return static_cast<int>(
+      std::count_if(cells_.begin(), cells_.end(), [&](const auto& e) { return e.second == kind; }));
+}
+
+int ExploredGrid::frontierCount() const {
+  int n = 0;
+  for (const auto& e : cells_) {
+    const auto bits = static_cast<std::uint64_t>(e.first);
+    const Index c{static_cast<std::int32_t>(static_cast<std::uint32_t>(bits >> 32)),
+                  static_cast<std::int32_t>(static_cast<std::uint32_t>(bits))};
+    n += frontier(c);
+  }
+  return n;
+}
+
+// No margin round obstacles: an occupied cell only says some surface lies in its 0.25 m, and
+// a doorway of 0.8 m is three cells between two such; the body is 0.2 m wide and slides.
+bool ExploredGrid::walkable(const Index& c) const { return at(c) == Cell::Free; }
+
+bool ExploredGrid::goal(const Index& c, const Vec2& from, const std::vector<Vec2>& tried) const {
+  if (!frontier(c)) return false;
+  const Vec2 p = centre(c);
+  if (std::hypot(p.x - from.x, p.z - from.z) < config_.minFrontierDistance) return false;
+  for (const Vec2& t : tried)
+    if (std::hypot(p.x - t.x, p.z - t.z) < config_.triedRadius) return false;
+  int around = 0;
+  for (int di = -1; di <= 1; ++di)
+    for (int dk = -1; dk <= 1; ++dk) around += frontier({c.i + di, c.k + dk});
+  return around >= config_.minFrontierSize;
+}
+
+std::vector<Vec2> ExploredGrid::pathToFrontier(const Vec2& from,
+                                               const std::vector<Vec2>& tried) const {
+  // Breadth-first over cells: with unit steps for all eight moves it finds the fewest cells,
+  // which is near enough the shortest walk on a 0.25 m grid.
+  const Index start = indexOf(from);
+  std::unordered_map<std::int64_t, std::int64_t> parent;
+  std::unordered_map<std::int64_t, Index> where;
+  std::deque<Index> queue{start};
+  parent[key(start)] = key(start);
+  where[key(start)] = start;
+  while (!queue.empty()) {
+    const Index c = queue.front();
+    queue.pop_front();
+    if (goal(c, from, tried)) {
+      std::vector<Vec2> path;
+      for (std::int64_t at = key(c);; at = parent[at]) {
+        path.push_back(centre(where[at]));
+        if (parent[at] == at) break;
+      }
+      std::reverse(path.begin(), path.end());
+      return path;
+    }
+    for (int di = -1; di <= 1; ++di)
+      for (int dk = -1; dk <= 1; ++dk) {
+        if (di == 0 && dk == 0) continue;
+        const Index n{c.i + di, c.k + dk};
+        if (parent.count(key(n)) || !walkable(n)) continue;
+        // A diagonal move needs both cells it passes between.
+        if (di != 0 && dk != 0 && (!walkable({c.i + di, c.k}) || !walkable({c.i, c.k + dk})))
+          continue;
+        parent[key(n)] = key(c);
+        where[key(n)] = n;
+        queue.push_back(n);
+      }
+  }
+  return {};
+}
+
+}  // namespace toponav::map

@@ -1,0 +1,82 @@
+#pragma once
+// What the agent has seen of the floor, in the map frame, for exploration (issue 22): a coarse
+// grid whose cells are free where a depth ray crossed them at body height and occupied where
+// one ended on an obstacle. A frontier is a free cell next to one never seen; walking there
+// and looking round shows what lies beyond. It is drawn at the estimated pose, so it drifts
+// with it; the map builder writes it only while the map-write gate is open.
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "core/common/json_util.h"
+#include "core/common/observation.h"
+#include "core/common/pose2.h"
+
+namespace toponav::map {
+
+struct ExploredGridConfig {
+  double cellSize = 0.25;            ///< metres
+  double maxRange = 4.0;             ///< metres; rays are cut here (farther depth is coarse)
+  int columnStride = 2;              ///< image columns per ray
+  double obstacleMin = 0.1;          ///< metres above the floor; lower returns are floor
+  double obstacleMax = 1.5;          ///< metres; higher returns do not block the body
+  double minFrontierDistance = 1.0;  ///< metres from the agent; nearer frontiers are no goal
+  int minFrontierSize = 3;           ///< frontier cells in a goal's 3 × 3 block, itself included
+  double triedRadius = 1.5;          ///< metres; frontiers this near a tried goal are no goal
+};
+template <class V>
+void describe(V& v, ExploredGridConfig& c) {
+  v("cellSize", c.cellSize, Range::within(0.05, 10));  // finer would mark slowly
+  v("maxRange", c.maxRange, Range::within(0, 20));
+  v("columnStride", c.columnStride, Range::within(1, 10000));
+  v("obstacleMin", c.obstacleMin, Range::within(0, 10));
+  v("obstacleMax", c.obstacleMax, Range::within(0, 10));
+  v("minFrontierDistance", c.minFrontierDistance, Range::within(0, 100));
+  v("minFrontierSize", c.minFrontierSize, Range::within(1, 9));
+  v("triedRadius", c.triedRadius, Range::within(0, 100));
+}
+
+class ExploredGrid {
+ public:
+  enum class Cell : std::uint8_t { Unknown, Free, Occupied };
+  struct Index {
+    int i = 0, k = 0;  ///< along x, along z
+  };
+
+  explicit ExploredGrid(const ExploredGridConfig& config = {}) : config_(config) {}
+  const ExploredGridConfig& config() const { return config_; }
+  /// A new cell size clears the grid (its cells would mean other places).
+  void setConfig(const ExploredGridConfig& c);
+  void clear() { cells_.clear(); }
+
+  /// Marks the rays of one depth image taken by a camera at `camera` (map frame, looking along
+  /// its local -z) `cameraHeight` above the floor. An obstacle cell stays one: a ray through it
+  /// only grazed its free part.
+  void integrate(const Observation& obs, const Pose2& camera, double cameraHeight);
+
+  Index indexOf(const Vec2& p) const;
+  Vec2 centre(const Index& c) const;
+  Cell at(const Index& c) const;
+  /// A free cell with a 4-neighbour never seen.
+  bool frontier(const Index& c) const;
+  int count(Cell kind) const;
+  int frontierCount() const;
+
+  /// The shortest walk over free cells (8-connected, no corner cutting) from `from` to the nearest
+  /// frontier goal: a frontier cell with enough frontier around it, at least minFrontierDistance
+  /// away and not within triedRadius of a `tried` point. Cell centres, the start's first; empty if
+  /// there is none.
+  std::vector<Vec2> pathToFrontier(const Vec2& from, const std::vector<Vec2>& tried) const;
+
+ private:
+  static std::int64_t key(const Index& c);
+  void mark(const Index& c, Cell kind);
+  bool walkable(const Index& c) const;
+  bool goal(const Index& c, const Vec2& from, const std::vector<Vec2>& tried) const;
+
+  ExploredGridConfig config_;
+  std::unordered_map<std::int64_t, Cell> cells_;
+};
+
+}  // namespace toponav::map

@@ -1,0 +1,112 @@
+// Exploration that reaches space no known object leads to (issue 22), in a home the test
+// writes: an L of three 4 × 4 m rooms. The agent starts in A, which holds one box; B is empty
+// and joined to A by a door near its north end; the target stands in C, joined to B only by a
+// door at B's far east end. No object the agent can see from A or from the box leads to C:
+// without frontier walks the oracle never sees the target; with them it must find it.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
+
+#include "core/assets/furniture_catalog.h"
+#include "core/experiment/episode_runner.h"
+#include "core/experiment/oracle_policy.h"
+#include "tests/integration/two_rooms_home.h"
+#include "tests/temp_dir.h"
+
+using namespace toponav;
+using namespace toponav::experiment;
+
+namespace {
+
+std::string lHome() {
+  const auto dir = test::freshTempDir("l_home");
+  auto wall = [](int x0, int y0, int x1, int y1) {
+    return "  <wall xStart='" + std::to_string(x0) + "' yStart='" + std::to_string(y0) +
+           "' xEnd='" + std::to_string(x1) + "' yEnd='" + std::to_string(y1) +
+           "' height='250' thickness='10'/>\n";
+  };
+  auto room = [](const char* name, int x0, int y0, int x1, int y1) {
+    auto pt = [](int x, int y) {
+      return "<point x='" + std::to_string(x) + "' y='" + std::to_string(y) + "'/>";
+    };
+    return std::string("  <room name='") + name + "'>" + pt(x0, y0) + pt(x1, y0) + pt(x1, y1) +
+           pt(x0, y1) + "</room>\n";
+  };
+  // Plan in cm, y down (toponav z). A: x 0–400, y 0–400; B: x 400–800, y 0–400; C: x 400–800,
+  // y 400–800. Door A–B in the wall x = 400 at y 60–150; door B–C in the wall y = 400 at
+  // x 700–790.
+  std::ofstream(dir / "Home.xml")
+      << "<?xml version='1.0'?>\n<home version='5500' name='LHome' wallHeight='250.0'>\n"
+      << "  <pieceOfFurniture name='Box' catalogId='test#box' model='box.obj' x='150' y='300' "
+         "width='60' depth='60' height='80'/>\n"
+      << "  <doorOrWindow name='DoorAB' catalogId='test#door' model='box.obj' x='400' y='105' "
+         "angle='1.5707964' width='90' depth='10' height='210' wallThickness='1' "
+         "wallDistance='0'/>\n"
+      << "  <doorOrWindow name='DoorBC' catalogId='test#door' model='box.obj' x='745' y='400' "
+         "width='90' depth='10' height='210' wallThickness='1' wallDistance='0'/>\n"
+      << wall(0, 0, 800, 0) << wall(800, 0, 800, 800) << wall(800, 800, 400, 800)
+      << wall(400, 800, 400, 400) << wall(400, 400, 0, 400) << wall(0, 400, 0, 0)
+      << wall(400, 0, 400, 400) << wall(400, 400, 800, 400) << room("A", 5, 5, 395, 395)
+      << room("B", 405, 5, 795, 395) << room("C", 405, 405, 795, 795) << "</home>\n";
+  std::ofstream(dir / "box.obj") << test::kTwoRoomsBoxObj;
+  std::ofstream(dir / "box.mtl") << test::kTwoRoomsBoxMtl;
+  return (dir / "Home.xml").string();
+}
+
+struct Outcome {
+  EpisodeRecord record;
+  std::uint64_t seed = 0;
+};
+
+/// The first seed from 0 that starts the agent in A with the target in C's west half, run with
+/// the oracle under GT-Pose.
+Outcome runFromA(const std::string& home, bool frontierWalks) {
+  sim::SimConfig sc;
+  sc.scene = home;
+  sc.render.width = sc.render.height = 64;
+  sim::Simulator sim(sc);
+  RunnerConfig rc;
+  rc.condition = localization::PoseCondition::GtPose;
+  rc.stepBudget = 4000;
+  rc.controller.frontierWalks = frontierWalks;
+  EpisodeRunner runner(sim, rc);
+  OraclePolicy oracle([&] { return runner.currentTargetId(); });
+  for (std::uint64_t seed = 0; seed < 300; ++seed) {
+    runner.begin(seed, oracle);
+    const sim::EpisodeSpec& s = runner.spec();
+    const auto& t = s.targets.front();
+    if (s.startX < 3.8 && t.z > 4.3 && t.x < 6.0) {
+      while (runner.step()) {
+      }
+      return {runner.record(), seed};
+    }
+  }
+  ADD_FAILURE() << "no seed below 300 starts in A with the target in C's west half";
+  return {};
+}
+
+}  // namespace
+
+TEST(Exploration, TheOracleFindsATargetBehindARoomItHasNotSeen) {
+  if (assets::FurnitureCatalog().entries().empty())
+    GTEST_SKIP() << "furniture catalogs missing: run scripts/setup.sh";
+  const std::string home = lHome();
+  const Outcome with = runFromA(home, true);
+  EXPECT_TRUE(with.record.success) << "seed " << with.seed << ", " << with.record.actions
+                                   << " actions, " << with.record.frontierWalks << " walks";
+  EXPECT_TRUE(with.record.genuine);
+  EXPECT_GE(with.record.frontierWalks, 1);
+  // Without frontier walks the same episode never brings the target into view: the map
+  // knows the box (and what B shows through the door) only.
+  const Outcome without = runFromA(home, false);
+  std::printf(
+      "seed %llu: with frontier walks %s in %d actions (%d walks, %d objects known); "
+      "without: %s, %d objects known\n",
+      static_cast<unsigned long long>(with.seed), with.record.success ? "success" : "failure",
+      with.record.actions, with.record.frontierWalks, with.record.objectsKnown,
+      without.record.success ? "success" : "failure", without.record.objectsKnown);
+  ASSERT_EQ(without.seed, with.seed);
+  EXPECT_FALSE(without.record.success);
+  EXPECT_EQ(without.record.frontierWalks, 0);
+}

@@ -1,0 +1,102 @@
+// The explored floor against depth images the test ray-casts itself (tests/map/box_depth.h):
+// a camera at the map origin looking along -z, so a point `f` metres ahead and `r` to the
+// right is the map point (r, -f).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/map/explored_grid.h"
+#include "tests/map/box_depth.h"
+
+using namespace toponav;
+using namespace toponav::map;
+using toponav::test::Box;
+using toponav::test::kCamH;
+using toponav::test::render;
+
+namespace {
+
+using Cell = ExploredGrid::Cell;
+const Pose2 kCam(0.0, 0.0, 0.0);
+
+Cell cellAhead(const ExploredGrid& g, double forward, double right) {
+  return g.at(g.indexOf({right, -forward}));
+}
+
+}  // namespace
+
+TEST(ExploredGrid, OpenFloorIsFreeUpToTheRangeAndUnknownBeyondAndBehind) {
+  ExploredGrid g;
+  g.integrate(render(64, {}), kCam, kCamH);
+  for (double f : {0.5, 1.0, 2.0, 3.0, 3.6}) EXPECT_EQ(cellAhead(g, f, 0.0), Cell::Free) << f;
+  EXPECT_EQ(cellAhead(g, 2.0, 1.5), Cell::Free);     // inside the 90° fan
+  EXPECT_EQ(cellAhead(g, 1.0, 2.0), Cell::Unknown);  // outside it
+  EXPECT_EQ(cellAhead(g, 4.6, 0.0), Cell::Unknown);
+  EXPECT_EQ(cellAhead(g, -1.0, 0.0), Cell::Unknown);
+  EXPECT_EQ(g.count(Cell::Occupied), 0);
+  // The fan's edges and its far end are frontier.
+  EXPECT_TRUE(g.frontier(g.indexOf({0.0, -3.9})) || g.frontier(g.indexOf({0.0, -3.7})));
+  EXPECT_GT(g.frontierCount(), 10);
+}
+
+TEST(ExploredGrid, AWallStopsTheRaysAndALowBoxDoesNot) {
+  ExploredGrid g;
+  // A wall across the view 2.1 m ahead (mid-cell), and a 5 cm mat 1 m ahead (under obstacleMin).
+  g.integrate(render(64, {{-10, 10, 2.1, 2.2, 3.0}, {-0.5, 0.5, 1.0, 1.4, 0.05}}), kCam, kCamH);
+  EXPECT_EQ(cellAhead(g, 1.2, 0.0), Cell::Free);
+  EXPECT_EQ(cellAhead(g, 1.6, 0.0), Cell::Free);
+  EXPECT_EQ(cellAhead(g, 2.15, 0.0), Cell::Occupied);
+  EXPECT_EQ(cellAhead(g, 2.15, 1.0), Cell::Occupied);
+  EXPECT_EQ(cellAhead(g, 3.0, 0.0), Cell::Unknown);  // behind the wall
+  // Along the wall nothing is frontier: the cells next to it are wall, not unknown.
+  EXPECT_FALSE(g.frontier(g.indexOf({0.0, -1.9})));
+  EXPECT_FALSE(g.frontier(g.indexOf({0.5, -1.9})));
+}
+
+TEST(ExploredGrid, AnObstacleCellStaysOneWhenALaterRayPassesThrough) {
+  ExploredGrid g;
+  g.integrate(render(64, {{-10, 10, 2.1, 2.2, 3.0}}), kCam, kCamH);
+  ASSERT_EQ(cellAhead(g, 2.15, 0.0), Cell::Occupied);
+  g.integrate(render(64, {}), kCam, kCamH);  // the same place seen open
+  EXPECT_EQ(cellAhead(g, 2.15, 0.0), Cell::Occupied);
+  EXPECT_EQ(cellAhead(g, 3.0, 0.0), Cell::Free);
+}
+
+TEST(ExploredGrid, TheWalkLeadsThroughFreeCellsToTheNearestFrontierAndNotBackToATriedOne) {
+  // A corridor 1.2 m wide ending in a wall 3 m ahead; its left wall has a 1 m gap 1.5–2.5 m
+  // ahead, through which the view shows a room beyond.
+  const std::vector<Box> closed = {
+      {-0.7, -0.6, 0.0, 3.2, 3.0}, {0.6, 0.7, 0.0, 3.2, 3.0}, {-0.7, 0.7, 3.0, 3.1, 3.0}};
+  std::vector<Box> open = {{-0.7, -0.6, 0.0, 1.5, 3.0},
+                           {-0.7, -0.6, 2.5, 3.2, 3.0},
+                           {0.6, 0.7, 0.0, 3.2, 3.0},
+                           {-0.7, 0.7, 3.0, 3.1, 3.0}};
+  ExploredGridConfig c;
+  c.minFrontierDistance = 0.6;
+  {
+    ExploredGrid g(c);
+    g.integrate(render(96, closed), kCam, kCamH);
+    // The only unknown next to free space is behind the camera, nearer than a goal may be.
+    EXPECT_TRUE(g.pathToFrontier(kCam.position(), {}).empty());
+  }
+  ExploredGrid g(c);
+  g.integrate(render(96, open), kCam, kCamH);
+  const std::vector<Vec2> path = g.pathToFrontier(kCam.position(), {});
+  ASSERT_GE(path.size(), 2u);
+  for (const Vec2& p : path) EXPECT_EQ(g.at(g.indexOf(p)), Cell::Free);
+  for (std::size_t i = 1; i < path.size(); ++i)  // neighbouring cells
+    EXPECT_LE(std::hypot(path[i].x - path[i - 1].x, path[i].z - path[i - 1].z),
+              c.cellSize * std::sqrt(2.0) + 1e-9);
+  // It ends at the gap's far side: left of the corridor, between 1.5 and 2.5 m ahead.
+  const Vec2 end = path.back();
+  EXPECT_TRUE(g.frontier(g.indexOf(end)));
+  EXPECT_LT(end.x, -0.6);
+  EXPECT_GT(-end.z, 1.3);
+  EXPECT_LT(-end.z, 2.9);
+  // With that goal tried, no frontier is left farther than triedRadius from it.
+  const std::vector<Vec2> next = g.pathToFrontier(kCam.position(), {end});
+  if (!next.empty()) {
+    const Vec2 e = next.back();
+    EXPECT_GE(std::hypot(e.x - end.x, e.z - end.z), c.triedRadius);
+  }
+}
