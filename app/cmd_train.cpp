@@ -1,6 +1,6 @@
-// toponav train: trains the macro-action DQN for one scene, task and pose condition; writes a
-// learning curve and checkpoints. toponav bench train: environment steps/s while training vs
-// plain episodes (the learning overhead).
+// toponav train: trains the macro-action DQN for one task and pose condition, in one home or
+// across several (--scene A,B,C); writes a learning curve and checkpoints. toponav bench train:
+// environment steps/s while training vs plain episodes (the learning overhead).
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -54,9 +54,19 @@ experiment::TrainerConfig trainerConfig(const TrainOpts& o) {
   return tc;
 }
 
+/// --scene A,B,C: the homes to train across (each episode samples one).
+std::vector<std::string> trainScenes(const TrainOpts& o) {
+  std::vector<std::string> out;
+  std::stringstream in(o.scene);
+  for (std::string name; std::getline(in, name, ',');)
+    if (!name.empty()) out.push_back(name);
+  if (out.empty()) throw LoadError("--scene", "", "expected one or more homes, comma-separated");
+  return out;
+}
+
 learning::CheckpointInfo provenance(const TrainOpts& o) {
   learning::CheckpointInfo info;
-  info.scenes = {o.scene};
+  info.scenes = trainScenes(o);
   info.task = o.task;
   info.condition = o.condition;
   info.seed = o.seed;
@@ -72,6 +82,9 @@ Command addTrain(CLI::App& app) {
       "train", "Train the macro-action DQN; learning_curve.csv and checkpoints in --out");
   auto o = std::make_shared<TrainOpts>();
   addOptions(sub, *o);
+  sub->get_option("--scene")->description(
+      "example home name or path; several, comma-separated, to train across homes (each episode "
+      "samples one; each evaluation runs every one)");
   addRanged(sub, "--episodes", o->episodes, "training episodes", 1, 10000000);
   sub->add_option("--eval-every", o->evalEvery,
                   "episodes between greedy evaluations (default: the config's, 50)");
@@ -82,9 +95,19 @@ Command addTrain(CLI::App& app) {
                 "also write every macro transition to OUT/transitions.bin (toponav relearn)");
   sub->add_option("--out", o->out, "output directory")->required();
   return {sub, [o] {
-            sim::Simulator s(simConfig(*o));
-            experiment::EpisodeRunner runner(s, runnerConfig(*o, o->condition));
-            experiment::Trainer trainer(runner, trainerConfig(*o), provenance(*o));
+            const std::vector<std::string> scenes = trainScenes(*o);
+            std::vector<std::unique_ptr<sim::Simulator>> sims;
+            std::vector<std::unique_ptr<experiment::EpisodeRunner>> runners;
+            std::vector<experiment::EpisodeRunner*> use;
+            for (const std::string& scene : scenes) {
+              TrainOpts one = *o;
+              one.scene = scene;
+              sims.push_back(std::make_unique<sim::Simulator>(simConfig(one)));
+              runners.push_back(std::make_unique<experiment::EpisodeRunner>(
+                  *sims.back(), runnerConfig(one, o->condition)));
+              use.push_back(runners.back().get());
+            }
+            experiment::Trainer trainer(use, trainerConfig(*o), provenance(*o));
             const auto start = SteadyClock::now();
             trainer.run(
                 o->out, [](const experiment::TrainProgress& p, const experiment::TrainRow& row) {
@@ -106,6 +129,15 @@ Command addTrain(CLI::App& app) {
                       << trainer.trainSteps() << " environment steps, "
                       << trainer.learner().updates() << " updates); checkpoint "
                       << (std::filesystem::path(o->out) / "policy.json").string() << "\n";
+            const auto& perScene = trainer.lastEvaluationPerScene();
+            if (scenes.size() > 1 && perScene.size() == scenes.size()) {
+              std::cout << "last evaluation per home (greedy, " << trainer.config().evalEpisodes
+                        << " episodes each from seed " << trainer.config().evalSeed << "):\n";
+              for (std::size_t k = 0; k < scenes.size(); ++k)
+                std::cout << "  " << std::left << std::setw(34) << scenes[k] << std::fixed
+                          << std::setprecision(1) << " success " << 100 * perScene[k].successRate
+                          << "%  genuine " << 100 * perScene[k].genuineRate << "%\n";
+            }
             const std::filesystem::path out(o->out);
             const std::string title = o->condition + ", task " + o->task + ", seed " +
                                       std::to_string(o->seed) + ", " + o->scene;

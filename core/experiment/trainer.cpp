@@ -10,6 +10,7 @@
 
 #include "core/common/check.h"
 #include "core/common/log.h"
+#include "core/common/rng.h"
 #include "core/common/stopwatch.h"
 #include "core/experiment/learning_curve.h"
 #include "core/learning/offline_lab.h"
@@ -36,6 +37,11 @@ std::string csvNumber(double v) {
   os << std::setprecision(6) << v;
   return os.str();
 }
+
+std::vector<EpisodeRunner*> nonEmpty(std::vector<EpisodeRunner*> runners) {
+  TOPONAV_ASSERT(!runners.empty());
+  return runners;
+}
 }  // namespace
 
 std::uint64_t trainEpisodeSeed(std::uint64_t trainSeed, int index) {
@@ -44,8 +50,13 @@ std::uint64_t trainEpisodeSeed(std::uint64_t trainSeed, int index) {
 
 Trainer::Trainer(EpisodeRunner& runner, const TrainerConfig& config,
                  learning::CheckpointInfo provenance)
-    : runner_(runner),
-      config_(withTask(checked(config), runner.config())),
+    : Trainer(std::vector<EpisodeRunner*>{&runner}, config, std::move(provenance)) {}
+
+Trainer::Trainer(std::vector<EpisodeRunner*> runners, const TrainerConfig& config,
+                 learning::CheckpointInfo provenance)
+    : runners_(nonEmpty(std::move(runners))),
+      runner_(runners_.front()),
+      config_(withTask(checked(config), runner_->config())),
       provenance_(std::move(provenance)),
       learner_(std::make_unique<learning::DqnLearner>(config_.dqn)),
       policy_(learner_->online(), true) {
@@ -72,14 +83,14 @@ double Trainer::epsilon(int index) const {
 
 void Trainer::addTransition(std::size_t i, learning::StatePtr next, bool done) {
   const auto& d = policy_.decisions()[i];
-  const auto& macros = runner_.macros();
+  const auto& macros = runner_->macros();
   TOPONAV_ASSERT_MSG(i < macros.size(), "decision " << i << " has no macro record");
   learning::Transition t;
   t.state = d.state;
   t.action = d.action;
   t.reward = macros[i].reward;
   t.done = done;
-  const int endStep = next ? next->step : runner_.steps();
+  const int endStep = next ? next->step : runner_->steps();
   t.duration = std::max(1, endStep - d.state->step);
   t.next = std::move(next);
   learning::TransitionMeta m;
@@ -97,10 +108,10 @@ learning::TransitionMeta Trainer::meta(std::size_t i) const {
   learning::TransitionMeta m;
   m.episode = episodeIndex_;
   m.macro = static_cast<int>(i);
-  m.progressIndex = runner_.macros()[i].progressBefore;
-  for (const auto& target : runner_.spec().targets)
+  m.progressIndex = runner_->macros()[i].progressBefore;
+  for (const auto& target : runner_->spec().targets)
     m.targetIds.push_back(static_cast<std::uint32_t>(target.id));
-  for (const FoundRecord& f : runner_.record().founds)
+  for (const FoundRecord& f : runner_->record().founds)
     if (f.macro == static_cast<int>(i)) {
       m.cause = f.cause;
       m.targetDistances = f.targetDistances;
@@ -111,8 +122,8 @@ learning::TransitionMeta Trainer::meta(std::size_t i) const {
 learning::RelabelSpec Trainer::relabelSpec() const {
   learning::RelabelSpec s;
   for (int k = 0; k < config_.dqn.network.numTargets; ++k)
-    s.rewards.push_back(rewardForReaching(runner_.config().task, k));
-  s.successRadius = runner_.config().targets.successRadius;
+    s.rewards.push_back(rewardForReaching(runner_->config().task, k));
+  s.successRadius = runner_->config().targets.successRadius;
   return s;
 }
 
@@ -121,10 +132,10 @@ Json Trainer::dumpHeader() const {
   h["rewards"] = relabelSpec().rewards;
   h["numTargets"] = config_.dqn.network.numTargets;
   h["patchSize"] = config_.dqn.network.patchSize;
-  h["successRadius"] = runner_.config().targets.successRadius;
-  h["task"] = enumName(runner_.config().task);
+  h["successRadius"] = runner_->config().targets.successRadius;
+  h["task"] = enumName(runner_->config().task);
   h["trainer"] = toJson(config_);
-  h["runner"] = toJson(runner_.config());
+  h["runner"] = toJson(runner_->config());
   h["provenance"] = toJson(provenance_);
   return h;
 }
@@ -139,11 +150,19 @@ void Trainer::closeDump() {
   dump_.reset();
 }
 
+int Trainer::sceneOf(int index) const {
+  if (runners_.size() == 1) return 0;
+  RandomStream pick(trainEpisodeSeed(provenance_.seed, index), "train-scene");
+  return static_cast<int>(pick.index(runners_.size()));
+}
+
 TrainRow Trainer::trainEpisode(int index) {
   const auto t0 = SteadyClock::now();
   TrainRow row;
   row.episode = index + 1;
   row.seed = trainEpisodeSeed(provenance_.seed, index);
+  row.scene = sceneOf(index);
+  runner_ = runners_[static_cast<std::size_t>(row.scene)];
   row.temperature = temperature(index);
   row.epsilon = epsilon(index);
   episodeIndex_ = index;
@@ -152,12 +171,12 @@ TrainRow Trainer::trainEpisode(int index) {
   policy_.setEpsilon(row.epsilon);
   lossSum_ = 0;
   lossCount_ = 0;
-  const int evalBudget = runner_.stepBudget();
-  if (config_.trainStepBudget > 0) runner_.setStepBudget(config_.trainStepBudget);
-  runner_.begin(row.seed, policy_);
+  const int evalBudget = runner_->stepBudget();
+  if (config_.trainStepBudget > 0) runner_->setStepBudget(config_.trainStepBudget);
+  runner_->begin(row.seed, policy_);
   std::size_t emitted = 0;
   const auto& decisions = policy_.decisions();
-  while (runner_.step()) {
+  while (runner_->step()) {
     // Decision i+1 closes macro i: its reward is in, its next state is decision i+1's.
     while (decisions.size() >= emitted + 2) {
       addTransition(emitted, decisions[emitted + 1].state, false);
@@ -167,18 +186,18 @@ TrainRow Trainer::trainEpisode(int index) {
   if (decisions.size() == emitted + 1) {
     // The last macro: terminal when the task is complete; a step-budget cut-off bootstraps
     // from the map the agent ended with (the time limit is not part of the state).
-    const int nt = runner_.record().numTargets;
-    const bool terminal = runner_.progressIndex() >= nt;
+    const int nt = runner_->record().numTargets;
+    const bool terminal = runner_->progressIndex() >= nt;
     learning::StatePtr next;
     if (!terminal)
-      next = policy_.capture(runner_.map(), control::progressOneHot(runner_.progressIndex(), nt),
-                             runner_.progressIndex(), runner_.steps());
+      next = policy_.capture(runner_->map(), control::progressOneHot(runner_->progressIndex(), nt),
+                             runner_->progressIndex(), runner_->steps());
     addTransition(emitted, std::move(next), terminal);
     // A completed episode's Monte-Carlo returns (used by dqn.mcMix > 0).
     if (terminal) learning::assignReturns(learner_->replay(), episodeSlots_, config_.dqn.gamma);
   }
-  runner_.setStepBudget(evalBudget);
-  const EpisodeRecord& r = runner_.record();
+  runner_->setStepBudget(evalBudget);
+  const EpisodeRecord& r = runner_->record();
   row.success = r.success;
   row.genuine = r.genuine;
   row.deliberate = r.deliberate;
@@ -197,10 +216,17 @@ Summary Trainer::evaluate() {
   learning::DqnPolicy greedy(learner_->online());
   greedy.setTemperature(0);
   greedy.setCandidates(config_.candidates);
-  std::vector<EpisodeRecord> records;
-  for (int i = 0; i < config_.evalEpisodes; ++i)
-    records.push_back(runner_.run(config_.evalSeed + static_cast<std::uint64_t>(i), greedy));
-  return summarize(records);
+  // Every scene on the same seeds; the pooled summary is what the learning curve shows.
+  std::vector<EpisodeRecord> all;
+  lastPerScene_.clear();
+  for (EpisodeRunner* r : runners_) {
+    std::vector<EpisodeRecord> records;
+    for (int i = 0; i < config_.evalEpisodes; ++i)
+      records.push_back(r->run(config_.evalSeed + static_cast<std::uint64_t>(i), greedy));
+    lastPerScene_.push_back(summarize(records));
+    all.insert(all.end(), records.begin(), records.end());
+  }
+  return summarize(all);
 }
 
 void Trainer::save(const std::string& dir, int episodes, const Summary* eval) {
@@ -212,7 +238,7 @@ void Trainer::save(const std::string& dir, int episodes, const Summary* eval) {
     info.evalGenuine = eval->genuineRate;
   }
   Json training = toJson(config_);
-  training["runner"] = toJson(runner_.config());
+  training["runner"] = toJson(runner_->config());
   learning::saveCheckpoint(dir, learner_->online(), info, training);
 }
 
@@ -222,7 +248,7 @@ void Trainer::run(const std::string& outDir,
   fs::create_directories(outDir, ec);
   if (ec) throw LoadError(outDir, "", "cannot create directory: " + ec.message());
   Json cfg = toJson(config_);
-  cfg["runner"] = toJson(runner_.config());
+  cfg["runner"] = toJson(runner_->config());
   cfg["provenance"] = toJson(provenance_);
   writeJsonFile((fs::path(outDir) / "train_config.json").string(), cfg);
   const fs::path csvPath = fs::path(outDir) / "learning_curve.csv";

@@ -66,6 +66,7 @@ void describe(V& v, TrainerConfig& c) {
 struct TrainRow {
   int episode = 0;  ///< 1-based
   std::uint64_t seed = 0;
+  int scene = 0;  ///< which of the trainer's runners (not in the CSV)
   bool success = false;
   bool genuine = false;     ///< paper's rule
   bool deliberate = false;  ///< ours, stricter
@@ -101,6 +102,10 @@ class Trainer {
   /// `runner` is kept by reference. `provenance` names scenes, task, condition and seed; the
   /// trainer fills in the episodes, time and evaluation result when it saves.
   Trainer(EpisodeRunner& runner, const TrainerConfig& config, learning::CheckpointInfo provenance);
+  /// Across homes (issue 22): one runner per scene, all with the same config but the scene;
+  /// each training episode samples one (sceneOf), each evaluation runs every one.
+  Trainer(std::vector<EpisodeRunner*> runners, const TrainerConfig& config,
+          learning::CheckpointInfo provenance);
   ~Trainer();
   const TrainerConfig& config() const { return config_; }
   learning::DqnLearner& learner() { return *learner_; }
@@ -110,8 +115,13 @@ class Trainer {
   double epsilon(int index) const;
   /// One Boltzmann training episode with its updates.
   TrainRow trainEpisode(int index);
-  /// Greedy episodes on the evaluation seeds.
+  /// The runner (index into the constructor's) of training episode `index`: drawn from the
+  /// training seed and the index, so a run replays; 0 with one runner.
+  int sceneOf(int index) const;
+  /// Greedy episodes on the evaluation seeds, in every scene; pooled.
   Summary evaluate();
+  /// The latest evaluate() per scene, in runner order.
+  const std::vector<Summary>& lastEvaluationPerScene() const { return lastPerScene_; }
   /// The whole schedule; writes learning_curve.csv, train_config.json, the latest checkpoint
   /// (outDir/policy.*) and the best by greedy genuine success (outDir/best/policy.*).
   void run(const std::string& outDir,
@@ -135,7 +145,9 @@ class Trainer {
   learning::TransitionMeta meta(std::size_t i) const;
   void save(const std::string& dir, int episodes, const Summary* eval);
 
-  EpisodeRunner& runner_;
+  std::vector<EpisodeRunner*> runners_;
+  EpisodeRunner* runner_;  ///< the current episode's
+  std::vector<Summary> lastPerScene_;
   TrainerConfig config_;
   learning::CheckpointInfo provenance_;
   std::unique_ptr<learning::DqnLearner> learner_;

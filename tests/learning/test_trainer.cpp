@@ -247,3 +247,59 @@ TEST(TrainerConfig, JsonRoundTrip) {
   EXPECT_EQ(toJson(back), toJson(c));
   EXPECT_TRUE(ctx.warnings.empty());
 }
+
+// Across homes (issue 22): each training episode runs in the home sceneOf draws (both homes
+// come up, and the draw replays), and an evaluation runs every home on the same seeds: per
+// home as a fresh greedy run there gives, pooled in the summary.
+TEST(Trainer, AcrossHomesEachEpisodeRunsInItsDrawnHomeAndEvaluationCoversEveryHome) {
+  if (!haveCatalog()) GTEST_SKIP() << "furniture catalogs missing: run scripts/setup.sh";
+  sim::SimConfig a = smallSim(), b = smallSim();
+  b.scene = "Studio";
+  sim::Simulator simA(a), simB(b);
+  RunnerConfig rc;
+  rc.condition = localization::PoseCondition::GtPose;
+  rc.stepBudget = 300;
+  EpisodeRunner runnerA(simA, rc), runnerB(simB, rc);
+  TrainerConfig tc = smallTrainer();
+  tc.evalEpisodes = 2;
+  learning::CheckpointInfo i = info();
+  i.scenes = {"2BedroomApartment", "Studio"};
+  Trainer trainer({&runnerA, &runnerB}, tc, i);
+  Trainer again({&runnerA, &runnerB}, tc, i);
+  int inB = 0;
+  for (int k = 0; k < 40; ++k) {
+    const int s = trainer.sceneOf(k);
+    ASSERT_TRUE(s == 0 || s == 1);
+    EXPECT_EQ(again.sceneOf(k), s);
+    inB += s;
+  }
+  EXPECT_GT(inB, 5);
+  EXPECT_LT(inB, 35);
+  for (int k = 0; k < 4; ++k) {
+    const TrainRow row = trainer.trainEpisode(k);
+    EXPECT_EQ(row.scene, trainer.sceneOf(k));
+    const EpisodeRunner& ran = row.scene == 0 ? runnerA : runnerB;
+    EXPECT_EQ(ran.record().actions, row.actions) << k;
+    EXPECT_EQ(ran.record().seed, row.seed) << k;
+  }
+  const Summary pooled = trainer.evaluate();
+  const auto& per = trainer.lastEvaluationPerScene();
+  ASSERT_EQ(per.size(), 2u);
+  EXPECT_EQ(pooled.episodes, per[0].episodes + per[1].episodes);
+  EXPECT_EQ(per[0].episodes, tc.evalEpisodes);
+  EXPECT_DOUBLE_EQ(pooled.genuineRate, (per[0].genuineRate + per[1].genuineRate) / 2);
+  learning::DqnPolicy greedy(trainer.learner().online());
+  greedy.setTemperature(0);
+  greedy.setCandidates(tc.candidates);
+  EpisodeRunner* runners[2] = {&runnerA, &runnerB};
+  for (int s = 0; s < 2; ++s) {
+    std::vector<EpisodeRecord> records;
+    for (int k = 0; k < tc.evalEpisodes; ++k)
+      records.push_back(runners[s]->run(tc.evalSeed + static_cast<std::uint64_t>(k), greedy));
+    const Summary fresh = summarize(records);
+    EXPECT_DOUBLE_EQ(fresh.successRate, per[s].successRate) << s;
+    EXPECT_DOUBLE_EQ(fresh.genuineRate, per[s].genuineRate) << s;
+    EXPECT_EQ(fresh.foundsArrived, per[s].foundsArrived) << s;
+    EXPECT_EQ(fresh.foundsGaveUp, per[s].foundsGaveUp) << s;
+  }
+}
