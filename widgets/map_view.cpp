@@ -14,6 +14,9 @@ const QColor kTrue(20, 120, 220);
 const QColor kEst(230, 90, 20);
 const QColor kGraph(120, 120, 120);
 const QColor kRoute(40, 170, 60);
+const QColor kExplored(90, 170, 255, 55);
+const QColor kExploredWall(40, 70, 130, 120);
+const QColor kFrontier(0, 210, 210);
 // The pinned run "A": paler, so the current run stays in front.
 const QColor kPinnedTrue(110, 200, 255);
 const QColor kPinnedEst(255, 170, 110);
@@ -177,6 +180,7 @@ void MapView::drawPlanAndGraph(QPainter& p, const QTransform& t) const {
                 f.occupancy);
     p.restore();
   }
+  drawExplored(p, t);
   // Backbone graph.
   auto node = [&](int i) {
     const MapNodeView& n = snap_->nodes[static_cast<std::size_t>(i)];
@@ -194,6 +198,32 @@ void MapView::drawPlanAndGraph(QPainter& p, const QTransform& t) const {
     p.setPen(QPen(kRoute, 3, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
     p.setBrush(Qt::NoBrush);
     p.drawPolyline(route);
+  }
+}
+
+/// The explored floor (cells in the map frame, placed by the start pose) and the frontier walk.
+void MapView::drawExplored(QPainter& p, const QTransform& t) const {
+  const Pose2& s = snap_->start;
+  const Vec2 o = s.transform({0, 0}), ex = s.transform({1, 0}), ez = s.transform({0, 1});
+  const QTransform mapToWorld(ex.x - o.x, ex.z - o.z, ez.x - o.x, ez.z - o.z, o.x, o.z);
+  const double c = snap_->exploredCellSize;
+  p.save();
+  p.setTransform(mapToWorld * t);
+  p.setPen(Qt::NoPen);
+  for (const ExploredCellView& e : snap_->explored) {
+    p.setBrush(e.kind == ExploredCellView::Occupied   ? kExploredWall
+               : e.kind == ExploredCellView::Frontier ? kFrontier
+                                                      : kExplored);
+    p.drawRect(QRectF(e.i * c, e.k * c, c, c));
+  }
+  p.restore();
+  if (!snap_->walk.empty()) {
+    QPolygonF walk;
+    walk << t.map(QPointF(snap_->estWorld.x(), snap_->estWorld.z()));
+    for (const MapNodeView& n : snap_->walk) walk << t.map(QPointF(n.x, n.z));
+    p.setPen(QPen(kFrontier, 3, Qt::DotLine, Qt::RoundCap, Qt::RoundJoin));
+    p.setBrush(Qt::NoBrush);
+    p.drawPolyline(walk);
   }
 }
 
@@ -258,9 +288,9 @@ void MapView::drawCursor(QPainter& p, const QTransform& t) const {
 void MapView::drawLegend(QPainter& p, const QFont& small) const {
   const QFontMetrics fm(small);
   const int lh = fm.height() + 2;
-  const int rows = pinned_ ? 9 : 7;
+  const int rows = pinned_ ? 11 : 9;
   const QString b = pinned_ ? tr("B: ") : QString();
-  int boxWidth = 150;
+  int boxWidth = std::max(150, 44 + fm.horizontalAdvance(tr("explored floor (cyan: frontier)")));
   if (pinned_)
     boxWidth = std::max(boxWidth, 44 + fm.horizontalAdvance(tr("A: true path, ") + pinned_->name));
   QRect box(8, 8, boxWidth, rows * lh + 8);
@@ -288,6 +318,8 @@ void MapView::drawLegend(QPainter& p, const QFont& small) const {
   }
   row(r++, QPen(kRoute, 3), tr("planned route"), false);
   row(r++, QPen(kGraph, 1), tr("backbone"), false);
+  row(r++, QPen(kFrontier, 3, Qt::DotLine), tr("frontier walk"), false);
+  row(r++, QPen(QColor(90, 170, 255), 1), tr("explored floor (cyan: frontier)"), true);
   row(r++, QPen(QColor(150, 90, 200), 1), tr("object node"), true);
   row(r++, QPen(QColor(240, 40, 160), 1), tr("object node: a target"), true);
   row(r++, QPen(QColor(255, 200, 0), 1), tr("true target (current)"), true);

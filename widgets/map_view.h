@@ -53,6 +53,7 @@ class MapView : public QWidget {
   void drawPose(QPainter& p, const QTransform& t, const Pose2& pose, const QColor& c) const;
   void drawEllipse(QPainter& p, const QTransform& t) const;
   void drawPlanAndGraph(QPainter& p, const QTransform& t) const;
+  void drawExplored(QPainter& p, const QTransform& t) const;
   void drawPaths(QPainter& p, const QTransform& t) const;
   void drawTargetsAndObjects(QPainter& p, const QTransform& t) const;
   void drawCursor(QPainter& p, const QTransform& t) const;

@@ -519,6 +519,18 @@ void showMap(FrameSnapshot& snap, const experiment::EpisodeRunner& r, const Pose
   }
   snap.route = ctl.route();
   snap.phase = QString::fromUtf8(enumName(ctl.phase()));
+  const map::ExploredGrid& g = r.explored();
+  snap.exploredCellSize = g.config().cellSize;
+  g.forEachCell([&](const map::ExploredGrid::Index& c, map::ExploredGrid::Cell kind) {
+    const auto k = kind == map::ExploredGrid::Cell::Occupied ? ExploredCellView::Occupied
+                   : g.frontier(c)                           ? ExploredCellView::Frontier
+                                                             : ExploredCellView::Free;
+    snap.explored.push_back({c.i, c.k, k});
+  });
+  for (const Vec2& p : ctl.walkAhead()) {
+    const Vec2 w = start.transform(p);
+    snap.walk.push_back({w.x, w.z});
+  }
 }
 
 /// Progress, FOUNDs and the outcome so far.

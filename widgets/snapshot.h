@@ -83,6 +83,11 @@ struct HomingView {
 struct MapNodeView {
   double x = 0, z = 0;  ///< metres, world frame (map position through the start pose)
 };
+/// A cell of the explored floor (map::ExploredGrid), in the map frame.
+struct ExploredCellView {
+  int i = 0, k = 0;  ///< cell index along the map frame's x and z
+  enum Kind : std::uint8_t { Free, Occupied, Frontier } kind = Free;
+};
 struct MapEdgeView {
   int a = 0, b = 0;  ///< node indices, a < b
 };
@@ -129,9 +134,12 @@ struct FrameSnapshot {
   std::vector<MapNodeView> nodes;
   std::vector<MapEdgeView> edges;
   std::vector<ObjectView> objects;
-  std::vector<TargetTruth> targets;  ///< in task order
-  std::vector<int> route;            ///< node indices of the planned route
-  QString phase;                     ///< the controller's phase
+  std::vector<TargetTruth> targets;        ///< in task order
+  std::vector<int> route;                  ///< node indices of the planned route
+  std::vector<ExploredCellView> explored;  ///< the explored floor (map frame, via `start`)
+  double exploredCellSize = 0.25;          ///< metres
+  std::vector<MapNodeView> walk;           ///< a frontier walk's cells ahead, world frame
+  QString phase;                           ///< the controller's phase
   std::uint32_t macroTarget = 0;
   std::uint32_t currentTarget = 0;
   int progress = 0, numTargets = 1;

@@ -293,6 +293,11 @@ void Controller::exploreTo(std::vector<Vec2> path) {
   bumps_ = 0;
 }
 
+std::vector<Vec2> Controller::walkAhead() const {
+  if (phase_ != Phase::Explore || waypoint_ >= walk_.size()) return {};
+  return {walk_.begin() + static_cast<std::ptrdiff_t>(waypoint_), walk_.end()};
+}
+
 ControlStep Controller::endWalk() {
   walk_.clear();
   phase_ = Phase::LookAround;

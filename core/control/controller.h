@@ -114,6 +114,8 @@ class Controller {
   /// explored floor, then looks around; a blocked walk (maxBumps consecutive bumps) or one of
   /// macroTimeout steps ends early. Its goal joins triedFrontiers(). No FOUND: it is no macro.
   void exploreTo(std::vector<Vec2> path);
+  /// The frontier walk's remaining cells (map frame); empty outside a walk.
+  std::vector<Vec2> walkAhead() const;
   /// Frontier goals walked to this episode (not to be chosen again).
   const std::vector<Vec2>& triedFrontiers() const { return triedFrontiers_; }
   /// The next elementary action. After a FOUND the controller is idle, or looks around first

@@ -104,6 +104,7 @@ class EpisodeRunner {
   /// Instance id of the current target (the last one once all are reached).
   std::uint32_t currentTargetId() const;
   const map::TopologicalMap& map() const { return mapBuilder_.map(); }
+  const map::ExploredGrid& explored() const { return mapBuilder_.explored(); }
   const localization::Localizer& localizer() const { return *localizer_; }
   const control::Controller& controller() const { return controller_; }
   const std::vector<perception::ObjectObservation>& objects() const { return objects_; }

@@ -17,6 +17,12 @@ std::int64_t ExploredGrid::key(const Index& c) {
   return static_cast<std::int64_t>((i << 32) | k);
 }
 
+ExploredGrid::Index ExploredGrid::indexOfKey(std::int64_t key) {
+  const auto bits = static_cast<std::uint64_t>(key);
+  return {static_cast<std::int32_t>(static_cast<std::uint32_t>(bits >> 32)),
+          static_cast<std::int32_t>(static_cast<std::uint32_t>(bits))};
+}
+
 ExploredGrid::Index ExploredGrid::indexOf(const Vec2& p) const {
   return {static_cast<int>(std::floor(p.x / config_.cellSize)),
           static_cast<int>(std::floor(p.z / config_.cellSize))};
@@ -80,12 +86,7 @@ int ExploredGrid::count(Cell kind) const {
 
 int ExploredGrid::frontierCount() const {
   int n = 0;
-  for (const auto& e : cells_) {
-    const auto bits = static_cast<std::uint64_t>(e.first);
-    const Index c{static_cast<std::int32_t>(static_cast<std::uint32_t>(bits >> 32)),
-                  static_cast<std::int32_t>(static_cast<std::uint32_t>(bits))};
-    n += frontier(c);
-  }
+  forEachCell([&](const Index& c, Cell) { n += frontier(c); });
   return n;
 }
 

@@ -62,6 +62,11 @@ class ExploredGrid {
   bool frontier(const Index& c) const;
   int count(Cell kind) const;
   int frontierCount() const;
+  /// Calls f(index, cell) for every cell seen (free or occupied), in no set order.
+  template <class F>
+  void forEachCell(F&& f) const {
+    for (const auto& e : cells_) f(indexOfKey(e.first), e.second);
+  }
 
   /// The shortest walk over free cells (8-connected, no corner cutting) from `from` to the nearest
   /// frontier goal: a frontier cell with enough frontier around it, at least minFrontierDistance
@@ -71,6 +76,7 @@ class ExploredGrid {
 
  private:
   static std::int64_t key(const Index& c);
+  static Index indexOfKey(std::int64_t key);
   void mark(const Index& c, Cell kind);
   bool walkable(const Index& c) const;
   bool goal(const Index& c, const Vec2& from, const std::vector<Vec2>& tried) const;

@@ -449,6 +449,51 @@ TEST(DriftPlots, TuningLabelsStackInsteadOfOverlapping) {
   EXPECT_NEAR(r[3].left(), x->coordToPixel(800), 1.0);
 }
 
+// The explored floor is drawn in the map frame and placed by the start pose: a frontier cell
+// shows where Pose2::transform puts it (not where an unrotated frame would), and the frontier
+// walk is drawn from the estimate.
+TEST(MapView, TheExploredFloorIsPlacedByTheStartPoseAndTheWalkIsDrawn) {
+  app();
+  using toponav::widgets::ExploredCellView;
+  auto snap = std::make_shared<toponav::widgets::FrameSnapshot>();
+  snap->start = toponav::Pose2(7.0, 7.0, toponav::deg2rad(90.0));
+  snap->exploredCellSize = 0.5;
+  snap->explored = {{2, 1, ExploredCellView::Frontier}};
+  snap->estWorld = toponav::Pose2(2.0, 8.0, 0.0);
+  snap->trueWorld = snap->estWorld;
+  snap->walk = {{3.0, 8.0}, {4.0, 8.0}};
+  toponav::widgets::MapView v;
+  v.resize(600, 600);
+  v.show(snap);
+  const QImage img = v.grab().toImage();
+  // No floor plan: the view shows world x, z in [0, 10] at (600 - 16) / 10 px per metre.
+  const double s = 58.4;
+  auto screen = [&](const toponav::Vec2& w) {
+    return QPoint(int(std::lround(300 + s * (w.x - 5))), int(std::lround(300 + s * (w.z - 5))));
+  };
+  auto isFrontier = [&](const QPoint& q) {
+    const QColor c = img.pixelColor(q);
+    return c.red() < 40 && c.green() > 180 && c.blue() > 180;
+  };
+  const toponav::Vec2 centre = snap->start.transform({2.5 * 0.5, 1.5 * 0.5});
+  EXPECT_TRUE(isFrontier(screen(centre)));
+  EXPECT_FALSE(isFrontier(screen({7.0 + 1.25, 7.0 + 0.75})));  // where an unrotated frame puts it
+  int walk = 0;
+  for (int y = 468; y <= 482; ++y)
+    for (int x = 130; x <= 235; ++x) walk += isFrontier(QPoint(x, y));
+  EXPECT_GT(walk, 10);
+  snap->walk.clear();
+  v.show(snap);
+  const QImage none = v.grab().toImage();
+  int left = 0;
+  for (int y = 468; y <= 482; ++y)
+    for (int x = 130; x <= 235; ++x) {
+      const QColor c = none.pixelColor(x, y);
+      left += c.red() < 40 && c.green() > 180 && c.blue() > 180;
+    }
+  EXPECT_EQ(left, 0);
+}
+
 TEST(MapView, WheelZoomsAndDoubleClickFits) {
   app();
   toponav::widgets::MapView v;
