@@ -25,6 +25,12 @@ std::uint32_t OraclePolicy::choose(const control::DecisionInput& input) {
   const bool failedOnTarget = last_ == target;
   for (const auto* o : input.objects)
     if (o->id == target && !failedOnTarget) return last_ = target;
+  // A failed macro on the target: a frontier walk, if there is one, may find the way round
+  // (a target seen through a window or across furniture); then the target again.
+  if (failedOnTarget && input.canExplore) {
+    sinceWalk_ = 0;
+    return last_ = control::kExploreChoice;
+  }
   std::vector<std::uint32_t> fresh;
   std::vector<std::uint32_t> others;
   bool targetKnown = false;
@@ -34,9 +40,9 @@ std::uint32_t OraclePolicy::choose(const control::DecisionInput& input) {
     others.push_back(o->id);
     if (!chosen_.count(o->id)) fresh.push_back(o->id);
   }
-  // The target not seen yet: besides visiting known objects (each ends with a look-around),
-  // walk to the frontier of the explored floor, after every kObjectsPerWalk objects and
-  // whenever no known object is left to visit; the target may be where no known object leads.
+  // The target not seen yet: known objects (each visit ends with a look-around) and walks to
+  // the frontier of the explored floor take turns, kObjectsPerWalk objects per walk, and only
+  // walks once no known object is left to visit; the target may be where no object leads.
   if (!targetKnown && input.canExplore && (fresh.empty() || sinceWalk_ >= kObjectsPerWalk)) {
     sinceWalk_ = 0;
     return last_ = control::kExploreChoice;

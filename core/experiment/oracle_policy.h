@@ -1,9 +1,9 @@
 #pragma once
 // The oracle (issue: episode runner): picks the true current target once the map knows it;
 // until then it explores by picking, uniformly, a known object it has not chosen yet this
-// episode (any known object once all were chosen), and, where the runner offers one, by a walk
-// to the frontier of the explored floor after every few objects or when none is left to visit
-// (issue 22); after a failed macro on the target it explores once before trying again. A
+// episode (any known object once all were chosen), taking turns with walks to the frontier of
+// the explored floor where the runner offers one (issue 22); after a failed macro on the target
+// it walks to a frontier (or, without one, visits another object) before trying again. A
 // ceiling for the learned policy and a check of the controller; it reads the truth, so it
 // lives here and not in core/control.
 
@@ -33,7 +33,7 @@ class OraclePolicy : public control::Policy {
   std::uint32_t last_ = 0;  ///< the previous choice
   int sinceWalk_ = 0;       ///< objects chosen since the last frontier walk
   /// Object macros between two frontier walks while the target is unknown (docs/control.md).
-  static constexpr int kObjectsPerWalk = 3;
+  static constexpr int kObjectsPerWalk = 1;
 };
 
 }  // namespace toponav::experiment
