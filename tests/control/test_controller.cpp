@@ -85,6 +85,19 @@ struct Rig {
     return s;
   }
   void hide() { visible = false, objects.clear(); }
+  ControlInput input() const { return {world.pose, &world.obs, &objects, &map}; }
+  // A new episode whose start look-around is done (the world not turned), for frontier walks.
+  void startIdle() {
+    ctl.setConfig(cfg);
+    ctl.reset(42);
+    while (!ctl.idle()) ctl.next(input());
+  }
+  // One controller step applied to the world, without step()'s idle check.
+  Action act() {
+    const ControlStep s = ctl.next(input());
+    world.apply(s.action, actions.turnDeg);
+    return s.action;
+  }
   std::string run(int n) {
     std::string out;
     for (int i = 0; i < n; ++i) out += actionChar(step().action);
@@ -417,10 +430,7 @@ TEST(ControllerStall, DISABLED_BlindHomingCountsOnlyConsecutiveBumps) {
 // around and hands back to the policy.
 TEST(ControllerFrontierWalk, FollowsThePathThenLooksAroundAndGoesIdle) {
   Rig r;
-  r.ctl.setConfig(r.cfg);
-  r.ctl.reset(42);
-  // The episode-start look-around first.
-  while (!r.ctl.idle()) r.ctl.next({r.world.pose, &r.world.obs, &r.objects, &r.map});
+  r.startIdle();
   // Cells of 0.25 m straight ahead to (0, -2), then to the left (-x) to (-1, -2).
   std::vector<Vec2> path;
   for (int k = 0; k <= 8; ++k) path.push_back({0.0, -0.25 * k});
@@ -431,44 +441,31 @@ TEST(ControllerFrontierWalk, FollowsThePathThenLooksAroundAndGoesIdle) {
   EXPECT_DOUBLE_EQ(r.ctl.triedFrontiers()[0].x, -1.0);
   std::string actions;
   int steps = 0;
-  while (r.ctl.phase() == Phase::Explore && steps++ < 100) {
-    const ControlStep s = r.ctl.next({r.world.pose, &r.world.obs, &r.objects, &r.map});
-    actions += actionChar(s.action);
-    r.world.apply(s.action, r.actions.turnDeg);
-  }
+  while (r.ctl.phase() == Phase::Explore && steps++ < 100) actions += actionChar(r.act());
   // Eight steps to the corner, a quarter turn, then steps to the left until the last cell is
   // within twice waypointReached (0.25 m short of it); the look-around's first turn ends it.
   EXPECT_EQ(actions, rep(8, 'F') + rep(turnsFor(90, r.actions), 'L') + rep(3, 'F') + "L");
   const Vec2 p = r.world.pose.position();
   EXPECT_LE(std::hypot(p.x + 1.0, p.z + 2.0), 2 * r.cfg.waypointReached + 1e-9);
   EXPECT_EQ(r.ctl.phase(), Phase::LookAround);
-  for (int i = 1; i < r.cfg.lookAroundTurns; ++i)
-    EXPECT_EQ(r.ctl.next({r.world.pose, &r.world.obs, &r.objects, &r.map}).action,
-              Action::TurnLeft);
+  for (int i = 1; i < r.cfg.lookAroundTurns; ++i) EXPECT_EQ(r.act(), Action::TurnLeft);
   EXPECT_TRUE(r.ctl.idle());
 }
 
 TEST(ControllerFrontierWalk, ConsecutiveBumpsEndItAndOnlyConsecutiveOnes) {
   Rig r;
-  r.ctl.setConfig(r.cfg);
-  r.ctl.reset(42);
-  while (!r.ctl.idle()) r.ctl.next({r.world.pose, &r.world.obs, &r.objects, &r.map});
+  r.startIdle();
   std::vector<Vec2> path;
   for (int k = 0; k <= 16; ++k) path.push_back({0.0, -0.25 * k});
   r.ctl.exploreTo(path);
-  auto next = [&] {
-    const ControlStep s = r.ctl.next({r.world.pose, &r.world.obs, &r.objects, &r.map});
-    r.world.apply(s.action, r.actions.turnDeg);
-    return s.action;
-  };
   // Bump, clean, bump, clean: the count starts again after each clean step.
   for (int i = 0; i < 2 * r.cfg.maxBumps; ++i) {
     r.world.wall = i % 2 == 0;
-    EXPECT_EQ(next(), Action::MoveForward) << i;
+    EXPECT_EQ(r.act(), Action::MoveForward) << i;
   }
   EXPECT_EQ(r.ctl.phase(), Phase::Explore);
   r.world.wall = true;
-  for (int i = 0; i < r.cfg.maxBumps; ++i) EXPECT_EQ(next(), Action::MoveForward) << i;
-  EXPECT_EQ(next(), Action::TurnLeft);  // the look-around that ends the walk
+  for (int i = 0; i < r.cfg.maxBumps; ++i) EXPECT_EQ(r.act(), Action::MoveForward) << i;
+  EXPECT_EQ(r.act(), Action::TurnLeft);  // the look-around that ends the walk
   EXPECT_EQ(r.ctl.phase(), Phase::LookAround);
 }
