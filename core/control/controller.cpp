@@ -13,6 +13,21 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double dist(const Vec2& a, const Vec2& b) { return std::hypot(a.x - b.x, a.z - b.z); }
 Vec2 ground(const map::Vec3& p) { return {p.x, p.z}; }
+
+// The first of waypoints k..n-1 not yet passed. A waypoint is passed once within `reach` of it
+// (the last one within `lastReach`), or once nearer the next one than it is, so a point a step
+// overshot is not turned back for.
+template <class At>
+std::size_t nextWaypoint(const Vec2& pos, std::size_t k, std::size_t n, At at, double reach,
+                         double lastReach) {
+  for (; k < n; ++k) {
+    const bool last = k + 1 == n;
+    const bool reached = dist(pos, at(k)) < (last ? lastReach : reach);
+    const bool passed = !last && dist(pos, at(k + 1)) < dist(at(k), at(k + 1));
+    if (!reached && !passed) break;
+  }
+  return k;
+}
 }  // namespace
 
 double bearingTo(const Pose2& pose, const Vec2& point) {
@@ -187,13 +202,10 @@ ControlStep Controller::routeStep(const ControlInput& in) {
   const map::TopologicalMap& m = *in.map;
   const Vec2 pos = in.estimate.position();
   auto at = [&](std::size_t k) { return m.node(path_[k]).pose.position(); };
-  // Passed a waypoint (nearer the next one than the waypoint is) or reached it: move on.
-  while (waypoint_ < path_.size()) {
-    const bool reached = dist(pos, at(waypoint_)) < config_.waypointReached;
-    const bool passed = waypoint_ + 1 < path_.size() &&
-                        dist(pos, at(waypoint_ + 1)) < dist(at(waypoint_), at(waypoint_ + 1));
-    if (!reached && !passed) break;
-    ++waypoint_;
+  const std::size_t next = nextWaypoint(pos, waypoint_, path_.size(), at, config_.waypointReached,
+                                        config_.waypointReached);
+  if (next != waypoint_) {
+    waypoint_ = next;
     sinceProgress_ = 0;
     bestDistance_ = kInf;
   }
@@ -309,19 +321,10 @@ ControlStep Controller::endWalk() {
 ControlStep Controller::frontierStep(const ControlInput& in) {
   if (lastAction_ == Action::MoveForward) bumps_ = in.observation->collided ? bumps_ + 1 : 0;
   if (--counter_ <= 0 || bumps_ >= config_.maxBumps) return endWalk();
-  const Vec2 here = in.estimate.position();
-  // Past a waypoint once within reach of it, or nearer the next one than it is (no turning
-  // back for a point a step overshot); the last one is reached within twice the reach.
-  const std::size_t n = walk_.size();
-  while (waypoint_ < n) {
-    const double d = dist(here, walk_[waypoint_]);
-    const bool last = waypoint_ + 1 == n;
-    if (d <= config_.waypointReached * (last ? 2 : 1) ||
-        (!last && dist(here, walk_[waypoint_ + 1]) < dist(walk_[waypoint_], walk_[waypoint_ + 1])))
-      ++waypoint_;
-    else
-      break;
-  }
+  // The walk's last cell counts as reached within twice the reach: it is a frontier, not a node.
+  waypoint_ = nextWaypoint(
+      in.estimate.position(), waypoint_, walk_.size(), [&](std::size_t k) { return walk_[k]; },
+      config_.waypointReached, 2 * config_.waypointReached);
   if (waypoint_ == walk_.size()) return endWalk();
   return face(bearingTo(in.estimate, walk_[waypoint_]), deg2rad(config_.faceToleranceDeg));
 }
@@ -334,10 +337,7 @@ ControlStep Controller::exploreStep(const ControlInput& in) {
   }
   const bool bumped = lastAction_ == Action::MoveForward && in.observation->collided;
   if (counter_-- > 0 && !bumped) return {Action::MoveForward};
-  phase_ = Phase::LookAround;
-  counter_ = config_.lookAroundTurns - 1;
-  if (counter_ <= 0) phase_ = Phase::Idle;
-  return {Action::TurnLeft};
+  return endWalk();
 }
 
 }  // namespace toponav::control

@@ -20,8 +20,7 @@ std::uint32_t OraclePolicy::choose(const control::DecisionInput& input) {
   TOPONAV_ASSERT(!input.objects.empty());
   const std::uint32_t target = currentTarget_();
   // The target again, unless the last macro went for it and failed (it is still the current
-  // target): then explore once, so that a target the controller cannot reach from here does
-  // not swallow the budget.
+  // target), so that a target the controller cannot reach from here does not swallow the budget.
   const bool failedOnTarget = last_ == target;
   for (const auto* o : input.objects)
     if (o->id == target && !failedOnTarget) return last_ = target;

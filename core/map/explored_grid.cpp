@@ -112,17 +112,15 @@ std::vector<Vec2> ExploredGrid::pathToFrontier(const Vec2& from,
   // which is near enough the shortest walk on a 0.25 m grid.
   const Index start = indexOf(from);
   std::unordered_map<std::int64_t, std::int64_t> parent;
-  std::unordered_map<std::int64_t, Index> where;
   std::deque<Index> queue{start};
   parent[key(start)] = key(start);
-  where[key(start)] = start;
   while (!queue.empty()) {
     const Index c = queue.front();
     queue.pop_front();
     if (goal(c, from, tried)) {
       std::vector<Vec2> path;
       for (std::int64_t at = key(c);; at = parent[at]) {
-        path.push_back(centre(where[at]));
+        path.push_back(centre(indexOfKey(at)));
         if (parent[at] == at) break;
       }
       std::reverse(path.begin(), path.end());
@@ -137,7 +135,6 @@ std::vector<Vec2> ExploredGrid::pathToFrontier(const Vec2& from,
         if (di != 0 && dk != 0 && (!walkable({c.i + di, c.k}) || !walkable({c.i, c.k + dk})))
           continue;
         parent[key(n)] = key(c);
-        where[key(n)] = n;
         queue.push_back(n);
       }
   }
