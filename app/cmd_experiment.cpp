@@ -126,10 +126,29 @@ int tabulateDir(const std::string& dir, bool figures) {
   note << "preset " << cfg.preset << ": " << done.size() << " of " << total
        << " cells finished; n = evaluation episodes pooled over seeds; actions: median over "
           "successful episodes; RMSE: median over all episodes; 95 % Wilson intervals.";
+  if (!cfg.trainScenes.empty()) {
+    auto list = [&](const std::vector<std::string>& homes) {
+      for (std::size_t i = 0; i < homes.size(); ++i) note << (i ? ", " : " ") << homes[i];
+    };
+    note << " Policies trained in";
+    list(cfg.trainScenes);
+    note << "; evaluated in";
+    list(cfg.scenes);
+    note << '.';
+  }
   {
     std::ofstream md(fs::path(dir) / "table.md");
     md << note.str() << "\n\n";
     writeTableMarkdown(md, rows);
+    // Several evaluation homes: the pooled table, then one per home.
+    for (std::size_t i = 0; cfg.scenes.size() > 1 && i < cfg.scenes.size(); ++i) {
+      std::vector<CellResult> here;
+      for (const CellResult& c : done)
+        if (c.cell.scene == cfg.scenes[i]) here.push_back(c);
+      if (here.empty()) continue;
+      md << "\n## " << cfg.scenes[i] << "\n\n";
+      writeTableMarkdown(md, tabulate(here));
+    }
   }
   {
     std::ofstream tex(fs::path(dir) / "table.tex");

@@ -15,8 +15,6 @@ namespace toponav::experiment {
 
 namespace fs = std::filesystem;
 
-namespace {}  // namespace
-
 std::string cellDir(const std::string& outDir, const std::string& cellName) {
   return (fs::path(outDir) / "cells" / cellName).string();
 }
@@ -115,14 +113,30 @@ CellTimes runCell(const ExperimentConfig& config, const Cell& cell, const std::s
   EpisodeRunner runner(*simulator, cellRunnerConfig(config, cell));
   times.loadSeconds = secondsSince(start);
 
+  // Homes held back from training: one simulator and runner per training home.
+  std::vector<std::unique_ptr<sim::Simulator>> trainSims;
+  std::vector<std::unique_ptr<EpisodeRunner>> trainRunners;
+  std::vector<EpisodeRunner*> trainers{&runner};
+  if (!cell.trainScenes.empty()) {
+    trainers.clear();
+    for (const std::string& home : cell.trainScenes) {
+      trainSims.push_back(std::make_unique<sim::Simulator>(cellSimConfig(config, cell, home)));
+      trainRunners.push_back(
+          std::make_unique<EpisodeRunner>(*trainSims.back(), cellRunnerConfig(config, cell)));
+      trainers.push_back(trainRunners.back().get());
+    }
+    times.loadSeconds = secondsSince(start);
+  }
+
   std::unique_ptr<control::Policy> policy;
   if (needsTraining(cell.condition)) {
     learning::CheckpointInfo info;
-    info.scenes = {cell.scene};
+    info.scenes =
+        cell.trainScenes.empty() ? std::vector<std::string>{cell.scene} : cell.trainScenes;
     info.task = enumName(cell.task);
     info.condition = enumName(cell.condition);
     info.seed = cell.seed;
-    Trainer trainer(runner, cellTrainerConfig(config, cell), info);
+    Trainer trainer(trainers, cellTrainerConfig(config, cell), info);
     const double t0 = secondsSince(start);
     report("train", 0, cell.trainEpisodes, t0);
     trainer.run(dir.string(), [&](const TrainProgress& p, const TrainRow&) {

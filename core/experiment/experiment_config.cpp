@@ -157,6 +157,12 @@ void validate(const ExperimentConfig& c, const std::string& file) {
   if (c.scenes.empty()) fail("scenes", "must name at least one scene");
   for (std::size_t i = 0; i < c.scenes.size(); ++i)
     if (c.scenes[i].empty()) fail("scenes[" + std::to_string(i) + "]", "empty scene name");
+  for (std::size_t i = 0; i < c.trainScenes.size(); ++i)
+    if (c.trainScenes[i].empty())
+      fail("trainScenes[" + std::to_string(i) + "]", "empty scene name");
+  if (std::set<std::string>(c.trainScenes.begin(), c.trainScenes.end()).size() !=
+      c.trainScenes.size())
+    fail("trainScenes", "a scene is listed twice");
   if (c.conditions.empty()) fail("conditions", "must list at least one condition");
   if (std::set<Condition>(c.conditions.begin(), c.conditions.end()).size() != c.conditions.size())
     fail("conditions", "a condition is listed twice");
@@ -210,12 +216,14 @@ std::vector<Cell> cells(const ExperimentConfig& c) {
         for (std::uint64_t seed : c.seeds) {
           Cell cell;
           cell.scene = scene;
+          if (needsTraining(k)) cell.trainScenes = c.trainScenes;
           cell.condition = k;
           cell.task = t.task;
           cell.seed = seed;
           cell.trainEpisodes = needsTraining(k) ? t.trainEpisodes : 0;
           cell.evalEpisodes = eval;
-          cell.name = std::string(c.scenes.size() > 1 ? scene + "__" : "") + enumName(k) + "__" +
+          const bool nameScene = c.scenes.size() > 1 || !c.trainScenes.empty();
+          cell.name = std::string(nameScene ? scene + "__" : "") + enumName(k) + "__" +
                       enumName(t.task) + "__s" + std::to_string(seed);
           out.push_back(cell);
         }
@@ -232,9 +240,10 @@ bool findCell(const ExperimentConfig& c, const std::string& name, Cell& out) {
   return false;
 }
 
-sim::SimConfig cellSimConfig(const ExperimentConfig& c, const Cell& cell) {
+sim::SimConfig cellSimConfig(const ExperimentConfig& c, const Cell& cell,
+                             const std::string& scene) {
   sim::SimConfig s;
-  s.scene = cell.scene;
+  s.scene = scene.empty() ? cell.scene : scene;
   s.render.width = s.render.height = c.imageSize;
   return s;
 }

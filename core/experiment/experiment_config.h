@@ -79,6 +79,9 @@ void describe(V& v, EvalOverride& c) {
 struct ExperimentConfig {
   std::string preset = "custom";  ///< informative: the preset it came from
   std::vector<std::string> scenes = {"2BedroomApartment"};  ///< example home names or paths
+  /// Homes a policy trains in, each training episode drawing one (issue 22); the cells then
+  /// evaluate in `scenes`, e.g. a home held back from training. Empty: train where evaluated.
+  std::vector<std::string> trainScenes;
   std::vector<Condition> conditions = {Condition::GtPose, Condition::Full, Condition::NoEkf,
                                        Condition::MotionOnly, Condition::RandomMacro};
   std::vector<TaskPlan> tasks = {{TaskType::One},
@@ -98,6 +101,7 @@ template <class V>
 void describe(V& v, ExperimentConfig& c) {
   v("preset", c.preset);
   v("scenes", c.scenes);
+  v("trainScenes", c.trainScenes);
   v("conditions", c.conditions);
   v("tasks", c.tasks);
   v("seeds", c.seeds);
@@ -111,8 +115,11 @@ void describe(V& v, ExperimentConfig& c) {
 
 /// One unit of work: trains (if the condition needs it) and evaluates.
 struct Cell {
-  std::string name;  ///< stable: [scene__]condition__task__s<seed>, e.g. full__2-immediate__s1
-  std::string scene;
+  /// stable: [scene__]condition__task__s<seed>, e.g. full__2-immediate__s1; the scene is named
+  /// when there are several or the policy trains elsewhere
+  std::string name;
+  std::string scene;                     ///< where it evaluates
+  std::vector<std::string> trainScenes;  ///< where its policy trains; empty: `scene`
   Condition condition = Condition::Full;
   TaskType task = TaskType::One;
   std::uint64_t seed = 1;
@@ -123,6 +130,7 @@ template <class V>
 void describe(V& v, Cell& c) {
   v("name", c.name);
   v("scene", c.scene);
+  v("trainScenes", c.trainScenes);
   v("condition", c.condition);
   v("task", c.task);
   v("seed", c.seed);
@@ -142,8 +150,10 @@ std::vector<Cell> cells(const ExperimentConfig& c);
 /// The cell of that name, or false.
 bool findCell(const ExperimentConfig& c, const std::string& name, Cell& out);
 
-/// Simulator and runner configs of a cell.
-sim::SimConfig cellSimConfig(const ExperimentConfig& c, const Cell& cell);
+/// Simulator and runner configs of a cell; the simulator evaluates in `scene` (default: the
+/// cell's).
+sim::SimConfig cellSimConfig(const ExperimentConfig& c, const Cell& cell,
+                             const std::string& scene = "");
 RunnerConfig cellRunnerConfig(const ExperimentConfig& c, const Cell& cell);
 TrainerConfig cellTrainerConfig(const ExperimentConfig& c, const Cell& cell);
 
