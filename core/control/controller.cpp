@@ -275,8 +275,9 @@ ControlStep Controller::homeBlind(const ControlInput& in) {
     counter_ = config_.lookAroundTurns;
     return searchStep(in);
   }
-  const bool bumped = lastAction_ == Action::MoveForward && in.observation->collided;
-  if (bumped && ++bumps_ >= config_.maxBumps) return stall(in, "blocked homing");
+  // Consecutive bumps only, as on a route and in seen homing: a clean forward step resets them.
+  if (lastAction_ == Action::MoveForward) bumps_ = in.observation->collided ? bumps_ + 1 : 0;
+  if (bumps_ >= config_.maxBumps) return stall(in, "blocked homing");
   return face(bearingTo(in.estimate, homeGoal_), deg2rad(config_.homingToleranceDeg));
 }
 

@@ -407,9 +407,9 @@ TEST(ControllerGiveUp, AMapThatNoLongerKnowsTheTargetHasNoRoute) {
   expectGaveUp(r.step(), "no route");
 }
 
-// maxBumps is documented as *consecutive* bumps, and route and seen homing reset the count on a
-// clean step; homeBlind never does, so three separated bumps stall it. Disabled: known bug.
-TEST(ControllerStall, DISABLED_BlindHomingCountsOnlyConsecutiveBumps) {
+// maxBumps counts *consecutive* bumps in blind homing too: separated bumps never stall it (issue
+// 20; before the fix three separated bumps did).
+TEST(ControllerStall, BlindHomingCountsOnlyConsecutiveBumps) {
   Rig r;
   r.chain({{0, 0}});
   r.target({0, -3}, {0});
@@ -424,6 +424,26 @@ TEST(ControllerStall, DISABLED_BlindHomingCountsOnlyConsecutiveBumps) {
     EXPECT_EQ(r.step().action, Action::MoveForward) << "step " << i;
     EXPECT_EQ(r.ctl.phase(), Phase::Home) << "step " << i;
   }
+}
+
+// ... and maxBumps bumps in a row do stall it.
+TEST(ControllerStall, BlindHomingStallsOnConsecutiveBumps) {
+  Rig r;
+  r.chain({{0, 0}});
+  r.target({0, -3}, {0});
+  r.cfg.homingRange = 4.0;
+  r.visible = true;
+  r.start(Pose2(0, 0, 0));
+  r.step();
+  ASSERT_EQ(r.ctl.phase(), Phase::Home);
+  r.hide();
+  r.world.wall = true;
+  // The first forward step into the wall is the first bump the controller sees.
+  int forward = 0;
+  while (r.ctl.phase() == Phase::Home && forward <= r.cfg.maxBumps + 1)
+    forward += r.step().action == Action::MoveForward;
+  EXPECT_EQ(r.ctl.phase(), Phase::Recover);  // the stall's first answer: back off and turn
+  EXPECT_EQ(forward, r.cfg.maxBumps);
 }
 
 // A frontier walk (issue 22): no macro and no FOUND; it follows the planned cells, then looks
