@@ -407,10 +407,9 @@ TEST(ControllerGiveUp, AMapThatNoLongerKnowsTheTargetHasNoRoute) {
   expectGaveUp(r.step(), "no route");
 }
 
-// maxBumps counts *consecutive* bumps in blind homing too: separated bumps never stall it (issue
-// 20; before the fix three separated bumps did).
-TEST(ControllerStall, BlindHomingCountsOnlyConsecutiveBumps) {
-  Rig r;
+namespace {
+// Homing on a target 3 m ahead, which then drops out of view: blind homing from here on.
+void startBlindHoming(Rig& r) {
   r.chain({{0, 0}});
   r.target({0, -3}, {0});
   r.cfg.homingRange = 4.0;
@@ -419,6 +418,15 @@ TEST(ControllerStall, BlindHomingCountsOnlyConsecutiveBumps) {
   r.step();
   ASSERT_EQ(r.ctl.phase(), Phase::Home);
   r.hide();
+}
+}  // namespace
+
+// maxBumps counts *consecutive* bumps in blind homing too: separated bumps never stall it (issue
+// 20; before the fix three separated bumps did).
+TEST(ControllerStall, BlindHomingCountsOnlyConsecutiveBumps) {
+  Rig r;
+  startBlindHoming(r);
+  if (HasFatalFailure()) return;
   for (int i = 0; i < 2 * r.cfg.maxBumps + 1; ++i) {
     r.world.wall = i % 2 == 0;  // bump, clean, bump, clean, ...
     EXPECT_EQ(r.step().action, Action::MoveForward) << "step " << i;
@@ -429,14 +437,8 @@ TEST(ControllerStall, BlindHomingCountsOnlyConsecutiveBumps) {
 // ... and maxBumps bumps in a row do stall it.
 TEST(ControllerStall, BlindHomingStallsOnConsecutiveBumps) {
   Rig r;
-  r.chain({{0, 0}});
-  r.target({0, -3}, {0});
-  r.cfg.homingRange = 4.0;
-  r.visible = true;
-  r.start(Pose2(0, 0, 0));
-  r.step();
-  ASSERT_EQ(r.ctl.phase(), Phase::Home);
-  r.hide();
+  startBlindHoming(r);
+  if (HasFatalFailure()) return;
   r.world.wall = true;
   // The first forward step into the wall is the first bump the controller sees.
   int forward = 0;

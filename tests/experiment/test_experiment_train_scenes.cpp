@@ -10,6 +10,7 @@
 #include "core/experiment/results_table.h"
 #include "core/experiment/trainer.h"
 #include "tests/experiment/finished_cell.h"
+#include "tests/temp_dir.h"
 
 using namespace toponav;
 using namespace toponav::experiment;
@@ -29,12 +30,6 @@ ExperimentConfig heldBack() {
   c.trainer.dqn.batchSize = 2;
   c.trainer.dqn.warmupTransitions = 2;  // the two episodes do update the network
   return c;
-}
-
-fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / name;
-  fs::remove_all(d);
-  return d;
 }
 
 }  // namespace
@@ -68,7 +63,7 @@ TEST(ExperimentTrainScenes, AFinishedCellWrittenBeforeTheFieldStillCounts) {
     return k;
   }();
   const Cell cell = cells(c).front();
-  const fs::path dir = freshDir("toponav_train_scenes_old");
+  const fs::path dir = test::freshTempDir("train_scenes_old");
   test::writeFinishedCell(c, dir, cell);
   // Drop the field from done.json, as a cell finished before it existed has it.
   const std::string donePath = cellDir(dir.string(), cell.name) + "/done.json";
@@ -84,7 +79,7 @@ TEST(ExperimentTrainScenes, TheCellTrainsAsATrainerInTheTrainingHomeAndEvaluates
     GTEST_SKIP() << "furniture catalogs missing: run scripts/setup.sh";
   const ExperimentConfig c = heldBack();
   const Cell cell = cells(c).front();
-  const fs::path dir = freshDir("toponav_train_scenes");
+  const fs::path dir = test::freshTempDir("train_scenes");
   runCell(c, cell, dir.string());
 
   // The same training, by hand, in the training home only.
@@ -93,7 +88,7 @@ TEST(ExperimentTrainScenes, TheCellTrainsAsATrainerInTheTrainingHomeAndEvaluates
   learning::CheckpointInfo info;
   info.seed = cell.seed;  // the training episodes' seeds derive from it
   Trainer trainer(runner, cellTrainerConfig(c, cell), info);
-  const fs::path byHand = freshDir("toponav_train_scenes_by_hand");
+  const fs::path byHand = test::freshTempDir("train_scenes_by_hand");
   trainer.run(byHand.string());
 
   const Json cellPolicy = readJsonFile(cellDir(dir.string(), cell.name) + "/policy.json");
@@ -105,7 +100,7 @@ TEST(ExperimentTrainScenes, TheCellTrainsAsATrainerInTheTrainingHomeAndEvaluates
   sim::Simulator roundWall(cellSimConfig(c, cell));
   EpisodeRunner other(roundWall, cellRunnerConfig(c, cell));
   Trainer wrong(other, cellTrainerConfig(c, cell), info);
-  const fs::path wrongDir = freshDir("toponav_train_scenes_wrong");
+  const fs::path wrongDir = test::freshTempDir("train_scenes_wrong");
   wrong.run(wrongDir.string());
   EXPECT_NE(readJsonFile((wrongDir / "policy.json").string())["weightsHash"],
             handPolicy["weightsHash"]);
