@@ -42,6 +42,32 @@ void ExploredGrid::mark(const Index& c, Cell kind) {
   if (cell != Cell::Occupied) cell = kind;
 }
 
+/// Ground distance along column u (horizontal metres from the camera) where the floor goes
+/// missing for `holeLength` or more, +inf if it does not within `limit`. Below-horizon rows are
+/// read from the bottom up, i.e. by growing ground distance; a floor row that returns nothing,
+/// or returns from under the floor, sees through it.
+double ExploredGrid::holeStart(const Observation& obs, int u, double slant, double cameraHeight,
+                               double limit) const {
+  const Intrinsics& k = obs.intrinsics;
+  const double inf = std::numeric_limits<double>::infinity();
+  double run = inf;  // ground distance where the current run of missing floor began
+  for (int v = k.height - 1; v > k.cy; --v) {
+    const double floorDepth = cameraHeight * k.fy / (v - k.cy);  // optical depth of the floor
+    const double g = floorDepth * slant;
+    if (run == inf && g > limit) break;
+    const float z = obs.depth[static_cast<std::size_t>(v) * k.width + u];
+    const bool missing = !(z > 0.0f) || cameraHeight - (v - k.cy) / k.fy * z < -config_.holeDepth;
+    if (!missing) {
+      run = inf;
+      continue;
+    }
+    if (run == inf) run = g;
+    if (g - run >= config_.holeLength) return run;
+  }
+  // A run still open at the horizon goes on to infinity.
+  return run <= limit ? run : inf;
+}
+
 void ExploredGrid::integrate(const Observation& obs, const Pose2& camera, double cameraHeight) {
   const Intrinsics& k = obs.intrinsics;
   const int w = k.width, h = k.height;
@@ -60,10 +86,14 @@ void ExploredGrid::integrate(const Observation& obs, const Pose2& camera, double
       if (height >= config_.obstacleMin && height <= config_.obstacleMax)
         hit = std::min(hit, z * slant);
     }
-    const double freeTo = std::min(hit, config_.maxRange);
+    double end = std::min(hit, config_.maxRange);  // where the ray stops, metres of ground
+    if (config_.holeLength > 0.0) {
+      const double hole = holeStart(obs, u, slant, cameraHeight, end);
+      if (hole < end) hit = end = hole;
+    }
     // Ground direction of the column in the camera's local frame (x right, z backward).
     const double dx = a / slant, dz = -1.0 / slant;
-    for (double t = 0.0; t < freeTo - step; t += step)
+    for (double t = 0.0; t < end - step; t += step)
       mark(indexOf(camera.transform({dx * t, dz * t})), Cell::Free);
     if (hit <= config_.maxRange)
       cells_[key(indexOf(camera.transform({dx * hit, dz * hit})))] = Cell::Occupied;

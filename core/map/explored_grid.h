@@ -24,6 +24,11 @@ struct ExploredGridConfig {
   double minFrontierDistance = 1.0;  ///< metres from the agent; nearer frontiers are no goal
   int minFrontierSize = 3;           ///< frontier cells in a goal's 3 × 3 block, itself included
   double triedRadius = 1.5;          ///< metres; frontiers this near a tried goal are no goal
+  /// Metres of ground along a ray where the floor is missing (nothing hit, or a return from
+  /// below it) that end the ray with an occupied cell: a drop, or the void past a terrace. A
+  /// threshold between room floors is shorter. 0 = off, rays then cross the void as free.
+  double holeLength = 1.0;
+  double holeDepth = 0.1;  ///< metres below the floor a return must lie to see through it
 };
 template <class V>
 void describe(V& v, ExploredGridConfig& c) {
@@ -35,6 +40,8 @@ void describe(V& v, ExploredGridConfig& c) {
   v("minFrontierDistance", c.minFrontierDistance, Range::within(0, 100));
   v("minFrontierSize", c.minFrontierSize, Range::within(1, 9));
   v("triedRadius", c.triedRadius, Range::within(0, 100));
+  v("holeLength", c.holeLength, Range::within(0, 100));
+  v("holeDepth", c.holeDepth, Range::within(0, 10));
 }
 
 class ExploredGrid {
@@ -52,7 +59,8 @@ class ExploredGrid {
 
   /// Marks the rays of one depth image taken by a camera at `camera` (map frame, looking along
   /// its local -z) `cameraHeight` above the floor. An obstacle cell stays one: a ray through it
-  /// only grazed its free part.
+  /// only grazed its free part. A ray also ends where the floor below it goes missing for
+  /// holeLength (config): the agent cannot walk where it sees no floor.
   void integrate(const Observation& obs, const Pose2& camera, double cameraHeight);
 
   Index indexOf(const Vec2& p) const;
@@ -78,6 +86,8 @@ class ExploredGrid {
   static std::int64_t key(const Index& c);
   static Index indexOfKey(std::int64_t key);
   void mark(const Index& c, Cell kind);
+  double holeStart(const Observation& obs, int u, double slant, double cameraHeight,
+                   double limit) const;
   bool walkable(const Index& c) const;
   bool goal(const Index& c, const Vec2& from, const std::vector<Vec2>& tried) const;
 

@@ -19,8 +19,10 @@ struct Box {
 };
 
 /// Depth image of a flat floor at kCamH below the camera plus boxes, ray-cast analytically:
-/// the ray of pixel (u, v) at depth t is the camera point (a t, b t, t).
-inline Observation render(int size, const std::vector<Box>& boxes) {
+/// the ray of pixel (u, v) at depth t is the camera point (a t, b t, t). The floor is missing
+/// over `holes` (their x and z spans; a ray through one hits nothing, as in the void).
+inline Observation render(int size, const std::vector<Box>& boxes,
+                          const std::vector<Box>& holes = {}) {
   Observation o;
   o.intrinsics = Intrinsics::fromHfov(size, size, deg2rad(90.0));
   const Intrinsics& k = o.intrinsics;
@@ -30,6 +32,9 @@ inline Observation render(int size, const std::vector<Box>& boxes) {
     for (int u = 0; u < size; ++u) {
       const double a = (u - k.cx) / k.fx, b = (v - k.cy) / k.fy;
       double best = b > 0 ? kCamH / b : inf;  // the floor
+      for (const Box& h : holes)
+        if (best < inf && a * best >= h.x0 && a * best <= h.x1 && best >= h.z0 && best <= h.z1)
+          best = inf;
       for (const Box& bx : boxes) {
         // Slabs in t: x = a t, y = b t (down; the box spans y in [kCamH - height, kCamH]), z = t.
         double lo = bx.z0, hi = bx.z1;

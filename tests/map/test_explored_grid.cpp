@@ -62,6 +62,36 @@ TEST(ExploredGrid, AnObstacleCellStaysOneWhenALaterRayPassesThrough) {
   EXPECT_EQ(cellAhead(g, 3.0, 0.0), Cell::Free);
 }
 
+TEST(ExploredGrid, WhereTheFloorEndsTheRaysStopWithAWallAndTheVoidIsNoFrontier) {
+  // A terrace whose floor ends 2.05 m ahead; beyond it the rays hit nothing.
+  const std::vector<Box> voidAhead = {{-100, 100, 2.05, 1000, 0}};
+  ExploredGrid g;
+  g.integrate(render(64, {}, voidAhead), kCam, kCamH);
+  EXPECT_EQ(cellAhead(g, 1.2, 0.0), Cell::Free);
+  EXPECT_EQ(cellAhead(g, 1.6, 0.0), Cell::Free);
+  EXPECT_EQ(cellAhead(g, 2.1, 0.0), Cell::Occupied);
+  EXPECT_EQ(cellAhead(g, 2.1, 0.5), Cell::Occupied);
+  EXPECT_EQ(cellAhead(g, 3.0, 0.0), Cell::Unknown);
+  EXPECT_FALSE(g.frontier(g.indexOf({0.0, -1.9})));
+  EXPECT_FALSE(g.frontier(g.indexOf({0.5, -1.9})));
+
+  // Off, the void reads as open floor, as before the option.
+  ExploredGridConfig off;
+  off.holeLength = 0.0;
+  ExploredGrid o(off);
+  o.integrate(render(64, {}, voidAhead), kCam, kCamH);
+  EXPECT_EQ(cellAhead(o, 3.0, 0.0), Cell::Free);
+  EXPECT_EQ(o.count(Cell::Occupied), 0);
+}
+
+TEST(ExploredGrid, AThresholdWithoutFloorShorterThanAHoleDoesNotStopTheRays) {
+  // A 0.3 m strip without floor 1.6–1.9 m ahead, like a door sill between two room floors.
+  ExploredGrid g;
+  g.integrate(render(64, {}, {{-100, 100, 1.6, 1.9, 0}}), kCam, kCamH);
+  for (double f : {1.2, 1.75, 2.5, 3.0}) EXPECT_EQ(cellAhead(g, f, 0.0), Cell::Free) << f;
+  EXPECT_EQ(g.count(Cell::Occupied), 0);
+}
+
 TEST(ExploredGrid, TheWalkLeadsThroughFreeCellsToTheNearestFrontierAndNotBackToATriedOne) {
   // A corridor 1.2 m wide ending in a wall 3 m ahead; its left wall has a 1 m gap 1.5–2.5 m
   // ahead, through which the view shows a room beyond.
