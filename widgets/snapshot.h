@@ -137,7 +137,7 @@ struct FrameSnapshot {
   std::vector<TargetTruth> targets;        ///< in task order
   std::vector<int> route;                  ///< node indices of the planned route
   std::vector<ExploredCellView> explored;  ///< the explored floor (map frame, via `start`)
-  double exploredCellSize = 0.25;          ///< metres
+  double exploredCellSize = 0;             ///< metres, the grid's own (set with the cells)
   std::vector<MapNodeView> walk;           ///< a frontier walk's cells ahead, world frame
   QString phase;                           ///< the controller's phase
   std::uint32_t macroTarget = 0;
