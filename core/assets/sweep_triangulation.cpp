@@ -293,20 +293,26 @@ bool triangulateMonotone(const Sweep& s, const std::vector<int>& piece,
   return true;
 }
 
-}  // namespace
-
-bool isSimplePolygon(const std::vector<Vec2>& poly) {
+/// Enough finite corners to sort: what every sweep needs before it is built.
+bool sweepable(const std::vector<Vec2>& poly) {
   if (poly.size() < 3) return false;
   for (const Vec2& q : poly)
     if (!std::isfinite(q.x) || !std::isfinite(q.z)) return false;
-  return isSimple(Sweep(poly));
+  return true;
+}
+
+}  // namespace
+
+bool isSimplePolygon(const std::vector<Vec2>& poly) {
+  return sweepable(poly) && isSimple(Sweep(poly));
 }
 
 bool triangulateSimplePolygon(const std::vector<Vec2>& poly, std::vector<std::array<int, 3>>* out) {
-  if (!isSimplePolygon(poly)) return false;
+  if (!sweepable(poly)) return false;
+  const Sweep s(poly);  // one sort serves the simplicity test and the triangulation
+  if (!isSimple(s)) return false;
   const double area = signedArea(poly);
   if (!(area > 0)) return false;
-  const Sweep s(poly);
   std::vector<std::pair<int, int>> diagonals;
   std::vector<std::vector<int>> parts;
   if (!monotoneDiagonals(s, &diagonals) || !pieces(s, diagonals, &parts)) return false;
