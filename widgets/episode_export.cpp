@@ -147,6 +147,19 @@ bool saveWidget(QWidget& widget, const QString& path, QString* error) {
       path, widget.size(), [&](QPainter& p) { widget.render(&p); }, error);
 }
 
+bool saveMap(const MapView& map, const QString& path, QString* error) {
+  if (!checkSuffix(path, error)) return false;
+  const QSize size = map.exportSize(map.width());
+  auto paint = [&](QPainter& p) { map.paintExport(p, size); };
+  if (isPdf(path)) return writePdf(path, size, paint, error);
+  QImage image(size, QImage::Format_RGB32);
+  {
+    QPainter p(&image);
+    paint(p);
+  }
+  return image.save(path, "PNG") || fail(error, path + ": cannot write");
+}
+
 bool savePlot(QCustomPlot& plot, const QString& path, QString* error) {
   if (!checkSuffix(path, error)) return false;
   const bool ok = isPdf(path) ? plot.savePdf(path, plot.width(), plot.height())
@@ -180,7 +193,7 @@ bool exportAll(MainWindow& w, const QString& dir, QStringList* written, QString*
     if (!saveImage(frame, onboard, error)) return false;
     done(QFileInfo(onboard).fileName());
     const QString map = d.filePath(QStringLiteral("map.%1").arg(ext));
-    if (!saveWidget(*w.mapView(), map, error)) return false;
+    if (!saveMap(*w.mapView(), map, error)) return false;
     done(QFileInfo(map).fileName());
     // The text docks as shown: the episode summary and the tuning in effect.
     for (const auto& [name, widget] : {std::pair<const char*, QWidget*>{"summary", w.summaryView()},

@@ -17,6 +17,7 @@ class QWidget;
 namespace toponav::widgets {
 
 class MainWindow;
+class MapView;
 
 /// Every step of the shown episode (step 0 first), from the snapshots' samples; a snapshot of
 /// another episode starts it afresh.
@@ -46,6 +47,8 @@ experiment::EpisodeTrace traceOf(const FrameSnapshot& s, const std::vector<StepS
 bool saveImage(const QImage& image, const QString& path, QString* error);
 bool saveWidget(QWidget& widget, const QString& path, QString* error);
 bool savePlot(QCustomPlot& plot, const QString& path, QString* error);
+/// The map as a figure: the view's width, the legend above the plan at the plan's aspect.
+bool saveMap(const MapView& map, const QString& path, QString* error);
 
 /// The files exportAll writes into a folder, in order.
 QStringList exportFileNames();

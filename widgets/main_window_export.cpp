@@ -118,7 +118,7 @@ void MainWindow::buildExportMenu(QMenu* file) {
   const QString image = tr("PNG image (*.png);;PDF (*.pdf)");
   item(tr("Onboard view"), image,
        [this](const QString& f, QString* e) { return saveImage(onboard_->frame(), f, e); });
-  item(tr("Map"), image, [this](const QString& f, QString* e) { return saveWidget(*map_, f, e); });
+  item(tr("Map"), image, [this](const QString& f, QString* e) { return saveMap(*map_, f, e); });
   const std::pair<QString, DriftPlots::Row> rows[] = {
       {tr("Position drift"), DriftPlots::PositionRow},
       {tr("Heading error"), DriftPlots::HeadingRow},

@@ -22,6 +22,14 @@ const QColor kPinnedTrue(110, 200, 255);
 const QColor kPinnedEst(255, 170, 110);
 // χ²(2, 0.95): the 95 % ellipse of a 2-D Gaussian is at sqrt(5.991) σ.
 constexpr double kChi2_95 = 5.991;
+
+/// The labels' font: a little smaller than the widget's.
+QFont smallFont(const QFont& f) {
+  QFont small = f;
+  small.setPointSizeF(small.pointSizeF() * 0.85);
+  return small;
+}
+
 }  // namespace
 
 MapView::MapView(QWidget* parent) : QWidget(parent) {
@@ -95,19 +103,23 @@ void MapView::fit() {
   update();
 }
 
-QTransform MapView::worldToScreen() const {
-  QRectF world(0, 0, 10, 10);
+QRectF MapView::worldRect() const {
   if (snap_ && snap_->plan && !snap_->plan->occupancy.isNull()) {
     const FloorPlan& f = *snap_->plan;
-    world = QRectF(f.originX, f.originZ, f.occupancy.width() * f.cellSize,
-                   f.occupancy.height() * f.cellSize);
+    return QRectF(f.originX, f.originZ, f.occupancy.width() * f.cellSize,
+                  f.occupancy.height() * f.cellSize);
   }
+  return QRectF(0, 0, 10, 10);
+}
+
+QTransform MapView::worldToScreen(const QRectF& area) const {
+  const QRectF world = worldRect();
   const double margin = 8;
-  const double s =
-      std::min((width() - 2 * margin) / world.width(), (height() - 2 * margin) / world.height()) *
-      zoom_;
+  const double s = std::min((area.width() - 2 * margin) / world.width(),
+                            (area.height() - 2 * margin) / world.height()) *
+                   zoom_;
   QTransform t;
-  t.translate(width() / 2.0 + pan_.x(), height() / 2.0 + pan_.y());
+  t.translate(area.center().x() + pan_.x(), area.center().y() + pan_.y());
   t.scale(s, s);
   t.translate(-world.center().x(), -world.center().y());
   return t;
@@ -151,12 +163,30 @@ void MapView::paintEvent(QPaintEvent*) {
     p.drawText(rect(), Qt::AlignCenter, tr("No episode yet"));
     return;
   }
+  paintMap(p, QRectF(rect()), legendBox(smallFont(font())));
+}
+
+QSize MapView::exportSize(int width) const {
+  const QRectF world = worldRect();
+  const int legend = legendBox(smallFont(font())).bottom() + 8;
+  const int map = int(std::lround((width - 16) * world.height() / world.width())) + 16;
+  return QSize(width, legend + std::max(map, 0));
+}
+
+void MapView::paintExport(QPainter& p, const QSize& size) const {
+  p.fillRect(QRect(QPoint(0, 0), size), QColor(60, 60, 64));
+  if (!snap_) return;
+  const QRect legend = legendBox(smallFont(font()));
+  const double top = legend.bottom() + 8;
+  paintMap(p, QRectF(0, top, size.width(), size.height() - top), legend);
+}
+
+void MapView::paintMap(QPainter& p, const QRectF& area, const QRect& legend) const {
   p.setRenderHint(QPainter::Antialiasing);
-  const QTransform t = worldToScreen();
+  const QTransform t = worldToScreen(area);
   drawPlanAndGraph(p, t);
   drawPaths(p, t);
-  QFont small = font();
-  small.setPointSizeF(small.pointSizeF() * 0.85);
+  const QFont small = smallFont(font());
   p.setFont(small);
   drawTargetsAndObjects(p, t);
   // The covariance is the newest step's: no ellipse for a past step.
@@ -165,7 +195,7 @@ void MapView::paintEvent(QPaintEvent*) {
   drawPose(p, t, shownEstimatedPose(), kEst);
   drawCursor(p, t);
   p.resetTransform();
-  drawLegend(p, small);
+  drawLegend(p, small, legend);
 }
 
 /// The floor plan, the backbone graph and the planned route.
@@ -285,15 +315,20 @@ void MapView::drawCursor(QPainter& p, const QTransform& t) const {
   }
 }
 
-void MapView::drawLegend(QPainter& p, const QFont& small) const {
+QRect MapView::legendBox(const QFont& small) const {
   const QFontMetrics fm(small);
   const int lh = fm.height() + 2;
   const int rows = pinned_ ? 11 : 9;
-  const QString b = pinned_ ? tr("B: ") : QString();
   int boxWidth = std::max(150, 44 + fm.horizontalAdvance(tr("explored floor (cyan: frontier)")));
   if (pinned_)
     boxWidth = std::max(boxWidth, 44 + fm.horizontalAdvance(tr("A: true path, ") + pinned_->name));
-  QRect box(8, 8, boxWidth, rows * lh + 8);
+  return QRect(8, 8, boxWidth, rows * lh + 8);
+}
+
+void MapView::drawLegend(QPainter& p, const QFont& small, const QRect& box) const {
+  const QFontMetrics fm(small);
+  const int lh = fm.height() + 2;
+  const QString b = pinned_ ? tr("B: ") : QString();
   p.setPen(Qt::NoPen);
   p.setBrush(QColor(255, 255, 255, 215));
   p.drawRoundedRect(box, 4, 4);

@@ -30,6 +30,11 @@ class MapView : public QWidget {
   /// The true / estimated world pose drawn as the agent's (the view step's, else the newest).
   Pose2 shownTruePose() const;
   Pose2 shownEstimatedPose() const;
+  /// The size of an exported map `width` pixels wide: the legend, then the plan below it at
+  /// its own aspect, so the figure holds no empty band (at least the legend's height).
+  QSize exportSize(int width) const;
+  /// Paints the view as exported into `size` (from exportSize): the map below the legend.
+  void paintExport(QPainter& p, const QSize& size) const;
 
  public slots:
   void show(toponav::widgets::SnapshotPtr snapshot);
@@ -49,7 +54,13 @@ class MapView : public QWidget {
   void mouseDoubleClickEvent(QMouseEvent* e) override;
 
  private:
-  QTransform worldToScreen() const;
+  /// The plan's rectangle in world metres (x, z), or 10 m × 10 m without a plan.
+  QRectF worldRect() const;
+  /// Fits worldRect into `area` (pixels), then the user's zoom and pan.
+  QTransform worldToScreen(const QRectF& area) const;
+  QTransform worldToScreen() const { return worldToScreen(QRectF(rect())); }
+  void paintMap(QPainter& p, const QRectF& area, const QRect& legend) const;
+  QRect legendBox(const QFont& small) const;
   void drawPose(QPainter& p, const QTransform& t, const Pose2& pose, const QColor& c) const;
   void drawEllipse(QPainter& p, const QTransform& t) const;
   void drawPlanAndGraph(QPainter& p, const QTransform& t) const;
@@ -57,7 +68,7 @@ class MapView : public QWidget {
   void drawPaths(QPainter& p, const QTransform& t) const;
   void drawTargetsAndObjects(QPainter& p, const QTransform& t) const;
   void drawCursor(QPainter& p, const QTransform& t) const;
-  void drawLegend(QPainter& p, const QFont& small) const;
+  void drawLegend(QPainter& p, const QFont& small, const QRect& box) const;
   int indexOf(int step) const;  ///< into the paths, or -1
 
   SnapshotPtr snap_;

@@ -83,7 +83,9 @@ TEST(Export, EveryDockAndTheEpisodeAgreeWithTheShownRun) {
   }
   EXPECT_EQ(QImage(dir.filePath("onboard.png")).size(), snap->rgb.size());
   const QImage map(dir.filePath("map.png"));
-  EXPECT_EQ(map.size(), w.mapView()->grab().size());
+  // The dock's width; the legend and the plan at its aspect decide the height.
+  EXPECT_EQ(map.size(), w.mapView()->exportSize(w.mapView()->width()));
+  EXPECT_EQ(map.width(), w.mapView()->grab().width());
 
   const QList<QStringList> rows = readCsv(dir.filePath("episode.csv"));
   ASSERT_EQ(rows.size(), snap->step + 2);  // header, step 0 .. step

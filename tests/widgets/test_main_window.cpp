@@ -7,6 +7,7 @@
 #include <QFile>
 #include <QImage>
 #include <QMenuBar>
+#include <QPainter>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QStandardPaths>
@@ -492,6 +493,43 @@ TEST(MapView, TheExploredFloorIsPlacedByTheStartPoseAndTheWalkIsDrawn) {
       left += c.red() < 40 && c.green() > 180 && c.blue() > 180;
     }
   EXPECT_EQ(left, 0);
+}
+
+// An exported map is the legend, then the plan at its own aspect: a wide 20 m × 5 m plan in a
+// tall view gives a short figure whose plan starts below the legend and fills the width.
+TEST(MapView, TheExportedMapHoldsTheLegendThenThePlanAtItsAspect) {
+  app();
+  auto plan = std::make_shared<toponav::widgets::FloorPlan>();
+  plan->occupancy = QImage(200, 50, QImage::Format_Grayscale8);
+  plan->occupancy.fill(255);  // free floor: drawn white
+  plan->cellSize = 0.1;
+  auto snap = std::make_shared<toponav::widgets::FrameSnapshot>();
+  snap->plan = plan;
+  snap->trueWorld = snap->estWorld = toponav::Pose2(-50.0, -50.0, 0.0);  // off the plan
+  toponav::widgets::MapView v;
+  v.resize(400, 800);
+  v.show(snap);
+  const QSize size = v.exportSize(400);
+  const QImage on = v.grab().toImage();
+  int legendBottom = 0;  // the legend box is white too: find where it ends on the left
+  for (int y = 8; y < on.height() && on.pixelColor(11, y).lightness() > 200; ++y) legendBottom = y;
+  ASSERT_GT(legendBottom, 50);
+  EXPECT_EQ(size.width(), 400);
+  // 384 px of plan width → 96 px of plan height, plus its 8 px margins and the legend's.
+  EXPECT_NEAR(size.height(), legendBottom + 8 + 96 + 16, 3);
+  QImage img(size, QImage::Format_RGB32);
+  {
+    QPainter p(&img);
+    v.paintExport(p, size);
+  }
+  auto white = [&](int x, int y) { return img.pixelColor(x, y).lightness() > 240; };
+  const int planTop = legendBottom + 8 + 8;
+  EXPECT_FALSE(white(380, planTop - 4));  // the margin above the plan
+  EXPECT_TRUE(white(380, planTop + 3));   // the plan's first rows, right of the legend's width
+  EXPECT_TRUE(white(200, size.height() - 11));
+  EXPECT_TRUE(white(12, size.height() - 11));
+  EXPECT_TRUE(white(388, (planTop + size.height()) / 2));
+  EXPECT_FALSE(white(200, size.height() - 3));  // the margin below
 }
 
 TEST(MapView, WheelZoomsAndDoubleClickFits) {
