@@ -25,11 +25,17 @@ namespace fs = std::filesystem;
 
 namespace route {
 
-/// Mostly forward; after a bump, or now and then, a run of turns in a random direction.
+/// Mostly forward; after a bump, or now and then, a run of turns in a random direction. It may
+/// start with `startTurns` left turns in place, as every episode starts with a look-around.
 class ExplorationRoute {
  public:
-  explicit ExplorationRoute(std::uint64_t seed) : rng_(seed, "localize-route") {}
+  explicit ExplorationRoute(std::uint64_t seed, int startTurns = 0)
+      : rng_(seed, "localize-route"), startTurns_(startTurns) {}
   Action next(bool collided) {
+    if (startTurns_ > 0) {
+      --startTurns_;
+      return Action::TurnLeft;
+    }
     if (turnsLeft_ == 0 && (collided || rng_.uniform() < 0.08)) {
       turn_ = rng_.uniform() < 0.5 ? Action::TurnLeft : Action::TurnRight;
       turnsLeft_ = static_cast<int>(collided ? 3 + rng_.index(10) : 1 + rng_.index(4));
@@ -43,6 +49,7 @@ class ExplorationRoute {
 
  private:
   RandomStream rng_;
+  int startTurns_ = 0;
   Action turn_ = Action::TurnLeft;
   int turnsLeft_ = 0;
 };
@@ -55,6 +62,7 @@ struct LocalizeOpts {
   std::string scene = "2BedroomApartment", condition = "full", out, localizer;
   std::uint64_t seed = 0;
   int steps = 2000, size = 128;
+  int lookAround = 0;  ///< left turns in place before the route (they count as steps)
 };
 
 /// steps.csv, one row per step, and the counts the summary reports.
@@ -117,7 +125,7 @@ int runLocalize(const LocalizeOpts& o) {
   if (ec) throw LoadError(o.out, "", "cannot create directory: " + ec.message());
   LocalizeLog log(fs::path(o.out) / "steps.csv", gtPose);
   localization::Localizer loc(lc, condition, sc.actions());
-  ExplorationRoute route(o.seed);
+  ExplorationRoute route(o.seed, o.lookAround);
   Pose2 t0 = start.between(s.truePose());
   loc.observeStart(s.observation(), &t0);
   log.record(0, '-', t0, loc.last(), s.observation().collided);
@@ -166,6 +174,9 @@ Command addLocalize(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::IsMember(enumNames<localization::PoseCondition>()));
   addRanged(sub, "--size", o->size, "image size, pixels", 32, 1024);
+  addRanged(sub, "--look-around", o->lookAround,
+            "left turns in place before the route, as an episode's start (36 = a full turn)", 0,
+            1000000);
   sub->add_option(
       "--localizer", o->localizer,
       "JSON file with LocalizerConfig fields to change, e.g. {\"ekf\": {\"bumpSensor\": "

@@ -348,6 +348,30 @@ TEST(Workbench, StepsWithoutAScreenshotAndBadValuesAreNamed) {
   EXPECT_EQ(size.out.find("Usage:"), std::string::npos) << size.out;
 }
 
+// `localize --look-around N` turns left in place N times before its random route, as an
+// episode's start does; without it the route walks from the first step.
+TEST(Cli, LocalizeLooksAroundFirstWhenAsked) {
+  if (!haveData()) GTEST_SKIP() << "Sweet Home 3D data missing: run scripts/setup.sh";
+  const auto dir = std::filesystem::temp_directory_path() / "toponav_cli_localize";
+  auto actions = [&](const std::string& extra) {
+    std::filesystem::remove_all(dir);
+    const Result r = run(kCli + " localize --steps 45 --size 32 --out " + dir.string() + extra);
+    EXPECT_EQ(r.code, 0) << r.out;
+    std::ifstream csv(dir / "steps.csv");
+    std::string line, out;
+    std::getline(csv, line);  // header
+    while (std::getline(csv, line)) out += line.substr(line.find(',') + 1, 1);
+    return out;
+  };
+  const std::string with = actions(" --look-around 36");
+  ASSERT_EQ(with.size(), 46u);  // step 0 and 45 actions
+  EXPECT_EQ(with.substr(1, 36), std::string(36, 'L'));
+  EXPECT_NE(with.substr(37).find('F'), std::string::npos);
+  const std::string without = actions("");
+  EXPECT_NE(without.substr(1, 36).find('F'), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, TabulateNeverReplacesATableWithAnEmptyOne) {
   namespace fs = std::filesystem;
   const fs::path dir =
