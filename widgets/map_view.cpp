@@ -22,6 +22,8 @@ const QColor kPinnedTrue(110, 200, 255);
 const QColor kPinnedEst(255, 170, 110);
 // χ²(2, 0.95): the 95 % ellipse of a 2-D Gaussian is at sqrt(5.991) σ.
 constexpr double kChi2_95 = 5.991;
+const QColor kBackground(60, 60, 64);
+constexpr int kMargin = 8;  ///< pixels round the plan and between the legend and the plan
 
 /// The labels' font: a little smaller than the widget's.
 QFont smallFont(const QFont& f) {
@@ -114,9 +116,8 @@ QRectF MapView::worldRect() const {
 
 QTransform MapView::worldToScreen(const QRectF& area) const {
   const QRectF world = worldRect();
-  const double margin = 8;
-  const double s = std::min((area.width() - 2 * margin) / world.width(),
-                            (area.height() - 2 * margin) / world.height()) *
+  const double s = std::min((area.width() - 2 * kMargin) / world.width(),
+                            (area.height() - 2 * kMargin) / world.height()) *
                    zoom_;
   QTransform t;
   t.translate(area.center().x() + pan_.x(), area.center().y() + pan_.y());
@@ -157,7 +158,7 @@ void MapView::drawEllipse(QPainter& p, const QTransform& t) const {
 
 void MapView::paintEvent(QPaintEvent*) {
   QPainter p(this);
-  p.fillRect(rect(), QColor(60, 60, 64));
+  p.fillRect(rect(), kBackground);
   if (!snap_) {
     p.setPen(Qt::white);
     p.drawText(rect(), Qt::AlignCenter, tr("No episode yet"));
@@ -168,16 +169,16 @@ void MapView::paintEvent(QPaintEvent*) {
 
 QSize MapView::exportSize(int width) const {
   const QRectF world = worldRect();
-  const int legend = legendBox(smallFont(font())).bottom() + 8;
-  const int map = int(std::lround((width - 16) * world.height() / world.width())) + 16;
-  return QSize(width, legend + std::max(map, 0));
+  const int legend = legendBox(smallFont(font())).bottom() + kMargin;
+  const int map = int(std::lround((width - 2 * kMargin) * world.height() / world.width()));
+  return QSize(width, legend + std::max(map, 0) + 2 * kMargin);
 }
 
 void MapView::paintExport(QPainter& p, const QSize& size) const {
-  p.fillRect(QRect(QPoint(0, 0), size), QColor(60, 60, 64));
+  p.fillRect(QRect(QPoint(0, 0), size), kBackground);
   if (!snap_) return;
   const QRect legend = legendBox(smallFont(font()));
-  const double top = legend.bottom() + 8;
+  const double top = legend.bottom() + kMargin;
   paintMap(p, QRectF(0, top, size.width(), size.height() - top), legend);
 }
 
@@ -322,7 +323,7 @@ QRect MapView::legendBox(const QFont& small) const {
   int boxWidth = std::max(150, 44 + fm.horizontalAdvance(tr("explored floor (cyan: frontier)")));
   if (pinned_)
     boxWidth = std::max(boxWidth, 44 + fm.horizontalAdvance(tr("A: true path, ") + pinned_->name));
-  return QRect(8, 8, boxWidth, rows * lh + 8);
+  return QRect(kMargin, kMargin, boxWidth, rows * lh + 8);
 }
 
 void MapView::drawLegend(QPainter& p, const QFont& small, const QRect& box) const {
