@@ -157,7 +157,7 @@ bool saveMap(const MapView& map, const QString& path, QString* error) {
     QPainter p(&image);
     paint(p);
   }
-  return image.save(path, "PNG") || fail(error, path + ": cannot write");
+  return saveImage(image, path, error);
 }
 
 bool savePlot(QCustomPlot& plot, const QString& path, QString* error) {

@@ -167,19 +167,19 @@ void MapView::paintEvent(QPaintEvent*) {
   paintMap(p, QRectF(rect()), legendBox(smallFont(font())));
 }
 
+int MapView::exportPlanTop() const { return legendBox(smallFont(font())).bottom() + kMargin; }
+
 QSize MapView::exportSize(int width) const {
   const QRectF world = worldRect();
-  const int legend = legendBox(smallFont(font())).bottom() + kMargin;
   const int map = int(std::lround((width - 2 * kMargin) * world.height() / world.width()));
-  return QSize(width, legend + std::max(map, 0) + 2 * kMargin);
+  return QSize(width, exportPlanTop() + std::max(map, 0) + 2 * kMargin);
 }
 
 void MapView::paintExport(QPainter& p, const QSize& size) const {
   p.fillRect(QRect(QPoint(0, 0), size), kBackground);
   if (!snap_) return;
-  const QRect legend = legendBox(smallFont(font()));
-  const double top = legend.bottom() + kMargin;
-  paintMap(p, QRectF(0, top, size.width(), size.height() - top), legend);
+  const int top = exportPlanTop();
+  paintMap(p, QRectF(0, top, size.width(), size.height() - top), legendBox(smallFont(font())));
 }
 
 void MapView::paintMap(QPainter& p, const QRectF& area, const QRect& legend) const {

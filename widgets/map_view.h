@@ -61,6 +61,7 @@ class MapView : public QWidget {
   QTransform worldToScreen() const { return worldToScreen(QRectF(rect())); }
   void paintMap(QPainter& p, const QRectF& area, const QRect& legend) const;
   QRect legendBox(const QFont& small) const;
+  int exportPlanTop() const;  ///< pixels: where an exported map's plan area begins
   void drawPose(QPainter& p, const QTransform& t, const Pose2& pose, const QColor& c) const;
   void drawEllipse(QPainter& p, const QTransform& t) const;
   void drawPlanAndGraph(QPainter& p, const QTransform& t) const;
