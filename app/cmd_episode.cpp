@@ -25,6 +25,8 @@ void addEpisodeSetupOptions(CLI::App* sub, EpisodeSetup& o) {
       ->check(CLI::IsMember(enumNames<experiment::TaskType>()));
   addRanged(sub, "--size", o.size, "image size, pixels", 32, 1024);
   addRanged(sub, "--budget", o.budget, "elementary actions per episode", 1, 1000000);
+  sub->add_flag("--walk-after-macro", o.walkAfterMacro,
+                "ours: a frontier walk after each unrewarded macro of a DQN or Random-Macro");
 }
 
 sim::SimConfig simConfig(const EpisodeSetup& o) {
@@ -39,6 +41,7 @@ experiment::RunnerConfig runnerConfig(const EpisodeSetup& o, const std::string& 
   rc.task = enumFromName<experiment::TaskType>(o.task, "", "--task");
   rc.condition = enumFromName<localization::PoseCondition>(condition, "", "--condition");
   rc.stepBudget = o.budget;
+  rc.controller.walkAfterMacro = o.walkAfterMacro;
   return rc;
 }
 

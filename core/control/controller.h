@@ -51,6 +51,9 @@ struct ControllerConfig {
   /// A policy may ask for a walk to the frontier of the explored floor (the oracle does); off
   /// reproduces the runs made before 2026-12-20.
   bool frontierWalks = true;
+  /// Ours (issue 22): a policy that cannot ask for a walk (the DQN, Random-Macro) gets one after
+  /// each macro that earned no reward, when a frontier is reachable; off is the paper's rule.
+  bool walkAfterMacro = false;
 };
 template <class V>
 void describe(V& v, ControllerConfig& c) {
@@ -71,6 +74,7 @@ void describe(V& v, ControllerConfig& c) {
   v("lostPatience", c.lostPatience, Range::within(0, 1000000));
   v("exploreSteps", c.exploreSteps, Range::within(1, 1000000));
   v("frontierWalks", c.frontierWalks);
+  v("walkAfterMacro", c.walkAfterMacro);
 }
 
 enum class FoundCause { Arrived, GaveUp };

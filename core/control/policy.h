@@ -23,6 +23,9 @@ struct MacroOutcome {
 /// What a policy returns to ask for a walk to the explored floor's frontier instead of a macro
 /// (instance id 0 is no object). Only when DecisionInput::canExplore; the DQN never does.
 constexpr std::uint32_t kExploreChoice = 0;
+/// What a policy returns to ask for a walk over the explored floor towards the object of the
+/// previous macro, round the cells it bumped into (only when DecisionInput::canApproach).
+constexpr std::uint32_t kApproachChoice = 0xFFFFFFFFu;
 
 struct DecisionInput {
   std::vector<const map::ObjectNode*> objects;  ///< known objects, in map order; never empty
@@ -30,7 +33,8 @@ struct DecisionInput {
   int progressIndex = 0;                        ///< the active entry of g_t
   int step = 0;                                 ///< elementary steps so far
   MacroOutcome last;                            ///< the previous macro
-  bool canExplore = false;  ///< a frontier of the explored floor is reachable (kExploreChoice)
+  bool canExplore = false;   ///< a frontier of the explored floor is reachable (kExploreChoice)
+  bool canApproach = false;  ///< the previous macro gave up, and a walk brings its object nearer
 };
 
 /// What a policy offered and how it scored it at its latest decision (for the evaluator's

@@ -86,6 +86,7 @@ void EpisodeRunner::begin(std::uint64_t seed, control::Policy& policy) {
   record_.policy = policy.name();
   record_.numTargets = numTargets(config_.task);
   macros_.clear();
+  walkedAfterMacro_ = false;
   errors_ = PoseErrorAccumulator{};
   consistency_ = localization::ConsistencyCounter{};
   times_ = StageTimes{};
@@ -139,6 +140,7 @@ void EpisodeRunner::decide() {
     controller_.explore();
     return;
   }
+  if (walkAfterUnrewardedMacro()) return;
   control::DecisionInput in;
   for (const auto& o : m.objects()) in.objects.push_back(&o);
   in.progress = control::progressOneHot(progress_, record_.numTargets);
@@ -156,10 +158,23 @@ void EpisodeRunner::decide() {
                                                  controller_.triedFrontiers());
     in.canExplore = !walk.empty();
   }
+  std::vector<Vec2> approach;
+  if (config_.controller.frontierWalks && policy_->mayExplore() && in.last.macro >= 0 &&
+      !in.last.arrived) {
+    if (const map::ObjectNode* o = m.object(in.last.chosen))
+      approach = mapBuilder_.explored().pathToward(localizer_->pose().position(),
+                                                   {o->position.x, o->position.z});
+    in.canApproach = !approach.empty();
+  }
   const std::uint32_t chosen = policy_->choose(in);
   if (chosen == control::kExploreChoice && in.canExplore) {
     controller_.exploreTo(std::move(walk));
     ++record_.frontierWalks;
+    return;
+  }
+  if (chosen == control::kApproachChoice && in.canApproach) {
+    controller_.exploreTo(std::move(approach));
+    ++record_.approachWalks;
     return;
   }
   if (!controller_.startMacro(chosen, m)) {
@@ -169,12 +184,28 @@ void EpisodeRunner::decide() {
     return;
   }
   logDecision(in, chosen);
+  walkedAfterMacro_ = false;
   MacroRecord mr;
   mr.startStep = steps_;
   mr.chosen = chosen;
   mr.progressBefore = progress_;
   macros_.push_back(mr);
   ++record_.macros;
+}
+
+bool EpisodeRunner::walkAfterUnrewardedMacro() {
+  // Visiting known objects never leads where no known object is (docs/control.md); a policy
+  // that cannot ask for a walk gets one per unrewarded macro, and then decides as before.
+  if (!config_.controller.walkAfterMacro || policy_->mayExplore() || walkedAfterMacro_ ||
+      macros_.empty() || macros_.back().reward != 0)
+    return false;
+  walkedAfterMacro_ = true;
+  std::vector<Vec2> walk = mapBuilder_.explored().pathToFrontier(localizer_->pose().position(),
+                                                                 controller_.triedFrontiers());
+  if (walk.empty()) return false;
+  controller_.exploreTo(std::move(walk));
+  ++record_.frontierWalks;
+  return true;
 }
 
 void EpisodeRunner::logDecision(const control::DecisionInput& in, std::uint32_t chosen) {

@@ -126,6 +126,8 @@ class EpisodeRunner {
   void account(const localization::LocalizationStep& ls, const Pose2& truth);
   void decide();
   void logDecision(const control::DecisionInput& in, std::uint32_t chosen);
+  /// controller.walkAfterMacro: starts a frontier walk after an unrewarded macro (true if so).
+  bool walkAfterUnrewardedMacro();
   void onFound(const control::ControlStep& s);
   void finish();
 
@@ -141,6 +143,7 @@ class EpisodeRunner {
   sim::EpisodeSpec spec_;
   EpisodeRecord record_;
   std::vector<MacroRecord> macros_;
+  bool walkedAfterMacro_ = false;  ///< the walk after the latest macro was taken (or not found)
   std::vector<perception::ObjectObservation> objects_;
   PoseErrorAccumulator errors_;
   localization::ConsistencyCounter consistency_;

@@ -89,6 +89,7 @@ struct EpisodeRecord {
   int actions = 0;           ///< elementary actions, FOUND included
   int macros = 0;
   int frontierWalks = 0;  ///< walks to the explored floor's frontier (not macros)
+  int approachWalks = 0;  ///< walks round bumped cells towards a given-up macro's object
   double reward = 0;      ///< sum of rewards of the task type
   double posRmse = 0;     ///< metres, estimate vs truth in the start-aligned frame
   double yawRmseDeg = 0;  ///< degrees, wrapped
@@ -122,6 +123,7 @@ void describe(V& v, EpisodeRecord& c) {
   v("actions", c.actions);
   v("macros", c.macros);
   v("frontierWalks", c.frontierWalks);
+  v("approachWalks", c.approachWalks);
   v("reward", c.reward);
   v("posRmse", c.posRmse);
   v("yawRmseDeg", c.yawRmseDeg);

@@ -24,8 +24,13 @@ std::uint32_t OraclePolicy::choose(const control::DecisionInput& input) {
   const bool failedOnTarget = last_ == target;
   for (const auto* o : input.objects)
     if (o->id == target && !failedOnTarget) return last_ = target;
-  // A failed macro on the target: a frontier walk, if there is one, may find the way round
-  // (a target seen through a window or across furniture); then the target again.
+  // A failed macro on the target: a walk towards it round the cells it bumped into (a gap the
+  // rays pass and the body does not), else a frontier walk, may find the way round (a target
+  // seen through a window or across furniture); then the target again.
+  if (failedOnTarget && input.canApproach) {
+    sinceWalk_ = 0;
+    return last_ = control::kApproachChoice;
+  }
   if (failedOnTarget && input.canExplore) {
     sinceWalk_ = 0;
     return last_ = control::kExploreChoice;

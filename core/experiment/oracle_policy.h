@@ -3,7 +3,8 @@
 // until then it explores by picking, uniformly, a known object it has not chosen yet this
 // episode (any known object once all were chosen), taking turns with walks to the frontier of
 // the explored floor where the runner offers one (issue 22); after a failed macro on the target
-// it walks to a frontier (or, without one, visits another object) before trying again. A
+// it walks towards it round what it bumped into, else to a frontier (or, without either, visits
+// another object) before trying again. A
 // ceiling for the learned policy and a check of the controller; it reads the truth, so it
 // lives here and not in core/control.
 

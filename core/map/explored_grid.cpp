@@ -2,13 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
+#include <functional>
 #include <limits>
+#include <queue>
+#include <tuple>
 
 namespace toponav::map {
 
 void ExploredGrid::setConfig(const ExploredGridConfig& c) {
-  if (c.cellSize != config_.cellSize) cells_.clear();
+  if (c.cellSize != config_.cellSize) clear();
   config_ = c;
 }
 
@@ -136,39 +138,88 @@ bool ExploredGrid::goal(const Index& c, const Vec2& from, const std::vector<Vec2
   return around >= config_.minFrontierSize;
 }
 
-std::vector<Vec2> ExploredGrid::pathToFrontier(const Vec2& from,
-                                               const std::vector<Vec2>& tried) const {
-  // Breadth-first over cells: with unit steps for all eight moves it finds the fewest cells,
-  // which is near enough the shortest walk on a 0.25 m grid.
-  const Index start = indexOf(from);
-  std::unordered_map<std::int64_t, std::int64_t> parent;
-  std::deque<Index> queue{start};
+template <class Stop>
+bool ExploredGrid::search(const Index& start, bool avoidBumps, double diagonal, Parents& parent,
+                          Stop&& stop, Index* found) const {
+  // Dijkstra, ties popped in the order found: with diagonal = 1 that is breadth-first (the
+  // fewest cells); with sqrt 2 the shortest walk through cell centres.
+  auto open = [&](const Index& c) { return walkable(c) && !(avoidBumps && bumped(c)); };
+  using Entry = std::tuple<double, std::uint64_t, std::int64_t>;  // cost, order, cell
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+  std::unordered_map<std::int64_t, double> cost;
+  std::uint64_t order = 0;
+  queue.emplace(0.0, order++, key(start));
+  cost[key(start)] = 0;
   parent[key(start)] = key(start);
   while (!queue.empty()) {
-    const Index c = queue.front();
-    queue.pop_front();
-    if (goal(c, from, tried)) {
-      std::vector<Vec2> path;
-      for (std::int64_t at = key(c);; at = parent[at]) {
-        path.push_back(centre(indexOfKey(at)));
-        if (parent[at] == at) break;
-      }
-      std::reverse(path.begin(), path.end());
-      return path;
+    const auto [d, unused, at] = queue.top();
+    queue.pop();
+    if (d > cost[at]) continue;  // a stale entry
+    const Index c = indexOfKey(at);
+    if (stop(c)) {
+      *found = c;
+      return true;
     }
     for (int di = -1; di <= 1; ++di)
       for (int dk = -1; dk <= 1; ++dk) {
         if (di == 0 && dk == 0) continue;
         const Index n{c.i + di, c.k + dk};
-        if (parent.count(key(n)) || !walkable(n)) continue;
+        if (!open(n)) continue;
         // A diagonal move needs both cells it passes between.
-        if (di != 0 && dk != 0 && (!walkable({c.i + di, c.k}) || !walkable({c.i, c.k + dk})))
-          continue;
-        parent[key(n)] = key(c);
-        queue.push_back(n);
+        if (di != 0 && dk != 0 && (!open({c.i + di, c.k}) || !open({c.i, c.k + dk}))) continue;
+        const double nd = d + (di != 0 && dk != 0 ? diagonal : 1.0);
+        const auto known = cost.find(key(n));
+        if (known != cost.end() && known->second <= nd) continue;
+        cost[key(n)] = nd;
+        parent[key(n)] = at;
+        queue.emplace(nd, order++, key(n));
       }
   }
-  return {};
+  return false;
+}
+
+std::vector<Vec2> ExploredGrid::pathFrom(const Parents& parent, const Index& end) const {
+  std::vector<Vec2> path;
+  for (std::int64_t at = key(end);; at = parent.at(at)) {
+    path.push_back(centre(indexOfKey(at)));
+    if (parent.at(at) == at) break;
+  }
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+std::vector<Vec2> ExploredGrid::pathToFrontier(const Vec2& from,
+                                               const std::vector<Vec2>& tried) const {
+  Parents parent;
+  Index end;
+  if (!search(
+          indexOf(from), false, 1.0, parent, [&](const Index& c) { return goal(c, from, tried); },
+          &end))
+    return {};
+  return pathFrom(parent, end);
+}
+
+std::vector<Vec2> ExploredGrid::pathToward(const Vec2& from, const Vec2& goal) const {
+  Parents parent;
+  Index best = indexOf(from), unused;
+  double bestDistance = std::numeric_limits<double>::infinity();
+  search(
+      indexOf(from), true, std::sqrt(2.0), parent,
+      [&](const Index& c) {
+        const Vec2 p = centre(c);
+        const double d = std::hypot(p.x - goal.x, p.z - goal.z);
+        if (d < bestDistance) bestDistance = d, best = c;
+        return false;
+      },
+      &unused);
+  if (bestDistance > std::hypot(from.x - goal.x, from.z - goal.z) - config_.minApproachGain)
+    return {};
+  return pathFrom(parent, best);
+}
+
+void ExploredGrid::markBump(const Pose2& pose) {
+  if (config_.bumpAhead <= 0) return;
+  bumps_.insert(key(indexOf(pose.moved(config_.bumpAhead).position())));
 }
 
 }  // namespace toponav::map

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "core/common/json_util.h"
@@ -29,6 +30,10 @@ struct ExploredGridConfig {
   /// threshold between room floors is shorter. 0 = off, rays then cross the void as free.
   double holeLength = 1.0;
   double holeDepth = 0.1;  ///< metres below the floor a return must lie to see through it
+  /// Metres ahead of the pose where a blocked forward step marks a bump: a cell the approach
+  /// walk (pathToward) avoids, for gaps the rays pass and the body does not. 0 = no marks.
+  double bumpAhead = 0.2;
+  double minApproachGain = 1.0;  ///< metres an approach walk must bring the goal nearer
 };
 template <class V>
 void describe(V& v, ExploredGridConfig& c) {
@@ -42,6 +47,8 @@ void describe(V& v, ExploredGridConfig& c) {
   v("triedRadius", c.triedRadius, Range::within(0, 100));
   v("holeLength", c.holeLength, Range::within(0, 100));
   v("holeDepth", c.holeDepth, Range::within(0, 10));
+  v("bumpAhead", c.bumpAhead, Range::within(0, 10));
+  v("minApproachGain", c.minApproachGain, Range::within(0, 100));
 }
 
 class ExploredGrid {
@@ -55,13 +62,21 @@ class ExploredGrid {
   const ExploredGridConfig& config() const { return config_; }
   /// A new cell size clears the grid (its cells would mean other places).
   void setConfig(const ExploredGridConfig& c);
-  void clear() { cells_.clear(); }
+  void clear() {
+    cells_.clear();
+    bumps_.clear();
+  }
 
   /// Marks the rays of one depth image taken by a camera at `camera` (map frame, looking along
   /// its local -z) `cameraHeight` above the floor. An obstacle cell stays one: a ray through it
   /// only grazed its free part. A ray also ends where the floor below it goes missing for
   /// holeLength (config): the agent cannot walk where it sees no floor.
   void integrate(const Observation& obs, const Pose2& camera, double cameraHeight);
+
+  /// A blocked forward step at `pose` (map frame): marks the cell bumpAhead in front of it.
+  void markBump(const Pose2& pose);
+  bool bumped(const Index& c) const { return bumps_.count(key(c)) > 0; }
+  int bumpCount() const { return static_cast<int>(bumps_.size()); }
 
   Index indexOf(const Vec2& p) const;
   Vec2 centre(const Index& c) const;
@@ -81,6 +96,9 @@ class ExploredGrid {
   /// away and not within triedRadius of a `tried` point. Cell centres, the start's first; empty if
   /// there is none.
   std::vector<Vec2> pathToFrontier(const Vec2& from, const std::vector<Vec2>& tried) const;
+  /// The shortest walk over free, unbumped cells from `from` to the reachable cell nearest
+  /// `goal`, if that cell is at least minApproachGain nearer the goal than `from`; else empty.
+  std::vector<Vec2> pathToward(const Vec2& from, const Vec2& goal) const;
 
  private:
   static std::int64_t key(const Index& c);
@@ -89,10 +107,20 @@ class ExploredGrid {
   double holeStart(const Observation& obs, int u, double slant, double cameraHeight,
                    double limit) const;
   bool walkable(const Index& c) const;
+  using Parents = std::unordered_map<std::int64_t, std::int64_t>;
+  /// Cheapest-first from `start` over walkable cells (unbumped ones too if `avoidBumps`), 8-
+  /// connected without corner cutting, a diagonal move costing `diagonal` cells: true at the
+  /// first cell `stop` accepts (put in `found`), else false once every reachable cell was
+  /// visited. `parent` gets the search tree.
+  template <class Stop>
+  bool search(const Index& start, bool avoidBumps, double diagonal, Parents& parent, Stop&& stop,
+              Index* found) const;
+  std::vector<Vec2> pathFrom(const Parents& parent, const Index& end) const;
   bool goal(const Index& c, const Vec2& from, const std::vector<Vec2>& tried) const;
 
   ExploredGridConfig config_;
   std::unordered_map<std::int64_t, Cell> cells_;
+  std::unordered_set<std::int64_t> bumps_;
 };
 
 }  // namespace toponav::map

@@ -78,6 +78,7 @@ MapUpdate MapBuilder::update(int step, Action commanded, const Pose2& estimate, 
 
   if (trustworthy) {
     explored_.integrate(obs, estimate, actions_.cameraHeight);
+    if (commanded == Action::MoveForward && obs.collided) explored_.markBump(estimate);
     // This step's sightings first: seen from a trusted pose they beat a carried one; a queued
     // sighting of the same id then only adds its patch and node.
     for (const auto& o : objects) {

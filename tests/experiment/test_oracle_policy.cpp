@@ -1,6 +1,6 @@
 // The oracle's choices on decision inputs the test builds: the target once known; after a macro
-// on it failed, a frontier walk (else another object), then the target again; while it is
-// unknown, one object and one frontier walk in turn.
+// on it failed, a walk towards it round its bumps (else a frontier walk, else another object),
+// then the target again; while it is unknown, one object and one frontier walk in turn.
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -9,6 +9,7 @@
 
 using namespace toponav;
 using namespace toponav::experiment;
+using control::kApproachChoice;
 using control::kExploreChoice;
 
 namespace {
@@ -25,10 +26,11 @@ struct Rig {
     }
     oracle.reset(3);
   }
-  control::DecisionInput input(bool canExplore) const {
+  control::DecisionInput input(bool canExplore, bool canApproach = false) const {
     control::DecisionInput in;
     for (const auto& n : nodes) in.objects.push_back(&n);
     in.canExplore = canExplore;
+    in.canApproach = canApproach;
     return in;
   }
 };
@@ -65,4 +67,16 @@ TEST(OraclePolicy, WhileTheTargetIsUnknownObjectsAndFrontierWalksTakeTurns) {
   t.id = 7;
   r.nodes.push_back(t);
   EXPECT_EQ(r.oracle.choose(r.input(true)), 7u);
+}
+
+TEST(OraclePolicy, AfterAFailedMacroOnTheTargetAnApproachWalkComesBeforeAFrontierWalk) {
+  Rig r({3, 7, 9});
+  EXPECT_EQ(r.oracle.choose(r.input(true, true)), 7u);  // an approach is only for a failure
+  EXPECT_EQ(r.oracle.choose(r.input(true, true)), kApproachChoice);
+  EXPECT_EQ(r.oracle.choose(r.input(true, true)), 7u);
+  EXPECT_EQ(r.oracle.choose(r.input(true, false)), kExploreChoice);  // no approach offered
+  EXPECT_EQ(r.oracle.choose(r.input(true, true)), 7u);
+  // While the target is unknown an approach is never chosen.
+  Rig u({3, 9});
+  for (int i = 0; i < 6; ++i) EXPECT_NE(u.oracle.choose(u.input(true, true)), kApproachChoice);
 }

@@ -59,9 +59,10 @@ struct Outcome {
   std::uint64_t seed = 0;
 };
 
-/// The first seed from 0 that starts the agent in A with the target in C's west half, run with
-/// the oracle under GT-Pose.
-Outcome runFromA(const std::string& home, bool frontierWalks) {
+/// The first seed from 0 that starts the agent in A with the target in C's west half, run
+/// under GT-Pose with the oracle, or with Random-Macro when `random`.
+Outcome runFromA(const std::string& home, bool frontierWalks, bool walkAfterMacro = false,
+                 bool random = false) {
   sim::SimConfig sc;
   sc.scene = home;
   sc.render.width = sc.render.height = 64;
@@ -70,10 +71,13 @@ Outcome runFromA(const std::string& home, bool frontierWalks) {
   rc.condition = localization::PoseCondition::GtPose;
   rc.stepBudget = 4000;
   rc.controller.frontierWalks = frontierWalks;
+  rc.controller.walkAfterMacro = walkAfterMacro;
   EpisodeRunner runner(sim, rc);
   OraclePolicy oracle([&] { return runner.currentTargetId(); });
+  control::RandomPolicy uniform;
+  control::Policy& policy = random ? static_cast<control::Policy&>(uniform) : oracle;
   for (std::uint64_t seed = 0; seed < 300; ++seed) {
-    runner.begin(seed, oracle);
+    runner.begin(seed, policy);
     const sim::EpisodeSpec& s = runner.spec();
     const auto& t = s.targets.front();
     if (s.startX < 3.8 && t.z > 4.3 && t.x < 6.0) {
@@ -109,4 +113,25 @@ TEST(Exploration, TheOracleFindsATargetBehindARoomItHasNotSeen) {
   ASSERT_EQ(without.seed, with.seed);
   EXPECT_FALSE(without.record.success);
   EXPECT_EQ(without.record.frontierWalks, 0);
+}
+
+// controller.walkAfterMacro (ours): a policy that cannot ask for a walk, here Random-Macro,
+// walks to the frontier after each unrewarded macro. From A it only ever knows the box, so
+// without the walks it visits the box until the budget ends; with them it must reach C.
+TEST(Exploration, AWalkAfterEachUnrewardedMacroLetsRandomMacroFindTheTarget) {
+  if (assets::FurnitureCatalog().entries().empty())
+    GTEST_SKIP() << "furniture catalogs missing: run scripts/setup.sh";
+  const std::string home = lHome();
+  const Outcome with = runFromA(home, false, true, true);
+  EXPECT_TRUE(with.record.success) << "seed " << with.seed << ", " << with.record.actions
+                                   << " actions, " << with.record.frontierWalks << " walks";
+  EXPECT_GE(with.record.frontierWalks, 1);
+  EXPECT_LE(with.record.frontierWalks, with.record.macros);  // at most one per macro
+  const Outcome without = runFromA(home, false, false, true);
+  ASSERT_EQ(without.seed, with.seed);
+  EXPECT_FALSE(without.record.success);
+  EXPECT_EQ(without.record.frontierWalks, 0);
+  // The oracle asks for its own walks: the option adds none to it.
+  const Outcome oracle = runFromA(home, false, true, false);
+  EXPECT_EQ(oracle.record.frontierWalks, 0);
 }

@@ -130,3 +130,44 @@ TEST(ExploredGrid, TheWalkLeadsThroughFreeCellsToTheNearestFrontierAndNotBackToA
     EXPECT_GE(std::hypot(e.x - end.x, e.z - end.z), c.triedRadius);
   }
 }
+
+TEST(ExploredGrid, TheApproachWalkGoesRoundABumpedCellAndNeedsToGainAMetre) {
+  ExploredGrid g;
+  g.integrate(render(64, {}), kCam, kCamH);  // open floor: free up to the range ahead
+  const Vec2 from{0.1, -0.1}, goal{0.1, -3.4};
+  const auto straight = g.pathToward(from, goal);
+  ASSERT_GE(straight.size(), 2u);
+  EXPECT_EQ(g.indexOf(straight.back()).k, g.indexOf(goal).k);
+  EXPECT_EQ(g.indexOf(straight.back()).i, g.indexOf(goal).i);
+  for (const Vec2& p : straight) EXPECT_EQ(g.indexOf(p).i, 0) << p.z;  // a straight line
+  // A blocked forward step at z = -1.0, heading along -z, marks the cell 0.2 m ahead.
+  g.markBump(Pose2(0.1, -1.0, 0.0));
+  const ExploredGrid::Index bump = g.indexOf({0.1, -1.2});
+  ASSERT_TRUE(g.bumped(bump));
+  EXPECT_EQ(g.bumpCount(), 1);
+  EXPECT_EQ(g.at(bump), Cell::Free);  // the rays' cell is left as it was
+  const auto round = g.pathToward(from, goal);
+  ASSERT_GE(round.size(), 2u);
+  EXPECT_EQ(g.indexOf(round.back()).k, g.indexOf(goal).k);
+  bool sidestep = false;
+  for (const Vec2& p : round) {
+    const auto c = g.indexOf(p);
+    EXPECT_FALSE(c.i == bump.i && c.k == bump.k) << p.x << ", " << p.z;
+    sidestep = sidestep || c.i != 0;
+  }
+  EXPECT_TRUE(sidestep);
+  // The frontier walk does not read the bumps.
+  EXPECT_FALSE(g.pathToFrontier(from, {}).empty());
+  // A goal under a metre nearer gives no walk; one beyond the seen floor ends at its edge.
+  EXPECT_TRUE(g.pathToward(from, {0.1, -0.9}).empty());
+  const auto edge = g.pathToward(from, {0.1, -8.0});
+  ASSERT_FALSE(edge.empty());
+  EXPECT_EQ(g.at(g.indexOf(edge.back())), Cell::Free);
+  EXPECT_LT(edge.back().z, -3.4);
+  // Off: no mark.
+  ExploredGridConfig off;
+  off.bumpAhead = 0;
+  ExploredGrid h(off);
+  h.markBump(Pose2(0.1, -1.0, 0.0));
+  EXPECT_EQ(h.bumpCount(), 0);
+}
