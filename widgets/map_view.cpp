@@ -17,6 +17,7 @@ const QColor kRoute(40, 170, 60);
 const QColor kExplored(90, 170, 255, 55);
 const QColor kExploredWall(40, 70, 130, 120);
 const QColor kFrontier(0, 210, 210);
+const QColor kBumped(200, 20, 20);
 // The pinned run "A": paler, so the current run stays in front.
 const QColor kPinnedTrue(110, 200, 255);
 const QColor kPinnedEst(255, 170, 110);
@@ -244,6 +245,7 @@ void MapView::drawExplored(QPainter& p, const QTransform& t) const {
   for (const ExploredCellView& e : snap_->explored) {
     p.setBrush(e.kind == ExploredCellView::Occupied   ? kExploredWall
                : e.kind == ExploredCellView::Frontier ? kFrontier
+               : e.kind == ExploredCellView::Bumped   ? kBumped
                                                       : kExplored);
     p.drawRect(QRectF(e.i * c, e.k * c, c, c));
   }
@@ -320,7 +322,8 @@ QRect MapView::legendBox(const QFont& small) const {
   const QFontMetrics fm(small);
   const int lh = fm.height() + 2;
   const int rows = pinned_ ? 11 : 9;
-  int boxWidth = std::max(150, 44 + fm.horizontalAdvance(tr("explored floor (cyan: frontier)")));
+  int boxWidth =
+      std::max(150, 44 + fm.horizontalAdvance(tr("explored floor (cyan: frontier, red: bumped)")));
   if (pinned_)
     boxWidth = std::max(boxWidth, 44 + fm.horizontalAdvance(tr("A: true path, ") + pinned_->name));
   return QRect(kMargin, kMargin, boxWidth, rows * lh + 8);
@@ -355,7 +358,7 @@ void MapView::drawLegend(QPainter& p, const QFont& small, const QRect& box) cons
   row(r++, QPen(kRoute, 3), tr("planned route"), false);
   row(r++, QPen(kGraph, 1), tr("backbone"), false);
   row(r++, QPen(kFrontier, 3, Qt::DotLine), tr("frontier walk"), false);
-  row(r++, QPen(QColor(90, 170, 255), 1), tr("explored floor (cyan: frontier)"), true);
+  row(r++, QPen(QColor(90, 170, 255), 1), tr("explored floor (cyan: frontier, red: bumped)"), true);
   row(r++, QPen(QColor(150, 90, 200), 1), tr("object node"), true);
   row(r++, QPen(QColor(240, 40, 160), 1), tr("object node: a target"), true);
   row(r++, QPen(QColor(255, 200, 0), 1), tr("true target (current)"), true);

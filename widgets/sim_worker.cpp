@@ -527,6 +527,10 @@ void showMap(FrameSnapshot& snap, const experiment::EpisodeRunner& r, const Pose
                                                              : ExploredCellView::Free;
     snap.explored.push_back({c.i, c.k, k});
   });
+  // After the rays' cells, so that a bump is drawn over its cell.
+  g.forEachBump([&](const map::ExploredGrid::Index& c) {
+    snap.explored.push_back({c.i, c.k, ExploredCellView::Bumped});
+  });
   for (const Vec2& p : ctl.walkAhead()) {
     const Vec2 w = start.transform(p);
     snap.walk.push_back({w.x, w.z});

@@ -86,7 +86,7 @@ struct MapNodeView {
 /// A cell of the explored floor (map::ExploredGrid), in the map frame.
 struct ExploredCellView {
   int i = 0, k = 0;  ///< cell index along the map frame's x and z
-  enum Kind : std::uint8_t { Free, Occupied, Frontier } kind = Free;
+  enum Kind : std::uint8_t { Free, Occupied, Frontier, Bumped } kind = Free;
 };
 struct MapEdgeView {
   int a = 0, b = 0;  ///< node indices, a < b

@@ -77,6 +77,11 @@ class ExploredGrid {
   void markBump(const Pose2& pose);
   bool bumped(const Index& c) const { return bumps_.count(key(c)) > 0; }
   int bumpCount() const { return static_cast<int>(bumps_.size()); }
+  /// Calls f(index) for every bumped cell, in no set order.
+  template <class F>
+  void forEachBump(F&& f) const {
+    for (const std::int64_t b : bumps_) f(indexOfKey(b));
+  }
 
   Index indexOf(const Vec2& p) const;
   Vec2 centre(const Index& c) const;

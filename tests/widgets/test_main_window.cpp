@@ -459,7 +459,7 @@ TEST(MapView, TheExploredFloorIsPlacedByTheStartPoseAndTheWalkIsDrawn) {
   auto snap = std::make_shared<toponav::widgets::FrameSnapshot>();
   snap->start = toponav::Pose2(7.0, 7.0, toponav::deg2rad(90.0));
   snap->exploredCellSize = 0.5;
-  snap->explored = {{2, 1, ExploredCellView::Frontier}};
+  snap->explored = {{2, 1, ExploredCellView::Frontier}, {0, 0, ExploredCellView::Bumped}};
   snap->estWorld = toponav::Pose2(2.0, 8.0, 0.0);
   snap->trueWorld = snap->estWorld;
   snap->walk = {{3.0, 8.0}, {4.0, 8.0}};
@@ -479,6 +479,11 @@ TEST(MapView, TheExploredFloorIsPlacedByTheStartPoseAndTheWalkIsDrawn) {
   const toponav::Vec2 centre = snap->start.transform({2.5 * 0.5, 1.5 * 0.5});
   EXPECT_TRUE(isFrontier(screen(centre)));
   EXPECT_FALSE(isFrontier(screen({7.0 + 1.25, 7.0 + 0.75})));  // where an unrotated frame puts it
+  // A bumped cell is red, at its cell's place.
+  const QColor bump = img.pixelColor(screen(snap->start.transform({0.25, 0.25})));
+  EXPECT_GT(bump.red(), 150);
+  EXPECT_LT(bump.green(), 60);
+  EXPECT_LT(bump.blue(), 60);
   int walk = 0;
   for (int y = 468; y <= 482; ++y)
     for (int x = 130; x <= 235; ++x) walk += isFrontier(QPoint(x, y));
