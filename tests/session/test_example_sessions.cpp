@@ -19,7 +19,8 @@ TEST(ExampleSessions, AllLoadWithoutWarnings) {
     EXPECT_FALSE(s.session.description.empty()) << e.path();
   }
   EXPECT_GE(n, 4);
-  for (const char* file : {"sessions/trained-policy.json", "sessions/trained-2targets.json"}) {
+  for (const char* file : {"sessions/trained-policy.json", "sessions/trained-2targets.json",
+                           "sessions/cross-home-walks.json"}) {
     const auto trained = session::loadSession(file);
     ASSERT_TRUE(session::isCheckpoint(trained.session.policy)) << file;
     EXPECT_TRUE(fs::exists(session::resolveSessionPath(trained.file, trained.session.policy) +
@@ -32,4 +33,6 @@ TEST(ExampleSessions, AllLoadWithoutWarnings) {
             localization::PoseCondition::NoEkf);
   EXPECT_EQ(session::loadSession("sessions/motion-only-drift.json").session.runner.condition,
             localization::PoseCondition::MotionOnly);
+  EXPECT_TRUE(session::loadSession("sessions/cross-home-walks.json")
+                  .session.runner.controller.walkAfterMacro);
 }
