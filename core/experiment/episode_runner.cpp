@@ -158,9 +158,10 @@ void EpisodeRunner::decide() {
                                                  controller_.triedFrontiers());
     in.canExplore = !walk.empty();
   }
+  // Without bump marks an approach walk would only retrace the straight line homing failed on.
   std::vector<Vec2> approach;
-  if (config_.controller.frontierWalks && policy_->mayExplore() && in.last.macro >= 0 &&
-      !in.last.arrived) {
+  if (config_.controller.frontierWalks && config_.map.explored.bumpAhead > 0 &&
+      policy_->mayExplore() && in.last.macro >= 0 && !in.last.arrived) {
     if (const map::ObjectNode* o = m.object(in.last.chosen))
       approach = mapBuilder_.explored().pathToward(localizer_->pose().position(),
                                                    {o->position.x, o->position.z});

@@ -5,10 +5,12 @@
 // without frontier walks the oracle never sees the target; with them it must find it.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "core/assets/furniture_catalog.h"
+#include "core/common/paths.h"
 #include "core/experiment/episode_runner.h"
 #include "core/experiment/oracle_policy.h"
 #include "tests/integration/two_rooms_home.h"
@@ -134,4 +136,41 @@ TEST(Exploration, AWalkAfterEachUnrewardedMacroLetsRandomMacroFindTheTarget) {
   // The oracle asks for its own walks: the option adds none to it.
   const Outcome oracle = runFromA(home, false, true, false);
   EXPECT_EQ(oracle.record.frontierWalks, 0);
+}
+
+// The oracle's approach walk round bumped cells, in the apartment where it was needed
+// (docs/control.md): 2BedroomApartment, 3 targets, seed 2005. The first target, a barrel, stands
+// beside furniture with a gap the depth rays pass and the body does not, on the straight line
+// to the second; homing runs into it, and only a walk round the bumped cells gets past. The
+// evaluator's success reads the true target positions.
+TEST(Exploration, AnApproachWalkRoundTheBumpsGetsPastAGapTheBodyDoesNotFit) {
+  if (!std::filesystem::exists(sweetHome3dDir() + "/sweethome3d.jar"))
+    GTEST_SKIP() << "Sweet Home 3D data missing: run scripts/setup.sh";
+  auto run = [](double bumpAhead) {
+    sim::SimConfig sc;
+    sc.scene = "2BedroomApartment";
+    sc.render.width = sc.render.height = 128;
+    sim::Simulator sim(sc);
+    RunnerConfig rc;
+    rc.task = TaskType::ThreeImmediate;
+    rc.condition = localization::PoseCondition::GtPose;
+    rc.stepBudget = 3000;
+    rc.map.explored.bumpAhead = bumpAhead;
+    EpisodeRunner runner(sim, rc);
+    OraclePolicy oracle([&] { return runner.currentTargetId(); });
+    runner.begin(2005, oracle);
+    while (runner.step()) {
+    }
+    return runner.record();
+  };
+  const EpisodeRecord with = run(0.2);
+  EXPECT_TRUE(with.genuine) << with.actions << " actions, " << with.targetsReached << " reached";
+  EXPECT_GE(with.approachWalks, 1);
+  const EpisodeRecord without = run(0.0);
+  EXPECT_EQ(without.approachWalks, 0);
+  EXPECT_FALSE(without.success) << without.actions << " actions";
+  std::printf(
+      "seed 2005: with bump marks %d actions (%d approach walks); without: %d of 3 "
+      "targets in %d actions\n",
+      with.actions, with.approachWalks, without.targetsReached, without.actions);
 }
