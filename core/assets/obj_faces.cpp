@@ -68,33 +68,39 @@ std::string triangles(const std::vector<std::string>& corners,
 
 }  // namespace
 
+std::size_t countTokens(const std::string& text, std::size_t from, std::size_t to) {
+  std::size_t n = 0;
+  bool inToken = false;
+  for (std::size_t i = from; i < to; ++i) {
+    const bool space = isSpace(text[i]);
+    n += !space && !inToken;
+    inToken = !space;
+  }
+  return n;
+}
+
 std::string splitLargeFaces(const std::string& text) {
   std::vector<std::array<double, 3>> vertices;
   std::uint64_t budget = kTriangulationBudget;  // for faces that cross themselves
   std::string out;
   std::size_t copied = 0;  // text before this is in `out`
-  for (std::size_t start = 0; start < text.size();) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    const bool spaced = end - start > 2 && (text[start + 1] == ' ' || text[start + 1] == '\t');
-    if (spaced && text[start] == 'v') {
+  forEachVertexOrFace(text, [&](char keyword, std::size_t start, std::size_t end, std::size_t) {
+    if (keyword == 'v') {
       std::array<double, 3> q{NAN, NAN, NAN};
       const auto t = tokens(text, start + 1, end);
       for (std::size_t k = 0; k < 3 && k < t.size(); ++k) q[k] = std::strtod(t[k].c_str(), nullptr);
       vertices.push_back(q);
-    } else if (spaced && text[start] == 'f') {
-      const auto corners = tokens(text, start + 1, end);
-      if (corners.size() > kEarClippingMaxPoints) {
-        const std::string tris = triangles(corners, vertices, budget);
-        if (!tris.empty()) {
-          out.append(text, copied, start - copied);
-          out += tris;
-          copied = std::min(end + 1, text.size());
-        }
-      }
+      return true;
     }
-    start = end + 1;
-  }
+    if (countTokens(text, start + 1, end) <= kEarClippingMaxPoints) return true;
+    const std::string tris = triangles(tokens(text, start + 1, end), vertices, budget);
+    if (!tris.empty()) {
+      out.append(text, copied, start - copied);
+      out += tris;
+      copied = std::min(end + 1, text.size());
+    }
+    return true;
+  });
   if (copied == 0) return text;
   out.append(text, copied, std::string::npos);
   return out;

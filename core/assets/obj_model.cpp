@@ -157,28 +157,24 @@ namespace {
 /// and one face of 200 000 took hours; faces above kEarClippingMaxPoints corners now go to the
 /// plane sweep first, splitLargeFaces), or more triangles or vertices than the model limits.
 std::string oversizedModel(const std::string& text) {
-  std::size_t line = 1, start = 0, triangles = 0, vertices = 0;
-  while (start < text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    const bool spaced = end - start > 2 && (text[start + 1] == ' ' || text[start + 1] == '\t');
-    if (spaced && text[start] == 'v') ++vertices;
-    if (spaced && text[start] == 'f') {
-      std::size_t corners = 0;
-      bool inToken = false;
-      for (std::size_t i = start + 1; i < end; ++i) {
-        const bool space = text[i] == ' ' || text[i] == '\t' || text[i] == '\r';
-        if (!space && !inToken) ++corners;
-        inToken = !space;
-      }
-      if (corners > kMaxFaceVertices)
-        return "line " + std::to_string(line) + ": a face with " + std::to_string(corners) +
-               " corners, above the limit of " + std::to_string(kMaxFaceVertices);
-      if (corners >= 3) triangles += corners - 2;
-    }
-    start = end + 1;
-    ++line;
-  }
+  std::size_t triangles = 0, vertices = 0;
+  std::string error;
+  forEachVertexOrFace(
+      text, [&](char keyword, std::size_t start, std::size_t end, std::size_t line) {
+        if (keyword == 'v') {
+          ++vertices;
+          return true;
+        }
+        const std::size_t corners = countTokens(text, start + 1, end);
+        if (corners > kMaxFaceVertices) {
+          error = "line " + std::to_string(line) + ": a face with " + std::to_string(corners) +
+                  " corners, above the limit of " + std::to_string(kMaxFaceVertices);
+          return false;
+        }
+        if (corners >= 3) triangles += corners - 2;
+        return true;
+      });
+  if (!error.empty()) return error;
   if (triangles > kMaxModelTriangles)
     return std::to_string(triangles) + " triangles, above the limit of " +
            std::to_string(kMaxModelTriangles) + " for one model";
