@@ -158,8 +158,10 @@ TEST(ExploredGrid, TheApproachWalkGoesRoundABumpedCellAndNeedsToGainAMetre) {
   EXPECT_TRUE(sidestep);
   // The frontier walk does not read the bumps.
   EXPECT_FALSE(g.pathToFrontier(from, {}).empty());
-  // A goal under a metre nearer gives no walk; one beyond the seen floor ends at its edge.
-  EXPECT_TRUE(g.pathToward(from, {0.1, -0.9}).empty());
+  // A goal the seen floor brings under a metre nearer gives no walk (behind the camera: the
+  // nearest free cell is beside the start); one beyond the seen floor ends at its edge.
+  EXPECT_TRUE(g.pathToward(from, {0.1, 1.5}).empty());
+  EXPECT_FALSE(g.pathToward(from, {0.1, -1.6}).empty());  // 1.5 m ahead: a metre is gained
   const auto edge = g.pathToward(from, {0.1, -8.0});
   ASSERT_FALSE(edge.empty());
   EXPECT_EQ(g.at(g.indexOf(edge.back())), Cell::Free);
