@@ -27,6 +27,8 @@ void addEpisodeSetupOptions(CLI::App* sub, EpisodeSetup& o) {
   addRanged(sub, "--budget", o.budget, "elementary actions per episode", 1, 1000000);
   sub->add_flag("--walk-after-macro", o.walkAfterMacro,
                 "ours: a frontier walk after each unrewarded macro of a DQN or Random-Macro");
+  sub->add_flag("--retrace-when-lost", o.retraceWhenLost,
+                "ours: long without an accepted measurement, undo the way back to the last one");
 }
 
 sim::SimConfig simConfig(const EpisodeSetup& o) {
@@ -42,6 +44,7 @@ experiment::RunnerConfig runnerConfig(const EpisodeSetup& o, const std::string& 
   rc.condition = enumFromName<localization::PoseCondition>(condition, "", "--condition");
   rc.stepBudget = o.budget;
   rc.controller.walkAfterMacro = o.walkAfterMacro;
+  rc.controller.retraceWhenLost = o.retraceWhenLost;
   return rc;
 }
 
@@ -87,7 +90,7 @@ void printSummary(std::ostream& os, const EpisodeOpts& o, const experiment::Summ
     auto band = [](double v) { return v >= 0 ? pct(v) : std::string("-"); };
     os << "consistency (median share inside the chi2 95 % band): NEES " << band(s.neesInBandMedian)
        << " of steps, NIS " << band(s.nisInBandMedian) << " of measurements; recoveries "
-       << s.recoveries << "\n";
+       << s.recoveries << ", retraces " << s.retraces << "\n";
   }
   if (s.decisions > 0) {
     auto share = [&](int k, int n) { return n > 0 ? pct(double(k) / n) : std::string("-"); };

@@ -110,7 +110,8 @@ void applyLocalizerConfigFile(const std::string& file, localization::LocalizerCo
 struct EpisodeSetup {
   std::string scene = "2BedroomApartment", task = "1";
   int size = 128, budget = 10000;
-  bool walkAfterMacro = false;  ///< controller.walkAfterMacro
+  bool walkAfterMacro = false;   ///< controller.walkAfterMacro
+  bool retraceWhenLost = false;  ///< controller.retraceWhenLost
 };
 /// --scene, --task, --size and --budget on `sub`, bound to `o`.
 void addEpisodeSetupOptions(CLI::App* sub, EpisodeSetup& o);

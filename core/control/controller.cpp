@@ -49,6 +49,8 @@ void Controller::reset(std::uint64_t episodeSeed) {
   lastAction_ = Action::Found;
   walk_.clear();
   triedFrontiers_.clear();
+  script_.clear();
+  scriptNext_ = 0;
 }
 
 bool Controller::startMacro(std::uint32_t objectId, const map::TopologicalMap& map) {
@@ -72,6 +74,14 @@ void Controller::explore() {
   walk_.clear();
   turnsLeft_ = static_cast<int>(rng_.index(static_cast<std::uint64_t>(config_.lookAroundTurns)));
   counter_ = config_.exploreSteps;
+}
+
+void Controller::retrace(std::vector<Action> actions) {
+  for (Action a : actions) TOPONAV_ASSERT(a != Action::Found);
+  phase_ = Phase::Retrace;
+  walk_.clear();
+  script_ = std::move(actions);
+  scriptNext_ = 0;
 }
 
 ControlStep Controller::face(double bearing, double tol) const {
@@ -190,6 +200,9 @@ ControlStep Controller::next(const ControlInput& in) {
       }
       case Phase::Recover:
         s = recoverStep(in);
+        break;
+      case Phase::Retrace:
+        s = scriptNext_ < script_.size() ? ControlStep{script_[scriptNext_++]} : endWalk();
         break;
     }
   }

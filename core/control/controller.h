@@ -54,6 +54,14 @@ struct ControllerConfig {
   /// Ours (issue 22): a policy that cannot ask for a walk (the DQN, Random-Macro) gets one after
   /// each macro that earned no reward, when a frontier is reachable; off is the paper's rule.
   bool walkAfterMacro = false;
+  /// Ours (issue 20): once no measurement has been accepted for retraceAfterSteps steps and the
+  /// position σ exceeds retraceSigma, the runner has the controller turn round and undo what it
+  /// commanded since the last accepted one (control/retrace.h), then look round. Once per spell
+  /// without an accepted measurement. Off: the paper's controller.
+  bool retraceWhenLost = false;
+  int retraceAfterSteps = 150;  ///< steps since the last accepted measurement
+  double retraceSigma = 0.5;    ///< metres, position σ = √(σx² + σz²) that counts as lost
+  int retraceMaxSteps = 400;    ///< the latest actions kept for undoing (older ones are dropped)
 };
 template <class V>
 void describe(V& v, ControllerConfig& c) {
@@ -75,10 +83,14 @@ void describe(V& v, ControllerConfig& c) {
   v("exploreSteps", c.exploreSteps, Range::within(1, 1000000));
   v("frontierWalks", c.frontierWalks);
   v("walkAfterMacro", c.walkAfterMacro);
+  v("retraceWhenLost", c.retraceWhenLost);
+  v("retraceAfterSteps", c.retraceAfterSteps, Range::within(1, 1000000));
+  v("retraceSigma", c.retraceSigma, Range::within(0, 100));
+  v("retraceMaxSteps", c.retraceMaxSteps, Range::within(1, 1000000));
 }
 
 enum class FoundCause { Arrived, GaveUp };
-enum class Phase { Idle, LookAround, Explore, Route, Search, Home, Recover };
+enum class Phase { Idle, LookAround, Explore, Route, Search, Home, Recover, Retrace };
 
 /// The elementary action to command and, for FOUND, why.
 struct ControlStep {
@@ -118,6 +130,9 @@ class Controller {
   /// explored floor, then looks around; a blocked walk (maxBumps consecutive bumps) or one of
   /// macroTimeout steps ends early. Its goal joins triedFrontiers(). No FOUND: it is no macro.
   void exploreTo(std::vector<Vec2> path);
+  /// Commands `actions` (turns and forward steps, from retraceActions) in order, then looks
+  /// around. No FOUND: it is no macro.
+  void retrace(std::vector<Action> actions);
   /// The frontier walk's remaining cells (map frame); empty outside a walk.
   std::vector<Vec2> walkAhead() const;
   /// Frontier goals walked to this episode (not to be chosen again).
@@ -175,6 +190,8 @@ class Controller {
   Action lastAction_ = Action::Found;  ///< what the previous next() commanded
   std::vector<Vec2> walk_;             ///< frontier walk waypoints; empty: a random walk
   std::vector<Vec2> triedFrontiers_;
+  std::vector<Action> script_;  ///< a retrace's actions
+  std::size_t scriptNext_ = 0;
 };
 
 /// Bearing (radians, positive = to the left) of a map-frame point seen from `pose`.
@@ -193,12 +210,13 @@ struct toponav::EnumNames<toponav::control::FoundCause> {
 };
 template <>
 struct toponav::EnumNames<toponav::control::Phase> {
-  static constexpr std::array<std::pair<toponav::control::Phase, const char*>, 7> table{
+  static constexpr std::array<std::pair<toponav::control::Phase, const char*>, 8> table{
       {{toponav::control::Phase::Idle, "idle"},
        {toponav::control::Phase::LookAround, "look-around"},
        {toponav::control::Phase::Explore, "explore"},
        {toponav::control::Phase::Route, "route"},
        {toponav::control::Phase::Search, "search"},
        {toponav::control::Phase::Home, "home"},
-       {toponav::control::Phase::Recover, "recover"}}};
+       {toponav::control::Phase::Recover, "recover"},
+       {toponav::control::Phase::Retrace, "retrace"}}};
 };

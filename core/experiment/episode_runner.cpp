@@ -1,5 +1,6 @@
 #include "core/experiment/episode_runner.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -87,6 +88,9 @@ void EpisodeRunner::begin(std::uint64_t seed, control::Policy& policy) {
   record_.numTargets = numTargets(config_.task);
   macros_.clear();
   walkedAfterMacro_ = false;
+  sinceFix_.clear();
+  stepsSinceFix_ = 0;
+  retracedSinceFix_ = false;
   errors_ = PoseErrorAccumulator{};
   consistency_ = localization::ConsistencyCounter{};
   times_ = StageTimes{};
@@ -132,6 +136,18 @@ void EpisodeRunner::observe(Action commanded) {
   mapBuilder_.update(steps_, commanded, ls.estimate, ls.trustworthy, sim_.observation(), objects_);
   times_.map += secondsSince(t);
   account(ls, truth);
+  if (ls.accepted || ls.recovered) {
+    sinceFix_.clear();
+    stepsSinceFix_ = 0;
+    retracedSinceFix_ = false;
+  } else {
+    ++stepsSinceFix_;
+    if (config_.controller.retraceWhenLost) {
+      sinceFix_.push_back({commanded, sim_.observation().collided});
+      if (static_cast<int>(sinceFix_.size()) > config_.controller.retraceMaxSteps)
+        sinceFix_.pop_front();
+    }
+  }
 }
 
 void EpisodeRunner::decide() {
@@ -140,7 +156,7 @@ void EpisodeRunner::decide() {
     controller_.explore();
     return;
   }
-  if (walkAfterUnrewardedMacro()) return;
+  if (retraceIfLost() || walkAfterUnrewardedMacro()) return;
   control::DecisionInput in;
   for (const auto& o : m.objects()) in.objects.push_back(&o);
   in.progress = control::progressOneHot(progress_, record_.numTargets);
@@ -206,6 +222,21 @@ bool EpisodeRunner::walkAfterUnrewardedMacro() {
   if (walk.empty()) return false;
   controller_.exploreTo(std::move(walk));
   ++record_.frontierWalks;
+  return true;
+}
+
+bool EpisodeRunner::retraceIfLost() {
+  const control::ControllerConfig& c = config_.controller;
+  if (!c.retraceWhenLost || retracedSinceFix_ || stepsSinceFix_ < c.retraceAfterSteps) return false;
+  const Eigen::Matrix3d& P = localizer_->last().covariance;
+  if (std::sqrt(std::max(0.0, P(0, 0) + P(1, 1))) <= c.retraceSigma) return false;
+  retracedSinceFix_ = true;
+  const int fullTurn = static_cast<int>(std::lround(360.0 / sim_.config().actions().turnDeg));
+  std::vector<Action> back =
+      control::retraceActions({sinceFix_.begin(), sinceFix_.end()}, fullTurn);
+  if (back.empty()) return false;
+  controller_.retrace(std::move(back));
+  ++record_.retraces;
   return true;
 }
 

@@ -7,12 +7,14 @@
 
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <vector>
 
 #include "core/common/json_util.h"
 #include "core/control/controller.h"
 #include "core/control/policy.h"
+#include "core/control/retrace.h"
 #include "core/experiment/metrics.h"
 #include "core/experiment/task.h"
 #include "core/localization/consistency.h"
@@ -128,6 +130,9 @@ class EpisodeRunner {
   void logDecision(const control::DecisionInput& in, std::uint32_t chosen);
   /// controller.walkAfterMacro: starts a frontier walk after an unrewarded macro (true if so).
   bool walkAfterUnrewardedMacro();
+  /// controller.retraceWhenLost: starts undoing the way since the last accepted measurement
+  /// (true if so).
+  bool retraceIfLost();
   void onFound(const control::ControlStep& s);
   void finish();
 
@@ -144,6 +149,9 @@ class EpisodeRunner {
   EpisodeRecord record_;
   std::vector<MacroRecord> macros_;
   bool walkedAfterMacro_ = false;  ///< the walk after the latest macro was taken (or not found)
+  std::deque<control::DoneStep> sinceFix_;  ///< actions since the last accepted measurement
+  int stepsSinceFix_ = 0;
+  bool retracedSinceFix_ = false;
   std::vector<perception::ObjectObservation> objects_;
   PoseErrorAccumulator errors_;
   localization::ConsistencyCounter consistency_;

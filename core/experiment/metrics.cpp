@@ -94,6 +94,7 @@ Summary summarize(const std::vector<EpisodeRecord>& records) {
     if (r.neesInBand >= 0) nees.push_back(r.neesInBand);
     if (r.nisInBand >= 0) nis.push_back(r.nisInBand);
     s.recoveries += r.recoveries;
+    s.retraces += r.retraces;
     spl += r.spl;
     progress += r.progress;
     for (const FoundRecord& f : r.founds)

@@ -98,6 +98,7 @@ struct EpisodeRecord {
   double neesInBand = -1;
   double nisInBand = -1;
   int recoveries = 0;    ///< Full-Plus re-initialisations
+  int retraces = 0;      ///< turn-backs to the last accepted measurement (retraceWhenLost)
   int objectsKnown = 0;  ///< object nodes at the end
   int backboneNodes = 0;
   double wallSeconds = 0;
@@ -130,6 +131,7 @@ void describe(V& v, EpisodeRecord& c) {
   v("neesInBand", c.neesInBand);
   v("nisInBand", c.nisInBand);
   v("recoveries", c.recoveries);
+  v("retraces", c.retraces);
   v("objectsKnown", c.objectsKnown);
   v("backboneNodes", c.backboneNodes);
   v("wallSeconds", c.wallSeconds);
@@ -188,6 +190,7 @@ struct Summary {
   double neesInBandMedian = -1;  ///< over episodes that have NEES; -1 if none
   double nisInBandMedian = -1;   ///< over episodes that have NIS; -1 if none
   int recoveries = 0;            ///< Full-Plus re-initialisations, all episodes
+  int retraces = 0;              ///< turn-backs when lost (retraceWhenLost), all episodes
   // Decision log (episodes that have one).
   int decisions = 0;
   int targetOffered = 0;      ///< decisions where the current target was a candidate
