@@ -212,9 +212,10 @@ void EpisodeRunner::decide() {
 
 bool EpisodeRunner::walkAfterUnrewardedMacro() {
   // Visiting known objects never leads where no known object is (docs/control.md); a policy
-  // that cannot ask for a walk gets one per unrewarded macro, and then decides as before.
+  // that cannot ask for a walk gets one per macro that reached no target (the reward would say
+  // so only in immediate-reward tasks), and then decides as before.
   if (!config_.controller.walkAfterMacro || policy_->mayExplore() || walkedAfterMacro_ ||
-      macros_.empty() || macros_.back().reward != 0)
+      macros_.empty() || progress_ > macros_.back().progressBefore)
     return false;
   walkedAfterMacro_ = true;
   std::vector<Vec2> walk = mapBuilder_.explored().pathToFrontier(localizer_->pose().position(),
