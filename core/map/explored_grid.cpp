@@ -219,7 +219,9 @@ std::vector<Vec2> ExploredGrid::pathToward(const Vec2& from, const Vec2& goal) c
 
 void ExploredGrid::markBump(const Pose2& pose) {
   if (config_.bumpAhead <= 0) return;
-  bumps_.insert(key(indexOf(pose.moved(config_.bumpAhead).position())));
+  // The body stood in its own cell: marking it would bar walks from where the agent has been.
+  const std::int64_t ahead = key(indexOf(pose.moved(config_.bumpAhead).position()));
+  if (ahead != key(indexOf(pose.position()))) bumps_.insert(ahead);
 }
 
 }  // namespace toponav::map

@@ -73,7 +73,8 @@ class ExploredGrid {
   /// holeLength (config): the agent cannot walk where it sees no floor.
   void integrate(const Observation& obs, const Pose2& camera, double cameraHeight);
 
-  /// A blocked forward step at `pose` (map frame): marks the cell bumpAhead in front of it.
+  /// A blocked forward step at `pose` (map frame): marks the cell bumpAhead in front of it,
+  /// unless that is the cell the pose stands in.
   void markBump(const Pose2& pose);
   bool bumped(const Index& c) const { return bumps_.count(key(c)) > 0; }
   int bumpCount() const { return static_cast<int>(bumps_.size()); }

@@ -146,6 +146,11 @@ TEST(ExploredGrid, TheApproachWalkGoesRoundABumpedCellAndNeedsToGainAMetre) {
   ASSERT_TRUE(g.bumped(bump));
   EXPECT_EQ(g.bumpCount(), 1);
   EXPECT_EQ(g.at(bump), Cell::Free);  // the rays' cell is left as it was
+  // At the back of its 0.25 m cell (z -1.0 to -0.75) the point 0.2 m ahead is still in it: the
+  // cell the body stands in is never marked.
+  g.markBump(Pose2(0.1, -0.76, 0.0));
+  EXPECT_EQ(g.bumpCount(), 1);
+  EXPECT_FALSE(g.bumped(g.indexOf({0.1, -0.76})));
   const auto round = g.pathToward(from, goal);
   ASSERT_GE(round.size(), 2u);
   EXPECT_EQ(g.indexOf(round.back()).k, g.indexOf(goal).k);
