@@ -37,4 +37,12 @@ std::vector<Action> retraceActions(const std::vector<DoneStep>& done, int fullTu
   return out;
 }
 
+int bestFix(const std::vector<int>& fixMatches) {
+  int best = -1;
+  for (std::size_t k = 0; k < fixMatches.size(); ++k)
+    if (fixMatches[k] >= 0 && (best < 0 || fixMatches[k] >= fixMatches[std::size_t(best)]))
+      best = static_cast<int>(k);
+  return best;
+}
+
 }  // namespace toponav::control

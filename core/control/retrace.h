@@ -23,4 +23,10 @@ struct DoneStep {
 /// the final heading). With exact actuation the agent ends where `done` began, facing back.
 std::vector<Action> retraceActions(const std::vector<DoneStep>& done, int fullTurn);
 
+/// Where to undo the way back to: of the steps of a window, each with the number of matches of
+/// its accepted measurement (or -1 without one), the index of the fix with the most matches (the
+/// latest of equals), or -1 if the window holds no fix. A fix from few matches is a poor place
+/// to look for anchors again.
+int bestFix(const std::vector<int>& fixMatches);
+
 }  // namespace toponav::control

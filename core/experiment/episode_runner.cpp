@@ -88,7 +88,7 @@ void EpisodeRunner::begin(std::uint64_t seed, control::Policy& policy) {
   record_.numTargets = numTargets(config_.task);
   macros_.clear();
   walkedAfterMacro_ = false;
-  sinceFix_.clear();
+  recent_.clear();
   stepsSinceFix_ = 0;
   retracedSinceFix_ = false;
   errors_ = PoseErrorAccumulator{};
@@ -136,17 +136,12 @@ void EpisodeRunner::observe(Action commanded) {
   mapBuilder_.update(steps_, commanded, ls.estimate, ls.trustworthy, sim_.observation(), objects_);
   times_.map += secondsSince(t);
   account(ls, truth);
-  if (ls.accepted || ls.recovered) {
-    sinceFix_.clear();
-    stepsSinceFix_ = 0;
-    retracedSinceFix_ = false;
-  } else {
-    ++stepsSinceFix_;
-    if (config_.controller.retraceWhenLost) {
-      sinceFix_.push_back({commanded, sim_.observation().collided});
-      if (static_cast<int>(sinceFix_.size()) > config_.controller.retraceMaxSteps)
-        sinceFix_.pop_front();
-    }
+  const bool fix = ls.accepted || ls.recovered;
+  stepsSinceFix_ = fix ? 0 : stepsSinceFix_ + 1;
+  retracedSinceFix_ = retracedSinceFix_ && !fix;
+  if (config_.controller.retraceWhenLost) {
+    recent_.push_back({{commanded, sim_.observation().collided}, fix ? ls.matches : -1});
+    if (static_cast<int>(recent_.size()) > config_.controller.retraceMaxSteps) recent_.pop_front();
   }
 }
 
@@ -233,8 +228,13 @@ bool EpisodeRunner::retraceIfLost() {
   if (std::sqrt(std::max(0.0, P(0, 0) + P(1, 1))) <= c.retraceSigma) return false;
   retracedSinceFix_ = true;
   const int fullTurn = static_cast<int>(std::lround(360.0 / sim_.config().actions().turnDeg));
-  std::vector<Action> back =
-      control::retraceActions({sinceFix_.begin(), sinceFix_.end()}, fullTurn);
+  // Back to the window's best fix, not merely the last: a look-around there finds its anchors.
+  std::vector<int> matches;
+  for (const auto& r : recent_) matches.push_back(r.second);
+  std::vector<control::DoneStep> way;
+  for (std::size_t k = std::size_t(control::bestFix(matches) + 1); k < recent_.size(); ++k)
+    way.push_back(recent_[k].first);
+  std::vector<Action> back = control::retraceActions(way, fullTurn);
   if (back.empty()) return false;
   controller_.retrace(std::move(back));
   ++record_.retraces;

@@ -149,7 +149,8 @@ class EpisodeRunner {
   EpisodeRecord record_;
   std::vector<MacroRecord> macros_;
   bool walkedAfterMacro_ = false;  ///< the walk after the latest macro was taken (or not found)
-  std::deque<control::DoneStep> sinceFix_;  ///< actions since the last accepted measurement
+  /// retraceWhenLost: the latest actions, each with its accepted measurement's matches (or -1).
+  std::deque<std::pair<control::DoneStep, int>> recent_;
   int stepsSinceFix_ = 0;
   bool retracedSinceFix_ = false;
   std::vector<perception::ObjectObservation> objects_;

@@ -120,3 +120,10 @@ TEST(Retrace, TheControllerCommandsTheActionsThenLooksRound) {
   EXPECT_EQ(got, want);
   EXPECT_STREQ(enumName(Phase::Retrace), "retrace");
 }
+
+TEST(Retrace, TheWayGoesBackToTheFixWithTheMostMatches) {
+  EXPECT_EQ(bestFix({}), -1);
+  EXPECT_EQ(bestFix({-1, -1, -1}), -1);
+  EXPECT_EQ(bestFix({-1, 12, -1, 3, -1}), 1);  // not the latest fix, from 3 matches
+  EXPECT_EQ(bestFix({8, -1, 8, -1}), 2);       // the latest of equals: the shorter way back
+}
