@@ -10,9 +10,13 @@
 
 namespace toponav::experiment {
 
-namespace {}  // namespace
-
 namespace {
+// From the estimate to the nearest frontier of the explored floor not walked to yet.
+std::vector<Vec2> frontierWalk(const map::MapBuilder& b, const localization::Localizer& l,
+                               const control::Controller& c) {
+  return b.explored().pathToFrontier(l.pose().position(), c.triedFrontiers());
+}
+
 const RunnerConfig& checked(const RunnerConfig& c) {
   checkRanges(c, "runner");  // before any part is built from it
   return c;
@@ -165,8 +169,7 @@ void EpisodeRunner::decide() {
   }
   std::vector<Vec2> walk;
   if (config_.controller.frontierWalks && policy_->mayExplore()) {
-    walk = mapBuilder_.explored().pathToFrontier(localizer_->pose().position(),
-                                                 controller_.triedFrontiers());
+    walk = frontierWalk(mapBuilder_, *localizer_, controller_);
     in.canExplore = !walk.empty();
   }
   // Without bump marks an approach walk would only retrace the straight line homing failed on.
@@ -213,8 +216,7 @@ bool EpisodeRunner::walkAfterUnrewardedMacro() {
       macros_.empty() || progress_ > macros_.back().progressBefore)
     return false;
   walkedAfterMacro_ = true;
-  std::vector<Vec2> walk = mapBuilder_.explored().pathToFrontier(localizer_->pose().position(),
-                                                                 controller_.triedFrontiers());
+  std::vector<Vec2> walk = frontierWalk(mapBuilder_, *localizer_, controller_);
   if (walk.empty()) return false;
   controller_.exploreTo(std::move(walk));
   ++record_.frontierWalks;
