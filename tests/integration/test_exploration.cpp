@@ -138,6 +138,55 @@ TEST(Exploration, AWalkAfterEachUnrewardedMacroLetsRandomMacroFindTheTarget) {
   EXPECT_EQ(oracle.record.frontierWalks, 0);
 }
 
+// In a terminal-reward task reaching a target before the last earns nothing, but it is no
+// failed macro: walkAfterMacro must not walk after it (it reads the progress index). Random-Macro
+// on 2 targets, terminal reward, in the L home: at every decision right after the first target
+// was reached, while a frontier is still reachable, the controller must start a macro, not a walk.
+TEST(Exploration, NoWalkAfterAMacroThatReachedATargetBeforeTheLast) {
+  if (assets::FurnitureCatalog().entries().empty())
+    GTEST_SKIP() << "furniture catalogs missing: run scripts/setup.sh";
+  const std::string home = lHome();
+  sim::SimConfig sc;
+  sc.scene = home;
+  sc.render.width = sc.render.height = 64;
+  sim::Simulator sim(sc);
+  RunnerConfig rc;
+  rc.condition = localization::PoseCondition::GtPose;
+  rc.task = TaskType::TwoTerminal;
+  rc.stepBudget = 3000;
+  rc.controller.frontierWalks = false;
+  rc.controller.walkAfterMacro = true;
+  EpisodeRunner runner(sim, rc);
+  control::RandomPolicy uniform;
+  int checked = 0, walks = 0;
+  for (std::uint64_t seed = 0; seed < 40 && checked < 3; ++seed) {
+    runner.begin(seed, uniform);
+    bool justReached = false;
+    while (true) {
+      // A decision comes at the next step when the controller is idle now.
+      const bool deciding = runner.controller().idle();
+      const bool frontier = deciding && justReached &&
+                            !runner.explored()
+                                 .pathToFrontier(runner.localizer().pose().position(),
+                                                 runner.controller().triedFrontiers())
+                                 .empty();
+      const int progress = runner.progressIndex();
+      if (!runner.step()) break;
+      if (deciding && justReached) {
+        if (frontier) {
+          EXPECT_NE(runner.controller().phase(), control::Phase::Explore) << "seed " << seed;
+          ++checked;
+        }
+        justReached = false;
+      }
+      if (runner.progressIndex() == 1 && progress == 0) justReached = true;
+    }
+    walks += runner.record().frontierWalks;
+  }
+  EXPECT_GE(checked, 1) << "no seed below 40 reached the first target with a frontier left";
+  EXPECT_GE(walks, 1);  // the option is on: macros that reached nothing do get walks
+}
+
 // The oracle's approach walk round bumped cells, in the apartment where it was needed
 // (docs/control.md): 2BedroomApartment, 3 targets, seed 2005. The first target, a barrel, stands
 // beside furniture with a gap the depth rays pass and the body does not, on the straight line
