@@ -59,8 +59,8 @@ struct ControllerConfig {
   /// commanded since the last accepted one (control/retrace.h), then look round. Once per spell
   /// without an accepted measurement. Off: the paper's controller.
   bool retraceWhenLost = false;
-  int retraceAfterSteps = 150;  ///< steps since the last accepted measurement
-  double retraceSigma = 0.5;    ///< metres, position σ = √(σx² + σz²) that counts as lost
+  int retraceAfterSteps = 300;  ///< steps since the last accepted measurement
+  double retraceSigma = 1.0;    ///< metres, position σ = √(σx² + σz²) that counts as lost
   int retraceMaxSteps = 400;    ///< the latest actions kept for undoing (older ones are dropped)
 };
 template <class V>
