@@ -61,20 +61,28 @@ struct Outcome {
   std::uint64_t seed = 0;
 };
 
+sim::SimConfig smallView(const std::string& home) {
+  sim::SimConfig sc;
+  sc.scene = home;
+  sc.render.width = sc.render.height = 64;
+  return sc;
+}
+
+RunnerConfig gtPose(int budget, bool frontierWalks, bool walkAfterMacro) {
+  RunnerConfig rc;
+  rc.condition = localization::PoseCondition::GtPose;
+  rc.stepBudget = budget;
+  rc.controller.frontierWalks = frontierWalks;
+  rc.controller.walkAfterMacro = walkAfterMacro;
+  return rc;
+}
+
 /// The first seed from 0 that starts the agent in A with the target in C's west half, run
 /// under GT-Pose with the oracle, or with Random-Macro when `random`.
 Outcome runFromA(const std::string& home, bool frontierWalks, bool walkAfterMacro = false,
                  bool random = false) {
-  sim::SimConfig sc;
-  sc.scene = home;
-  sc.render.width = sc.render.height = 64;
-  sim::Simulator sim(sc);
-  RunnerConfig rc;
-  rc.condition = localization::PoseCondition::GtPose;
-  rc.stepBudget = 4000;
-  rc.controller.frontierWalks = frontierWalks;
-  rc.controller.walkAfterMacro = walkAfterMacro;
-  EpisodeRunner runner(sim, rc);
+  sim::Simulator sim(smallView(home));
+  EpisodeRunner runner(sim, gtPose(4000, frontierWalks, walkAfterMacro));
   OraclePolicy oracle([&] { return runner.currentTargetId(); });
   control::RandomPolicy uniform;
   control::Policy& policy = random ? static_cast<control::Policy&>(uniform) : oracle;
@@ -145,17 +153,9 @@ TEST(Exploration, AWalkAfterEachUnrewardedMacroLetsRandomMacroFindTheTarget) {
 TEST(Exploration, NoWalkAfterAMacroThatReachedATargetBeforeTheLast) {
   if (assets::FurnitureCatalog().entries().empty())
     GTEST_SKIP() << "furniture catalogs missing: run scripts/setup.sh";
-  const std::string home = lHome();
-  sim::SimConfig sc;
-  sc.scene = home;
-  sc.render.width = sc.render.height = 64;
-  sim::Simulator sim(sc);
-  RunnerConfig rc;
-  rc.condition = localization::PoseCondition::GtPose;
+  sim::Simulator sim(smallView(lHome()));
+  RunnerConfig rc = gtPose(3000, false, true);
   rc.task = TaskType::TwoTerminal;
-  rc.stepBudget = 3000;
-  rc.controller.frontierWalks = false;
-  rc.controller.walkAfterMacro = true;
   EpisodeRunner runner(sim, rc);
   control::RandomPolicy uniform;
   int checked = 0, walks = 0;
