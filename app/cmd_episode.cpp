@@ -12,6 +12,7 @@
 #include "app/commands.h"
 #include "core/common/check.h"
 #include "core/experiment/episode_runner.h"
+#include "core/localization/position_variance.h"
 #include "core/session/session_run.h"
 
 namespace toponav::app {
@@ -123,8 +124,8 @@ void writeTrace(experiment::EpisodeRunner& runner, std::uint64_t seed, control::
     const Pose2 z = l.measured ? l.measurement : Pose2();
     csv << l.measured << ',' << l.accepted << ',' << l.recovered << ',' << l.matches << ','
         << l.objectsMatched << ',' << z.x() << ',' << z.z() << ',' << rad2deg(z.yaw()) << ','
-        << (l.measured ? l.mahalanobis2 : 0.0) << ','
-        << std::sqrt(std::max(0.0, l.covariance(0, 0) + l.covariance(1, 1))) << '\n';
+        << (l.measured ? l.mahalanobis2 : 0.0) << ',' << localization::positionSd(l.covariance)
+        << '\n';
   }
 }
 

@@ -7,6 +7,7 @@
 #include "core/common/check.h"
 #include "core/common/log.h"
 #include "core/common/stopwatch.h"
+#include "core/localization/position_variance.h"
 
 namespace toponav::experiment {
 
@@ -226,8 +227,7 @@ bool EpisodeRunner::walkAfterUnrewardedMacro() {
 bool EpisodeRunner::retraceIfLost() {
   const control::ControllerConfig& c = config_.controller;
   if (!c.retraceWhenLost || retracedSinceFix_ || stepsSinceFix_ < c.retraceAfterSteps) return false;
-  const Eigen::Matrix3d& P = localizer_->last().covariance;
-  if (std::sqrt(std::max(0.0, P(0, 0) + P(1, 1))) <= c.retraceSigma) return false;
+  if (localization::positionSd(localizer_->last().covariance) <= c.retraceSigma) return false;
   retracedSinceFix_ = true;
   const int fullTurn = static_cast<int>(std::lround(360.0 / sim_.config().actions().turnDeg));
   // Back to the window's best fix, not merely the last: a look-around there finds its anchors.

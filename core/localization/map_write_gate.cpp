@@ -1,5 +1,7 @@
 #include "core/localization/map_write_gate.h"
 
+#include "core/localization/position_variance.h"
+
 namespace toponav::localization {
 
 void MapWriteGate::update(bool accepted, const Eigen::Matrix3d& P) {
@@ -9,7 +11,7 @@ void MapWriteGate::update(bool accepted, const Eigen::Matrix3d& P) {
     return;
   }
   open_ = stepsSinceAccepted_ <= config_.maxStepsSinceAccepted &&
-          P(0, 0) + P(1, 1) <= config_.maxPositionVariance && P(2, 2) <= config_.maxYawVariance;
+          positionVariance(P) <= config_.maxPositionVariance && P(2, 2) <= config_.maxYawVariance;
 }
 
 }  // namespace toponav::localization
