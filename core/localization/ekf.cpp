@@ -67,6 +67,28 @@ void Ekf::predict(const Motion& commanded, bool collided) {
   P_ = 0.5 * (P_ + P_.transpose());
 }
 
+Eigen::Matrix3d Ekf::relativeJacobian(const Eigen::Vector3d& s, const Pose2& d) {
+  const double c = std::cos(s(kYaw)), sn = std::sin(s(kYaw));
+  Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
+  F(kX, kYaw) = -sn * d.x() + c * d.z();
+  F(kZ, kYaw) = -c * d.x() - sn * d.z();
+  return F;
+}
+
+void Ekf::predictRelative(const Pose2& delta, const Eigen::Matrix3d& bodyCovariance) {
+  const double c = std::cos(s_(kYaw)), sn = std::sin(s_(kYaw));
+  Eigen::Matrix3d G = Eigen::Matrix3d::Identity();  // body → map (Pose2::transform)
+  G(kX, kX) = c;
+  G(kX, kZ) = sn;
+  G(kZ, kX) = -sn;
+  G(kZ, kZ) = c;
+  const Eigen::Matrix3d F = relativeJacobian(s_, delta);
+  const Pose2 next = pose().compose(delta);
+  s_ = Eigen::Vector3d(next.x(), next.z(), next.yaw());
+  P_ = F * P_ * F.transpose() + G * bodyCovariance * G.transpose();
+  P_ = 0.5 * (P_ + P_.transpose());
+}
+
 UpdateResult Ekf::test(const Pose2& z, const Eigen::Matrix3d& R) const {
   UpdateResult r;
   r.innovation = Eigen::Vector3d(z.x() - s_(kX), z.z() - s_(kZ), wrapAngle(z.yaw() - s_(kYaw)));

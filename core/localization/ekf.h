@@ -26,6 +26,8 @@ class Ekf : public PoseFilter {
 
   /// Motion-model prediction for one commanded action. `collided` is used only with bumpSensor.
   void predict(const Motion& m, bool collided = false) override;
+  /// s ∘ delta, with the body-frame covariance rotated into the map frame.
+  void predictRelative(const Pose2& delta, const Eigen::Matrix3d& bodyCovariance) override;
   /// Gated update with a direct pose measurement with covariance R.
   UpdateResult update(const Pose2& measured, const Eigen::Matrix3d& R) override;
   /// The innovation test alone, without changing the state.
@@ -38,6 +40,8 @@ class Ekf : public PoseFilter {
   /// Motion model g(s, m) and its Jacobian ∂g/∂s (checked numerically in the tests).
   static Eigen::Vector3d motionModel(const Eigen::Vector3d& s, const Motion& m);
   static Eigen::Matrix3d motionJacobian(const Eigen::Vector3d& s, const Motion& m);
+  /// ∂(s ∘ delta)/∂s (checked numerically in the tests).
+  static Eigen::Matrix3d relativeJacobian(const Eigen::Vector3d& s, const Pose2& delta);
   /// Process noise of one action at heading ψ, in the map frame.
   Eigen::Matrix3d processNoise(double yaw, const Motion& m) const;
 

@@ -68,6 +68,7 @@ void Localizer::reset() {
   gate_.reset();
   recovery_.reset();
   held_ = Pose2();
+  scan_ = DepthScan{};
   frame_ = 0;
   kps_.clear();
   matched_.clear();
@@ -83,7 +84,6 @@ const LocalizationStep& Localizer::step(Action commanded, const Observation& obs
                                         const Pose2* truth) {
   ++frame_;
   LocalizationStep s;
-  const Motion m{actions_.forward(commanded), actions_.turn(commanded)};
   switch (condition_) {
     case PoseCondition::GtPose:
       TOPONAV_ASSERT_MSG(truth, "GT-Pose needs the true pose");
@@ -92,7 +92,7 @@ const LocalizationStep& Localizer::step(Action commanded, const Observation& obs
     case PoseCondition::MotionOnly:
     case PoseCondition::Full:
     case PoseCondition::FullPlus:
-      if (commanded != Action::Found) filter_->predict(m, obs.collided);
+      s.odometry = predict(commanded, obs);
       s.estimate = filter_->pose();
       s.covariance = filter_->covariance();
       break;
@@ -108,6 +108,27 @@ const LocalizationStep& Localizer::step(Action commanded, const Observation& obs
   // Extend the banks only while the pose is trustworthy (anchors are never moved later).
   if (usesVision(condition_) && gate_.open()) extendBanks();
   return last_;
+}
+
+bool Localizer::predict(Action commanded, const Observation& obs) {
+  const Motion m{actions_.forward(commanded), actions_.turn(commanded)};
+  const bool odometry = condition_ == PoseCondition::FullPlus && config_.odometry.enabled;
+  DepthScan scan = odometry ? extractScan(obs, config_.odometry) : DepthScan{};
+  if (commanded != Action::Found) {
+    OdometryResult o;
+    if (odometry) {
+      const BodyMotion prior = commandedBodyMotion(filter_->config(), m, obs.collided);
+      o = matchScans(scan_, scan, prior, config_.odometry);
+    }
+    if (o.valid)
+      filter_->predictRelative(o.motion.delta, o.motion.covariance);
+    else
+      filter_->predict(m, obs.collided);
+    scan_ = std::move(scan);
+    return o.valid;
+  }
+  scan_ = std::move(scan);
+  return false;
 }
 
 void Localizer::measure(const Observation& obs) {

@@ -6,6 +6,7 @@
 //   Motion-Only EKF prediction only (dead reckoning)
 //   GT-Pose     the true pose (the caller passes it; only this condition reads it)
 //   Full-Plus   (ours, beyond the paper) Full + bump-aware prediction + recovery from divergence
+//               + depth odometry (the motion measured from depth scans, depth_odometry.h)
 // The map frame is the start pose: every estimate starts at the identity.
 
 #include <Eigen/Core>
@@ -18,6 +19,7 @@
 #include "core/common/json_util.h"
 #include "core/common/observation.h"
 #include "core/common/pose2.h"
+#include "core/localization/depth_odometry.h"
 #include "core/localization/ekf_config.h"
 #include "core/localization/kabsch.h"
 #include "core/localization/landmark_bank.h"
@@ -43,6 +45,7 @@ struct LocalizerConfig {
   EkfConfig ekf;  ///< the filter's noise and gate; Full-Plus turns bumpSensor on
   MapWriteGateConfig gate;
   RecoveryConfig recovery;  ///< Full-Plus only
+  DepthOdometryConfig odometry;  ///< Full-Plus only
 };
 template <class V>
 void describe(V& v, LocalizerConfig& c) {
@@ -52,6 +55,7 @@ void describe(V& v, LocalizerConfig& c) {
   v("ekf", c.ekf);
   v("gate", c.gate);
   v("recovery", c.recovery);
+  v("odometry", c.odometry);
 }
 
 /// What one step of the localizer did, for recordings, plots and the map-write gate.
@@ -64,6 +68,7 @@ struct LocalizationStep {
   bool measured = false;                                 ///< Kabsch produced a measurement
   bool accepted = false;      ///< ... and it passed the gate (No-EKF: always)
   bool recovered = false;     ///< Full-Plus: the filter was re-initialised at this measurement
+  bool odometry = false;      ///< Full-Plus: the prediction used the depth odometry
   double mahalanobis2 = 0.0;  ///< the measurement's NIS against the prediction (also rejected)
   double rmsResidual = 0.0;   ///< metres
   Pose2 measurement;          ///< the Kabsch pose, when measured
@@ -106,6 +111,8 @@ class Localizer {
   const std::vector<char>& matchedKeypoints() const { return matched_; }
 
  private:
+  /// The filter's prediction for one action; true when the depth odometry measured it.
+  bool predict(Action commanded, const Observation& obs);
   void measure(const Observation& obs);
   void extendBanks();
 
@@ -117,7 +124,8 @@ class Localizer {
   LandmarkBank bank_;
   MapWriteGate gate_;
   Recovery recovery_;
-  Pose2 held_;  ///< No-EKF: the latest measurement
+  Pose2 held_;     ///< No-EKF: the latest measurement
+  DepthScan scan_;  ///< Full-Plus with odometry: the last frame's scan
   int frame_ = 0;
   LocalizationStep last_;
   std::vector<Keypoint> kps_;  ///< this frame's keypoints

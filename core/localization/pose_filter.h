@@ -41,6 +41,9 @@ class PoseFilter {
   virtual const EkfConfig& config() const = 0;
   /// One commanded action; `collided` is used only with bumpSensor.
   virtual void predict(const Motion& m, bool collided) = 0;
+  /// A measured motion: the new body frame in the old one, with its covariance in the old body
+  /// frame (x right, z backward, ψ) — Full-Plus's depth odometry.
+  virtual void predictRelative(const Pose2& delta, const Eigen::Matrix3d& bodyCovariance) = 0;
   /// Gated update with a direct pose measurement with covariance R.
   virtual UpdateResult update(const Pose2& measured, const Eigen::Matrix3d& R) = 0;
   /// The innovation test alone, without changing the state.

@@ -43,14 +43,15 @@ struct Errors {
   double rmse = 0, final = 0;
 };
 
-Errors run(localization::PoseCondition condition, const fs::path& home) {
+Errors run(localization::PoseCondition condition, const fs::path& home,
+           const localization::LocalizerConfig& config = {}) {
   sim::SimConfig sc;
   sc.scene = home.string();
   sc.render.width = sc.render.height = 128;
   sim::Simulator s(sc);
   const Pose2 start(3.0, 4.2, 0.0);  // facing -z, toward box A
   s.reset(start, 4242);
-  localization::Localizer loc({}, condition, sc.actions());
+  localization::Localizer loc(config, condition, sc.actions());
   loc.observeStart(s.observation());
   // A loop: 6 steps forward, 9 turns left (90°), four times, repeated.
   std::string pattern;
@@ -147,5 +148,21 @@ TEST(Localization, FullBeatsMotionOnlyOnALoop) {
   std::printf("position RMSE: full %.3f m, motion-only %.3f m; final %.3f vs %.3f m\n", full.rmse,
               dead.rmse, full.final, dead.final);
   EXPECT_LT(full.rmse, dead.rmse);
+  fs::remove_all(dir);
+}
+
+// Full-Plus's depth odometry (ours) with every Kabsch measurement switched off, so that only the
+// prediction is left: measuring the motion from depth scans must leave a fraction of the drift of
+// predicting the commanded motion.
+TEST(Localization, DepthOdometryCutsTheDriftOfThePrediction) {
+  const fs::path dir = writeHome();
+  localization::LocalizerConfig blind;
+  blind.kabsch.minMatches = 100000;
+  const Errors withOdometry = run(localization::PoseCondition::FullPlus, dir / "Home.xml", blind);
+  blind.odometry.enabled = false;
+  const Errors without = run(localization::PoseCondition::FullPlus, dir / "Home.xml", blind);
+  std::printf("prediction only: position RMSE %.3f m with depth odometry, %.3f m without\n",
+              withOdometry.rmse, without.rmse);
+  EXPECT_LT(withOdometry.rmse, 0.3 * without.rmse);
   fs::remove_all(dir);
 }
