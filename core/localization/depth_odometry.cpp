@@ -132,6 +132,9 @@ OdometryResult matchScans(const DepthScan& before, const DepthScan& after, const
   out.pairs = n.pairs;
   if (n.pairs < c.minPairs) return out;
   out.rmsResidual = std::sqrt(n.sumR2 / n.pairs);
+  // A fit that converged with residuals of centimetres has paired the wrong surfaces; its
+  // error is a bias, not noise, so no covariance would make it honest.
+  if (out.rmsResidual > c.maxRms) return out;
   sigma2 = std::max(c.pointSd * c.pointSd, out.rmsResidual * out.rmsResidual);
   const Eigen::Matrix3d info = n.H / (sigma2 * c.covarianceScale) + priorInfo;
   Eigen::Matrix3d cov = info.inverse();

@@ -22,6 +22,7 @@ struct DepthOdometryConfig {
   double maxRange = 8.0;     ///< metres; farther returns are left out
   double maxResidual = 0.1;  ///< metres; a pair farther from the line is not the same surface
   double maxGap = 0.15;      ///< metres between neighbouring returns that still form a line
+  double maxRms = 0.01;      ///< metres; a worse converged fit paired wrong surfaces: no result
   double pointSd = 0.005;    ///< metres, one scan point's noise along the line's normal
   double covarianceScale = 2.0;  ///< the scan's covariance × this (pairs are not independent)
   int minPairs = 30;             ///< fewer associated points: the prediction alone
@@ -34,6 +35,7 @@ void describe(V& v, DepthOdometryConfig& c) {
   v("maxRange", c.maxRange, Range::aboveUpTo(0, 100));
   v("maxResidual", c.maxResidual, Range::aboveUpTo(0, 10));
   v("maxGap", c.maxGap, Range::aboveUpTo(0, 10));
+  v("maxRms", c.maxRms, Range::aboveUpTo(0, 10));
   v("pointSd", c.pointSd, Range::aboveUpTo(0, 10));
   v("covarianceScale", c.covarianceScale, Range::aboveUpTo(0, 1e6));
   v("minPairs", c.minPairs, Range::within(3, 100000));

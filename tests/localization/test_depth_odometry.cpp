@@ -181,3 +181,15 @@ TEST(DepthOdometry, NothingInViewIsNoMeasurement) {
   EXPECT_EQ(o.pairs, 0);
   EXPECT_FALSE(matchScans(DepthScan{}, s, {}, c).valid);
 }
+
+TEST(DepthOdometry, ScansOfDifferentPlacesAreNoMeasurement) {
+  // As after a kidnap: the second scan is of another corner of the room than the command says.
+  const auto walls = room();
+  const DepthOdometryConfig c;
+  const Pose2 start(0.3, 0.8, deg2rad(20));
+  const DepthScan before = extractScan(render(start, walls), c);
+  const DepthScan after = extractScan(render(Pose2(-2.2, -1.2, deg2rad(-135)), walls), c);
+  const OdometryResult o =
+      matchScans(before, after, commandedBodyMotion(bumpAware(), {0.25, 0.0}, false), c);
+  EXPECT_FALSE(o.valid) << o.pairs << " pairs, rms " << o.rmsResidual;
+}
