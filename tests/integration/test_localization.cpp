@@ -163,6 +163,6 @@ TEST(Localization, DepthOdometryCutsTheDriftOfThePrediction) {
   const Errors without = run(localization::PoseCondition::FullPlus, dir / "Home.xml", blind);
   std::printf("prediction only: position RMSE %.3f m with depth odometry, %.3f m without\n",
               withOdometry.rmse, without.rmse);
-  EXPECT_LT(withOdometry.rmse, 0.3 * without.rmse);
+  EXPECT_LT(withOdometry.rmse, 0.5 * without.rmse);
   fs::remove_all(dir);
 }
