@@ -611,9 +611,8 @@ void SimWorker::publish() {
   snap->homing = homingView(r, o.intrinsics);
   snap->marks = marks_;
   snap->applied.actuation = simulator.config().actuation;
-  snap->applied.ekf = r.localizer().config().ekf;
-  snap->applied.kabsch = r.localizer().config().kabsch;
-  snap->applied.gate = r.localizer().gate().config();
+  experiment::takeEstimator(snap->applied, r.localizer().config());
+  snap->applied.gate = r.localizer().gate().config();  // as in effect (always open without vision)
   if (!shared_) shared_ = std::make_shared<const session::Session>(session_);
   snap->session = shared_;
   snap->sessionFile = file_;

@@ -201,6 +201,7 @@ Tuning TuneDialog::tunedTuning() const {
   t.ekf = result_->best.ekf;
   t.kabsch = result_->best.kabsch;
   t.gate = result_->best.gate;
+  t.odometry = result_->best.odometry;
   return t;
 }
 

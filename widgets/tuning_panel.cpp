@@ -127,6 +127,11 @@ QWidget* TuningPanel::buildLive() {
           [](Tuning& t) -> double& { return t.kabsch.residualGain; });
   addLive(form, "kabsch.minYawSd", tr("min yaw σ"), "°", kDeg, 30, 2,
           [](Tuning& t) -> double& { return t.kabsch.minYawSd; });
+  section(tr("Depth odometry (Full-Plus)"));
+  addLive(form, "odometry.covarianceScale", tr("covariance"), "×", 1, 1e3, 2,
+          [](Tuning& t) -> double& { return t.odometry.covarianceScale; });
+  addLive(form, "odometry.maxRms", tr("fit RMS ≤"), "m", 1, 1, 3,
+          [](Tuning& t) -> double& { return t.odometry.maxRms; });
   section(tr("EKF gate"));
   addLive(form, "ekf.gateChi2", tr("Mahalanobis d² ≤"), "", 1, 1e6, 2,
           [](Tuning& t) -> double& { return t.ekf.gateChi2; });

@@ -58,13 +58,10 @@ void EpisodeRunner::setActuation(const sim::ActuationConfig& a) {
   sim_.setActuation(gt ? n.noiseless() : n);
 }
 
-void EpisodeRunner::setLocalizerTuning(const localization::EkfConfig& ekf,
-                                       const localization::KabschConfig& kabsch,
-                                       const localization::MapWriteGateConfig& gate) {
+void EpisodeRunner::setLocalizerTuning(const LiveTuning& t) {
   localization::LocalizerConfig lc = localizer_->config();
-  lc.ekf = config_.localizer.ekf = ekf;
-  lc.kabsch = config_.localizer.kabsch = kabsch;
-  lc.gate = config_.localizer.gate = gate;
+  putEstimator(t, lc);
+  putEstimator(t, config_.localizer);
   localizer_->setConfig(lc);
 }
 

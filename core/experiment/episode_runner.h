@@ -15,6 +15,7 @@
 #include "core/control/controller.h"
 #include "core/control/policy.h"
 #include "core/control/retrace.h"
+#include "core/experiment/live_tuning.h"
 #include "core/experiment/metrics.h"
 #include "core/experiment/task.h"
 #include "core/localization/consistency.h"
@@ -77,10 +78,9 @@ class EpisodeRunner {
   /// agent's stack was built with.
   void setActuation(const sim::ActuationConfig& a);
   /// Live tuning, from the next step on: EKF process noise and innovation gate, Kabsch
-  /// measurement noise and the map-write gate. Condition, step sizes and camera height stay.
-  void setLocalizerTuning(const localization::EkfConfig& ekf,
-                          const localization::KabschConfig& kabsch,
-                          const localization::MapWriteGateConfig& gate);
+  /// measurement noise, the map-write gate and the depth odometry — the estimator's part of
+  /// `t` (its actuation is setActuation's). Condition, step sizes and camera height stay.
+  void setLocalizerTuning(const LiveTuning& t);
 
   /// Elementary actions per episode, from the next begin() on (> 0).
   void setStepBudget(int steps);

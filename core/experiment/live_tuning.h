@@ -7,6 +7,7 @@
 #include "core/common/json_util.h"
 #include "core/localization/ekf_config.h"
 #include "core/localization/kabsch.h"
+#include "core/localization/localizer.h"
 #include "core/localization/map_write_gate.h"
 #include "core/sim/agent.h"
 
@@ -19,6 +20,7 @@ struct LiveTuning {
   localization::EkfConfig ekf;            ///< process noise (m, rad) and gateChi2 (d²)
   localization::KabschConfig kabsch;      ///< measurement noise: sigmaFloor (m), minYawSd (rad)
   localization::MapWriteGateConfig gate;  ///< map-write thresholds (steps, m², rad²)
+  localization::DepthOdometryConfig odometry;  ///< Full-Plus's depth odometry (m, scale)
 };
 template <class V>
 void describe(V& v, LiveTuning& c) {
@@ -26,7 +28,13 @@ void describe(V& v, LiveTuning& c) {
   v("ekf", c.ekf);
   v("kabsch", c.kabsch);
   v("gate", c.gate);
+  v("odometry", c.odometry);
 }
+
+/// The estimator's part of a tuning (all but the actuation) from a localizer config, and back:
+/// the one list of what sessions, the runner, the search and the workbench carry over.
+void takeEstimator(LiveTuning& t, const localization::LocalizerConfig& c);
+void putEstimator(const LiveTuning& t, localization::LocalizerConfig& c);
 
 /// `base` (the simulator's own actuation) with the tuned noise fields; step sizes stay.
 inline sim::ActuationConfig tunedActuation(sim::ActuationConfig base, const LiveTuning& t) {

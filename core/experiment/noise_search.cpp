@@ -86,7 +86,8 @@ std::vector<std::string> tunablePaths() {
   std::vector<std::string> out;
   // The agent's own estimator only: actuation noise is the world, not a filter setting.
   const Json j = toJson(LiveTuning{});
-  for (const char* group : {"ekf", "kabsch", "gate"}) collectPaths(j.at(group), group, out);
+  for (const char* group : {"ekf", "kabsch", "gate", "odometry"})
+    collectPaths(j.at(group), group, out);
   return out;
 }
 

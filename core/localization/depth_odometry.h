@@ -17,13 +17,13 @@
 namespace toponav::localization {
 
 struct DepthOdometryConfig {
-  bool enabled = true;       ///< Full-Plus measures its motion from depth (Full never does)
-  double bandDeg = 2.0;      ///< degrees about the horizon whose nearest return forms the scan
-  double maxRange = 8.0;     ///< metres; farther returns are left out
-  double maxResidual = 0.1;  ///< metres; a pair farther from the line is not the same surface
-  double maxGap = 0.15;      ///< metres between neighbouring returns that still form a line
-  double maxRms = 0.01;      ///< metres; a worse converged fit paired wrong surfaces: no result
-  double pointSd = 0.005;    ///< metres, one scan point's noise along the line's normal
+  bool enabled = true;           ///< Full-Plus measures its motion from depth (Full never does)
+  double bandDeg = 2.0;          ///< degrees about the horizon whose nearest return forms the scan
+  double maxRange = 8.0;         ///< metres; farther returns are left out
+  double maxResidual = 0.1;      ///< metres; a pair farther from the line is not the same surface
+  double maxGap = 0.15;          ///< metres between neighbouring returns that still form a line
+  double maxRms = 0.01;          ///< metres; a worse converged fit paired wrong surfaces: no result
+  double pointSd = 0.005;        ///< metres, one scan point's noise along the line's normal
   double covarianceScale = 2.0;  ///< the scan's covariance × this (pairs are not independent)
   int minPairs = 30;             ///< fewer associated points: the prediction alone
   int iterations = 8;            ///< Gauss–Newton steps, each with new pairs

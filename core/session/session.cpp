@@ -113,17 +113,13 @@ Session rebaseSession(Session s, const std::string& fromFile, const std::string&
 experiment::LiveTuning initialTuning(const Session& s) {
   experiment::LiveTuning t;
   t.actuation = s.sim.actuation;
-  t.ekf = s.runner.localizer.ekf;
-  t.kabsch = s.runner.localizer.kabsch;
-  t.gate = s.runner.localizer.gate;
+  experiment::takeEstimator(t, s.runner.localizer);
   return t;
 }
 
 void setInitialTuning(Session& s, const experiment::LiveTuning& t) {
   s.sim.actuation = experiment::tunedActuation(s.sim.actuation, t);
-  s.runner.localizer.ekf = t.ekf;
-  s.runner.localizer.kabsch = t.kabsch;
-  s.runner.localizer.gate = t.gate;
+  experiment::putEstimator(t, s.runner.localizer);
 }
 
 }  // namespace toponav::session

@@ -12,16 +12,12 @@ namespace toponav::session {
 
 experiment::LiveTuning estimatorOf(const experiment::RunnerConfig& rc) {
   experiment::LiveTuning t;
-  t.ekf = rc.localizer.ekf;
-  t.kabsch = rc.localizer.kabsch;
-  t.gate = rc.localizer.gate;
+  experiment::takeEstimator(t, rc.localizer);
   return t;
 }
 
 void setEstimator(experiment::RunnerConfig& rc, const experiment::LiveTuning& t) {
-  rc.localizer.ekf = t.ekf;
-  rc.localizer.kabsch = t.kabsch;
-  rc.localizer.gate = t.gate;
+  experiment::putEstimator(t, rc.localizer);
 }
 
 SessionTune tuneSession(const LoadedSession& ls, const std::vector<std::uint64_t>& seeds,

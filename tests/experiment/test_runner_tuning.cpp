@@ -42,16 +42,19 @@ TEST(RunnerTuning, ActuationAndLocalizerChangesApplyFromTheNextStep) {
   runner.begin(11, oracle);
 
   // Process noise off: the dead-reckoning covariance stays exactly zero (the start is exact).
-  localization::EkfConfig ekf = runner.localizer().config().ekf;
-  ekf.forwardSd = ekf.slipSd = ekf.turnSd = ekf.forwardYawSd = 0.0;
-  localization::KabschConfig kabsch;
-  kabsch.sigmaFloor = 0.2;
-  localization::MapWriteGateConfig gate;
-  gate.maxStepsSinceAccepted = 7;
-  runner.setLocalizerTuning(ekf, kabsch, gate);
+  LiveTuning t;
+  takeEstimator(t, runner.localizer().config());
+  t.ekf.forwardSd = t.ekf.slipSd = t.ekf.turnSd = t.ekf.forwardYawSd = 0.0;
+  t.kabsch = {};
+  t.kabsch.sigmaFloor = 0.2;
+  t.gate = {};
+  t.gate.maxStepsSinceAccepted = 7;
+  t.odometry.maxRms = 0.03;
+  runner.setLocalizerTuning(t);
   EXPECT_EQ(runner.localizer().condition(), localization::PoseCondition::MotionOnly);
   EXPECT_DOUBLE_EQ(runner.localizer().config().kabsch.sigmaFloor, 0.2);
   EXPECT_EQ(runner.localizer().gate().config().maxStepsSinceAccepted, 7);
+  EXPECT_DOUBLE_EQ(runner.localizer().config().odometry.maxRms, 0.03);
   EXPECT_TRUE(runner.localizer().gate().config().alwaysOpen);  // no vision: stays open
   ASSERT_TRUE(stepToMove(runner));
   EXPECT_EQ(runner.localizer().last().covariance.norm(), 0.0);
@@ -71,8 +74,8 @@ TEST(RunnerTuning, ActuationAndLocalizerChangesApplyFromTheNextStep) {
   }
 
   // Turn noise back on in the EKF: the next movement grows the covariance.
-  ekf.turnSd = ekf.forwardSd = 0.05;
-  runner.setLocalizerTuning(ekf, kabsch, gate);
+  t.ekf.turnSd = t.ekf.forwardSd = 0.05;
+  runner.setLocalizerTuning(t);
   ASSERT_TRUE(stepToMove(runner));
   EXPECT_GT(runner.localizer().last().covariance.trace(), 0.0);
 }

@@ -20,8 +20,8 @@ struct Segment {
 
 /// A 6 × 4 m room with a cupboard and a pillar, in map coordinates.
 std::vector<Segment> room() {
-  std::vector<Segment> s = {{{-3, -2}, {3, -2}}, {{3, -2}, {3, 2}}, {{3, 2}, {-3, 2}},
-                            {{-3, 2}, {-3, -2}}};
+  std::vector<Segment> s = {
+      {{-3, -2}, {3, -2}}, {{3, -2}, {3, 2}}, {{3, 2}, {-3, 2}}, {{-3, 2}, {-3, -2}}};
   s.push_back({{1.0, -2.0}, {1.0, -1.4}});  // cupboard against the far wall
   s.push_back({{1.0, -1.4}, {2.2, -1.4}});
   s.push_back({{2.2, -1.4}, {2.2, -2.0}});
@@ -144,7 +144,7 @@ TEST(DepthOdometry, ABlockedStepThatSlidAlongTheWallIsMeasured) {
   const auto walls = room();
   const DepthOdometryConfig c;
   const Pose2 start(-2.0, 1.0, deg2rad(-60));  // near the corner, facing the left wall at a slant
-  const Pose2 truth(0.09, -0.02, 0.0);  // blocked: slid 9 cm right, 2 cm forward
+  const Pose2 truth(0.09, -0.02, 0.0);         // blocked: slid 9 cm right, 2 cm forward
   const DepthScan before = extractScan(render(start, walls), c);
   const DepthScan after = extractScan(render(start.compose(truth), walls), c);
   const OdometryResult o =

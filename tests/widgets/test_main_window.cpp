@@ -285,6 +285,16 @@ TEST(MainWindow, PanelTuningReachesTheCoreBeforeTheNextStepAndMarksThePlots) {
       w, [&](const auto& n) { return n.episode != s->episode; }, 60000));
   EXPECT_DOUBLE_EQ(w.lastSnapshot()->applied.ekf.gateChi2, 20.0);
   EXPECT_TRUE(w.driftPlots()->markSteps().empty());
+
+  // Full-Plus's depth odometry is tuned the same way (the worker reads it back from the localizer).
+  QDoubleSpinBox* odoScale = panel->field("odometry.covarianceScale");
+  ASSERT_TRUE(odoScale);
+  odoScale->setValue(3.5);
+  const int at = w.lastSnapshot()->step;
+  w.stepOnce();
+  ASSERT_TRUE(waitFor(
+      w, [&](const auto& n) { return n.step == at + 1; }, 60000));
+  EXPECT_DOUBLE_EQ(w.lastSnapshot()->applied.odometry.covarianceScale, 3.5);
 }
 
 TEST(MainWindow, OverlaysShowThisFramesKeypoints) {
