@@ -44,7 +44,7 @@ struct LocalizerConfig {
   KabschConfig kabsch;
   EkfConfig ekf;  ///< the filter's noise and gate; Full-Plus turns bumpSensor on
   MapWriteGateConfig gate;
-  RecoveryConfig recovery;  ///< Full-Plus only
+  RecoveryConfig recovery;       ///< Full-Plus only
   DepthOdometryConfig odometry;  ///< Full-Plus only
 };
 template <class V>
@@ -124,7 +124,7 @@ class Localizer {
   LandmarkBank bank_;
   MapWriteGate gate_;
   Recovery recovery_;
-  Pose2 held_;     ///< No-EKF: the latest measurement
+  Pose2 held_;      ///< No-EKF: the latest measurement
   DepthScan scan_;  ///< Full-Plus with odometry: the last frame's scan
   int frame_ = 0;
   LocalizationStep last_;
