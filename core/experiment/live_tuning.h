@@ -32,9 +32,20 @@ void describe(V& v, LiveTuning& c) {
 }
 
 /// The estimator's part of a tuning (all but the actuation) from a localizer config, and back:
-/// the one list of what sessions, the runner, the search and the workbench carry over.
-void takeEstimator(LiveTuning& t, const localization::LocalizerConfig& c);
-void putEstimator(const LiveTuning& t, localization::LocalizerConfig& c);
+/// the one list of what sessions, the runner, the search and the workbench carry over. Inline:
+/// session readers (and their fuzz targets) use them without the runner.
+inline void takeEstimator(LiveTuning& t, const localization::LocalizerConfig& c) {
+  t.ekf = c.ekf;
+  t.kabsch = c.kabsch;
+  t.gate = c.gate;
+  t.odometry = c.odometry;
+}
+inline void putEstimator(const LiveTuning& t, localization::LocalizerConfig& c) {
+  c.ekf = t.ekf;
+  c.kabsch = t.kabsch;
+  c.gate = t.gate;
+  c.odometry = t.odometry;
+}
 
 /// `base` (the simulator's own actuation) with the tuned noise fields; step sizes stay.
 inline sim::ActuationConfig tunedActuation(sim::ActuationConfig base, const LiveTuning& t) {
