@@ -196,12 +196,9 @@ void TuneDialog::finish() {
 }
 
 Tuning TuneDialog::tunedTuning() const {
-  Tuning t = current_;
-  if (!result_ || result_->search.best < 0) return t;
-  t.ekf = result_->best.ekf;
-  t.kabsch = result_->best.kabsch;
-  t.gate = result_->best.gate;
-  t.odometry = result_->best.odometry;
+  if (!result_ || result_->search.best < 0) return current_;
+  Tuning t = result_->best;  // the estimator searched; the actuation is the world's, kept
+  t.actuation = current_.actuation;
   return t;
 }
 

@@ -114,21 +114,16 @@ bool Localizer::predict(Action commanded, const Observation& obs) {
   const Motion m{actions_.forward(commanded), actions_.turn(commanded)};
   const bool odometry = condition_ == PoseCondition::FullPlus && config_.odometry.enabled;
   DepthScan scan = odometry ? extractScan(obs, config_.odometry) : DepthScan{};
-  if (commanded != Action::Found) {
-    OdometryResult o;
-    if (odometry) {
-      const BodyMotion prior = commandedBodyMotion(filter_->config(), m, obs.collided);
-      o = matchScans(scan_, scan, prior, config_.odometry);
-    }
-    if (o.valid)
-      filter_->predictRelative(o.motion.delta, o.motion.covariance);
-    else
-      filter_->predict(m, obs.collided);
-    scan_ = std::move(scan);
-    return o.valid;
-  }
+  OdometryResult o;
+  if (odometry && commanded != Action::Found)
+    o = matchScans(scan_, scan, commandedBodyMotion(filter_->config(), m, obs.collided),
+                   config_.odometry);
+  if (o.valid)
+    filter_->predictRelative(o.motion.delta, o.motion.covariance);
+  else if (commanded != Action::Found)
+    filter_->predict(m, obs.collided);
   scan_ = std::move(scan);
-  return false;
+  return o.valid;
 }
 
 void Localizer::measure(const Observation& obs) {
