@@ -127,6 +127,8 @@ QWidget* TuningPanel::buildLive() {
           [](Tuning& t) -> double& { return t.kabsch.residualGain; });
   addLive(form, "kabsch.minYawSd", tr("min yaw σ"), "°", kDeg, 30, 2,
           [](Tuning& t) -> double& { return t.kabsch.minYawSd; });
+  addLive(form, "kabsch.anchorErrorScale", tr("anchors' error (Full-Plus)"), "×", 1, 100, 2,
+          [](Tuning& t) -> double& { return t.kabsch.anchorErrorScale; });
   section(tr("Depth odometry (Full-Plus)"));
   addLive(form, "odometry.covarianceScale", tr("covariance"), "×", 1, 1e3, 2,
           [](Tuning& t) -> double& { return t.odometry.covarianceScale; });

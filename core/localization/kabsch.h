@@ -20,6 +20,9 @@ struct KabschConfig {
   double minYawSd = 0.01;       ///< radians
   double maxRmsResidual = 0.5;  ///< metres; a worse fit is no measurement at all
   double minSpread = 0.3;       ///< metres; points bunched tighter leave the yaw undetermined
+  /// Full-Plus only: the share of the anchors' write-time pose covariance that the localizer
+  /// adds to the covariance it reports (anchor_error.h); 0 = off.
+  double anchorErrorScale = 1.0;
 };
 template <class V>
 void describe(V& v, KabschConfig& c) {
@@ -31,6 +34,7 @@ void describe(V& v, KabschConfig& c) {
   v("minYawSd", c.minYawSd, Range::within(0, 3.2));
   v("maxRmsResidual", c.maxRmsResidual, Range::aboveUpTo(0, 100));
   v("minSpread", c.minSpread, Range::within(0, 100));
+  v("anchorErrorScale", c.anchorErrorScale, Range::within(0, 100));
 }
 
 struct Correspondence {

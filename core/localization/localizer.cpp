@@ -69,6 +69,8 @@ void Localizer::reset() {
   recovery_.reset();
   held_ = Pose2();
   scan_ = DepthScan{};
+  origins_.clear();
+  mapShare_.setZero();
   frame_ = 0;
   kps_.clear();
   matched_.clear();
@@ -105,6 +107,9 @@ const LocalizationStep& Localizer::step(Action commanded, const Observation& obs
   if (usesVision(condition_)) measure(obs);
   gate_.update(last_.accepted || last_.recovered, last_.covariance);
   last_.trustworthy = gate_.open();
+  // Full-Plus reports its error against the truth: the filter's, relative to the map it last
+  // measured against, plus that map's own (anchor_error.h).
+  if (condition_ == PoseCondition::FullPlus) last_.covariance += mapShare_;
   // Extend the banks only while the pose is trustworthy (anchors are never moved later).
   if (usesVision(condition_) && gate_.open()) extendBanks();
   return last_;
@@ -139,6 +144,7 @@ void Localizer::measure(const Observation& obs) {
   });
 
   std::vector<Correspondence> pairs;
+  std::vector<std::uint32_t> pairObjects;
   matched_.assign(kps.size(), 0);
   std::vector<const Keypoint*> list;
   list.reserve(kps.size());
@@ -153,6 +159,7 @@ void Localizer::measure(const Observation& obs) {
     for (const Match& mm : ms) {
       const Anchor& a = anchors[mm.anchor];
       pairs.push_back({groundLocal(list[mm.keypoint]->camera), {a.map[0], a.map[2]}});
+      pairObjects.push_back(id);
       matched_[order[g + mm.keypoint]] = 1;
     }
     g = end;
@@ -167,15 +174,19 @@ void Localizer::measure(const Observation& obs) {
     if (usesFilterUpdate(condition_)) {
       const Pose2 before = filter_->pose();
       const Eigen::Matrix3d beforeCov = filter_->covariance();
+      const bool plus = condition_ == PoseCondition::FullPlus;
+      const Eigen::Matrix3d B = plus ? inherited(k, pairObjects) : Eigen::Matrix3d::Zero();
       const UpdateResult u = filter_->update(k.pose, k.covariance);
+      if (u.accepted && plus) mapShare_ = B;
       last_.accepted = u.accepted;
       last_.mahalanobis2 = u.mahalanobis2;
-      if (condition_ == PoseCondition::FullPlus) {
+      if (plus) {
         if (u.accepted) {
           recovery_.accepted();
         } else if (recovery_.rejected({frame_, before, beforeCov, k.pose, k.covariance, k.matches,
                                        last_.objectsMatched})) {
           filter_->reset(k.pose, k.covariance);
+          mapShare_ = B;
           last_.recovered = true;
         }
       }
@@ -188,6 +199,21 @@ void Localizer::measure(const Observation& obs) {
       last_.covariance = k.covariance;
     }
   }
+}
+
+Eigen::Matrix3d Localizer::inherited(const KabschResult& k,
+                                     const std::vector<std::uint32_t>& pairObjects) const {
+  const double scale = config_.kabsch.anchorErrorScale;
+  if (scale <= 0.0) return Eigen::Matrix3d::Zero();
+  std::vector<FitShare> shares;  // pairs come grouped by object
+  for (std::size_t i = 0; i < pairObjects.size(); ++i) {
+    if (i == 0 || pairObjects[i] != pairObjects[i - 1]) {
+      const auto it = origins_.find(pairObjects[i]);
+      shares.push_back({0.0, it == origins_.end() ? nullptr : &it->second});
+    }
+    shares.back().weight += k.weights[i];
+  }
+  return scale * inheritedCovariance(k.pose, shares);
 }
 
 void Localizer::extendBanks() {
@@ -205,7 +231,9 @@ void Localizer::extendBanks() {
     fresh[kps[i].object].push_back(a);
     ++last_.anchorsAdded;
   }
-  for (auto& [id, anchors] : fresh) bank_.add(id, anchors);
+  for (auto& [id, anchors] : fresh)
+    if (bank_.add(id, anchors) && condition_ == PoseCondition::FullPlus)
+      origins_.try_emplace(id, AnchorOrigin{last_.estimate.position(), last_.covariance});
 }
 
 }  // namespace toponav::localization

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -19,6 +20,7 @@
 #include "core/common/json_util.h"
 #include "core/common/observation.h"
 #include "core/common/pose2.h"
+#include "core/localization/anchor_error.h"
 #include "core/localization/depth_odometry.h"
 #include "core/localization/ekf_config.h"
 #include "core/localization/kabsch.h"
@@ -114,6 +116,9 @@ class Localizer {
   /// The filter's prediction for one action; true when the depth odometry measured it.
   bool predict(Action commanded, const Observation& obs);
   void measure(const Observation& obs);
+  /// Full-Plus: the covariance the fit over `pairObjects` inherits from its anchors' origins.
+  Eigen::Matrix3d inherited(const KabschResult& k,
+                            const std::vector<std::uint32_t>& pairObjects) const;
   void extendBanks();
 
   LocalizerConfig config_;
@@ -126,6 +131,10 @@ class Localizer {
   Recovery recovery_;
   Pose2 held_;      ///< No-EKF: the latest measurement
   DepthScan scan_;  ///< Full-Plus with odometry: the last frame's scan
+  std::map<std::uint32_t, AnchorOrigin> origins_;  ///< Full-Plus: per object, its bank's origin
+  /// Full-Plus: the covariance the last accepted fit inherited from its anchors: the error of
+  /// the map the filter is tied to, added to the filter's own in what the localizer reports.
+  Eigen::Matrix3d mapShare_ = Eigen::Matrix3d::Zero();
   int frame_ = 0;
   LocalizationStep last_;
   std::vector<Keypoint> kps_;  ///< this frame's keypoints

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include "core/localization/consistency.h"
 #include "core/localization/localizer.h"
 #include "core/sim/simulator.h"
 
@@ -41,6 +42,8 @@ const char* kHome = R"(<?xml version='1.0'?>
 
 struct Errors {
   double rmse = 0, final = 0;
+  double neesInBand = 0;  ///< share of steps with NEES inside the χ² 95 % band
+  double neesAbove = 0;   ///< share above it: the filter over-confident
 };
 
 Errors run(localization::PoseCondition condition, const fs::path& home,
@@ -68,8 +71,13 @@ Errors run(localization::PoseCondition condition, const fs::path& home,
     e.final = std::hypot(loc.pose().x() - truth.x(), loc.pose().z() - truth.z());
     se += e.final * e.final;
     ++n;
+    const double v = localization::nees(truth, loc.pose(), loc.last().covariance);
+    e.neesInBand += localization::inChi2Band3(v);
+    e.neesAbove += v > localization::kChi2Band3Hi;
   }
   e.rmse = std::sqrt(se / n);
+  e.neesInBand /= n;
+  e.neesAbove /= n;
   return e;
 }
 
@@ -154,6 +162,24 @@ TEST(Localization, FullBeatsMotionOnlyOnALoop) {
 // Full-Plus's depth odometry (ours) with every Kabsch measurement switched off, so that only the
 // prediction is left: measuring the motion from depth scans must leave a fraction of the drift of
 // predicting the commanded motion.
+TEST(Localization, AnchorErrorKeepsFullPlusFromOverconfidence) {
+  const fs::path dir = writeHome();
+  localization::LocalizerConfig c;
+  const Errors with = run(localization::PoseCondition::FullPlus, dir / "Home.xml", c);
+  c.kabsch.anchorErrorScale = 0;
+  const Errors without = run(localization::PoseCondition::FullPlus, dir / "Home.xml", c);
+  std::printf(
+      "NEES in band %.2f / above %.2f with the anchors' error, %.2f / %.2f without; "
+      "RMSE %.3f / %.3f m\n",
+      with.neesInBand, with.neesAbove, without.neesInBand, without.neesAbove, with.rmse,
+      without.rmse);
+  // The filter is the same; only what it reports grows by the map's own error.
+  EXPECT_DOUBLE_EQ(with.rmse, without.rmse);
+  EXPECT_LT(with.neesAbove, 0.75 * without.neesAbove);
+  EXPECT_GT(with.neesInBand, without.neesInBand);
+  fs::remove_all(dir);
+}
+
 TEST(Localization, DepthOdometryCutsTheDriftOfThePrediction) {
   const fs::path dir = writeHome();
   localization::LocalizerConfig blind;

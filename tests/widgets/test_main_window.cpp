@@ -290,11 +290,15 @@ TEST(MainWindow, PanelTuningReachesTheCoreBeforeTheNextStepAndMarksThePlots) {
   QDoubleSpinBox* odoScale = panel->field("odometry.covarianceScale");
   ASSERT_TRUE(odoScale);
   odoScale->setValue(3.5);
+  QDoubleSpinBox* anchorError = panel->field("kabsch.anchorErrorScale");
+  ASSERT_TRUE(anchorError);
+  anchorError->setValue(0.5);
   const int at = w.lastSnapshot()->step;
   w.stepOnce();
   ASSERT_TRUE(waitFor(
       w, [&](const auto& n) { return n.step == at + 1; }, 60000));
   EXPECT_DOUBLE_EQ(w.lastSnapshot()->applied.odometry.covarianceScale, 3.5);
+  EXPECT_DOUBLE_EQ(w.lastSnapshot()->applied.kabsch.anchorErrorScale, 0.5);
 }
 
 TEST(MainWindow, OverlaysShowThisFramesKeypoints) {
