@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace toponav::localization {
 
@@ -100,10 +101,17 @@ OdometryResult matchScans(const DepthScan& before, const DepthScan& after, const
                           const DepthOdometryConfig& c) {
   OdometryResult out;
   if (before.empty() || after.empty()) return out;
-  // A floor on the prior keeps its information finite where the model says "exactly".
-  const double floor = 1e-3 * 1e-3;
-  const Eigen::Matrix3d priorInfo =
-      (prior.covariance + floor * Eigen::Matrix3d::Identity()).inverse();
+  // Where the model has no noise (a turn in place does not translate, a step does not turn)
+  // the motion is the command's, with zero variance, as in Ekf::predict: such an axis is pinned
+  // in the solve and left out of the covariance. Elsewhere a floor keeps the information finite.
+  std::vector<int> free;
+  Eigen::Matrix3d priorCov = prior.covariance;
+  for (int i = 0; i < 3; ++i) {
+    const bool fixed = !(prior.covariance(i, i) > 0.0);
+    priorCov(i, i) += fixed ? 1e-12 : 1e-6;
+    if (!fixed) free.push_back(i);
+  }
+  const Eigen::Matrix3d priorInfo = priorCov.inverse();
   const Eigen::Vector3d u = vec(prior.delta);
   Eigen::Vector3d x = u;
   // While the pairs are being found the residuals say how far off the guess is, not how noisy
@@ -137,8 +145,14 @@ OdometryResult matchScans(const DepthScan& before, const DepthScan& after, const
   if (out.rmsResidual > c.maxRms) return out;
   sigma2 = std::max(c.pointSd * c.pointSd, out.rmsResidual * out.rmsResidual);
   const Eigen::Matrix3d info = n.H / (sigma2 * c.covarianceScale) + priorInfo;
-  Eigen::Matrix3d cov = info.inverse();
-  if (!cov.allFinite()) return out;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  if (!free.empty()) {
+    const Eigen::MatrixXd freeCov = Eigen::MatrixXd(info(free, free)).inverse();
+    if (!freeCov.allFinite()) return out;
+    cov(free, free) = freeCov;
+  }
+  for (int i = 0; i < 3; ++i)
+    if (std::find(free.begin(), free.end(), i) == free.end()) x(i) = u(i);
   out.valid = true;
   out.motion.delta = Pose2(x(0), x(1), x(2));
   out.motion.covariance = 0.5 * (cov + cov.transpose());

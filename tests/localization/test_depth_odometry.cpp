@@ -171,6 +171,40 @@ TEST(DepthOdometry, AlongASingleFlatWallThePriorDecides) {
   EXPECT_LT(o.motion.covariance(0, 0), 0.1 * prior.covariance(0, 0));
 }
 
+TEST(DepthOdometry, WhatTheModelHoldsExactIsTheCommandWithNoVariance) {
+  // A turn in place does not translate and a step does not turn (EkfConfig::forwardYawSd 0):
+  // the scan match keeps those axes at the command with zero variance, as Ekf::predict does.
+  const auto walls = room();
+  const DepthOdometryConfig c;
+  const EkfConfig e = bumpAware();
+  ASSERT_EQ(e.forwardYawSd, 0.0);
+  const Pose2 start(0.3, 0.8, deg2rad(20));
+  struct Case {
+    Pose2 truth;
+    Motion commanded;
+    std::vector<int> exact, measured;
+  };
+  for (const Case& k : {Case{Pose2(0.0, 0.0, deg2rad(13)), {0.0, deg2rad(10)}, {0, 1}, {2}},
+                        Case{Pose2(0.015, -0.22, 0.0), {0.25, 0.0}, {2}, {0, 1}}}) {
+    const BodyMotion prior = commandedBodyMotion(e, k.commanded, false);
+    const OdometryResult o =
+        matchScans(extractScan(render(start, walls), c),
+                   extractScan(render(start.compose(k.truth), walls), c), prior, c);
+    ASSERT_TRUE(o.valid);
+    const Eigen::Vector3d got(o.motion.delta.x(), o.motion.delta.z(), o.motion.delta.yaw());
+    const Eigen::Vector3d cmd(prior.delta.x(), prior.delta.z(), prior.delta.yaw());
+    const Eigen::Vector3d truth(k.truth.x(), k.truth.z(), k.truth.yaw());
+    for (int i : k.exact) {
+      EXPECT_EQ(got(i), cmd(i)) << i;
+      for (int j = 0; j < 3; ++j) EXPECT_EQ(o.motion.covariance(i, j), 0.0) << i << "," << j;
+    }
+    for (int i : k.measured) {
+      EXPECT_NEAR(got(i), truth(i), i == 2 ? deg2rad(0.1) : 0.002) << i;
+      EXPECT_GT(o.motion.covariance(i, i), 0.0) << i;
+    }
+  }
+}
+
 TEST(DepthOdometry, NothingInViewIsNoMeasurement) {
   const DepthOdometryConfig c;
   const Observation empty = render(Pose2(), {});
