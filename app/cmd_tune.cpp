@@ -26,7 +26,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct TuneOpts : EpisodeSetup {
-  std::string condition = "full", session, seeds = "1000..1004", params, out;
+  std::string condition = "full", session, seeds = "1000..1004", params, out, scenes, tasks;
   int evaluations = 30;
   double minNeesShare = 0.7;
 };
@@ -60,8 +60,9 @@ std::vector<std::string> split(const std::string& s) {
 }
 
 /// trials.csv and trials.md: every trial's values, RMSE, NEES share and objective (best in bold).
+/// Over several cells, each cell's RMSE and share follow, headed by its label.
 void writeTrials(const std::string& out, const std::vector<experiment::TuneParam>& params,
-                 const experiment::SearchResult& result) {
+                 const experiment::SearchResult& result, const std::vector<std::string>& cells) {
   std::ofstream csv(fs::path(out) / "trials.csv");
   std::ofstream md(fs::path(out) / "trials.md");
   csv << "trial";
@@ -70,9 +71,15 @@ void writeTrials(const std::string& out, const std::vector<experiment::TuneParam
     csv << ',' << p.path;
     md << ' ' << p.path << " |";
   }
-  csv << ",pos_rmse,nees_in_band,feasible,objective\n" << std::setprecision(9);
-  md << " pos RMSE [m] | NEES in band | objective |\n|---:|";
-  for (std::size_t i = 0; i < params.size() + 3; ++i) md << "---:|";
+  csv << ",pos_rmse,nees_in_band,feasible,objective";
+  md << " pos RMSE [m] | NEES in band | objective |";
+  for (const std::string& c : cells) {
+    csv << ",pos_rmse[" << c << "],nees_in_band[" << c << ']';
+    md << ' ' << c << " |";
+  }
+  csv << '\n' << std::setprecision(9);
+  md << "\n|---:|";
+  for (std::size_t i = 0; i < params.size() + 3 + cells.size(); ++i) md << "---:|";
   md << '\n';
   for (std::size_t k = 0; k < result.trials.size(); ++k) {
     const auto& t = result.trials[k];
@@ -85,33 +92,60 @@ void writeTrials(const std::string& out, const std::vector<experiment::TuneParam
       md << ' ' << std::setprecision(4) << v << " |";
     }
     csv << ',' << t.measured.posRmse << ',' << t.measured.neesShare << ',' << t.feasible << ','
-        << t.objective << '\n';
+        << t.objective;
     md << std::fixed << std::setprecision(3) << ' ' << t.measured.posRmse << " | "
        << std::setprecision(0) << 100 * t.measured.neesShare << " %" << (t.feasible ? "" : " ✗")
-       << " | " << std::setprecision(3) << t.objective << " |\n"
-       << std::defaultfloat;
+       << " | " << std::setprecision(3) << t.objective << " |";
+    for (std::size_t c = 0; c < t.measured.cellRmse.size(); ++c) {
+      csv << ',' << t.measured.cellRmse[c] << ',' << t.measured.cellShare[c];
+      md << std::setprecision(3) << ' ' << t.measured.cellRmse[c] << " m, " << std::setprecision(0)
+         << 100 * t.measured.cellShare[c] << " % |";
+    }
+    csv << '\n';
+    md << '\n' << std::defaultfloat;
   }
 }
 
 int runTune(const TuneOpts& o, CLI::App* sub) {
-  session::LoadedSession ls;
+  std::vector<session::LoadedSession> cells;
+  std::vector<std::string> labels;  // empty for one cell
   std::vector<std::uint64_t> seeds;
   if (!o.session.empty()) {
-    for (const char* flag : {"--scene", "--task", "--condition", "--size", "--budget", "--seeds"})
+    for (const char* flag : {"--scene", "--task", "--condition", "--size", "--budget", "--seeds",
+                             "--scenes", "--tasks"})
       if (sub->count(flag) > 0)
         throw LoadError(o.session, flag,
                         "comes from the session file; do not combine it with --session");
-    ls = session::loadSession(o.session);
-    for (int i = 0; i < ls.session.episodes; ++i)
-      seeds.push_back(ls.session.seed + static_cast<std::uint64_t>(i));
+    cells.push_back(session::loadSession(o.session));
+    const session::Session& s = cells.front().session;
+    for (int i = 0; i < s.episodes; ++i) seeds.push_back(s.seed + static_cast<std::uint64_t>(i));
   } else {
-    ls.session.sim = simConfig(o);
-    ls.session.runner = runnerConfig(o, o.condition);
-    ls.session.policy = "oracle";
+    if (sub->count("--scenes") > 0 && sub->count("--scene") > 0)
+      throw LoadError("", "--scenes", "give --scene or --scenes, not both");
+    if (sub->count("--tasks") > 0 && sub->count("--task") > 0)
+      throw LoadError("", "--tasks", "give --task or --tasks, not both");
+    const auto scenes = o.scenes.empty() ? std::vector<std::string>{o.scene} : split(o.scenes);
+    const auto tasks = o.tasks.empty() ? std::vector<std::string>{o.task} : split(o.tasks);
+    if (scenes.empty()) throw LoadError("", "--scenes", "name at least one home");
+    if (tasks.empty()) throw LoadError("", "--tasks", "name at least one task");
     seeds = parseSeeds(o.seeds);
-    ls.session.seed = seeds.front();
-    ls.session.episodes = static_cast<int>(seeds.size());
+    for (const std::string& scene : scenes)
+      for (const std::string& task : tasks) {
+        EpisodeSetup e = o;
+        e.scene = scene;
+        e.task = task;
+        session::LoadedSession ls;
+        ls.session.sim = simConfig(e);
+        ls.session.runner = runnerConfig(e, o.condition);
+        ls.session.policy = "oracle";
+        ls.session.seed = seeds.front();
+        ls.session.episodes = static_cast<int>(seeds.size());
+        cells.push_back(ls);
+        labels.push_back(scene + "/" + task);
+      }
+    if (cells.size() == 1) labels.clear();
   }
+  const session::LoadedSession& ls = cells.front();
   std::error_code ec;
   fs::create_directories(o.out, ec);
   if (ec) throw LoadError(o.out, "", "cannot create directory: " + ec.message());
@@ -120,12 +154,13 @@ int runTune(const TuneOpts& o, CLI::App* sub) {
   sc.minNeesShare = o.minNeesShare;
   const auto t0 = SteadyClock::now();
   const session::SessionTune tune =
-      session::tuneSession(ls, seeds, split(o.params), sc, [&](const experiment::Trial& t, int k) {
+      session::tuneCells(cells, seeds, split(o.params), sc, [&](const experiment::Trial& t, int k) {
         const double s = secondsSince(t0);
         std::cerr << "tune " << (k + 1) << "/" << o.evaluations << std::fixed
                   << std::setprecision(3) << "  pos RMSE " << t.measured.posRmse
                   << " m  NEES in band " << std::setprecision(0) << 100 * t.measured.neesShare
-                  << " %" << (t.feasible ? "" : " (below the floor)") << "  ETA "
+                  << " %" << (labels.empty() ? "" : " (lowest cell)")
+                  << (t.feasible ? "" : " (below the floor)") << "  ETA "
                   << duration(s / (k + 1) * (o.evaluations - k - 1)) << "\n";
       });
   const auto& result = tune.search;
@@ -133,7 +168,7 @@ int runTune(const TuneOpts& o, CLI::App* sub) {
   const auto& x0 = tune.start;
   const experiment::Trial& best = result.trials[result.best];
 
-  writeTrials(o.out, params, result);
+  writeTrials(o.out, params, result, labels);
   // The best values as a session: the input session (or one made from the options) with them.
   session::Session tuned = tune.tuned;
   const std::string tunedFile = (fs::path(o.out) / "tuned_session.json").string();
@@ -143,7 +178,12 @@ int runTune(const TuneOpts& o, CLI::App* sub) {
             << ", pos RMSE " << best.measured.posRmse << " m, NEES in band "
             << 100 * best.measured.neesShare
             << " % (start: " << result.trials.front().measured.posRmse << " m, "
-            << 100 * result.trials.front().measured.neesShare << " %)\n";
+            << 100 * result.trials.front().measured.neesShare << " %)"
+            << (labels.empty() ? "" : "; RMSE: geometric mean of the cells, NEES: lowest cell")
+            << "\n";
+  for (std::size_t c = 0; c < labels.size(); ++c)
+    std::cout << "  " << labels[c] << ": pos RMSE " << best.measured.cellRmse[c]
+              << " m, NEES in band " << 100 * best.measured.cellShare[c] << " %\n";
   for (std::size_t i = 0; i < params.size(); ++i)
     std::cout << "  " << params[i].path << " = " << best.values[i] << " (was " << x0[i] << ")\n";
   std::cout << "wrote " << o.out << "/trials.csv, trials.md, tuned_session.json\n";
@@ -164,6 +204,12 @@ Command addTune(CLI::App& app) {
                   "tune on this session's episodes (configs, seeds, policy)");
   sub->add_option("--seeds", o->seeds, "without --session: episode seeds A..B (oracle policy)")
       ->capture_default_str();
+  sub->add_option("--scenes", o->scenes,
+                  "without --session: comma-separated homes, tuned on together (instead of "
+                  "--scene); every home runs every task on every seed");
+  sub->add_option(
+      "--tasks", o->tasks,
+      "without --session: comma-separated tasks, tuned on together (instead of --task)");
   sub->add_option("--params", o->params,
                   "comma-separated fields, PATH (bounds value/10..value*10) or PATH=LO:HI; "
                   "tunable: " +

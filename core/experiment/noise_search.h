@@ -29,10 +29,13 @@ struct SearchConfig {
   std::function<bool()> cancelled;  ///< polled before each trial; true ends the search there
 };
 
-/// What one evaluation measured.
+/// What one evaluation measured. Over several cells (homes × tasks), the search must hold in
+/// each: posRmse is the geometric mean of the cells' medians (each cell's relative change counts
+/// alike, whatever its scale) and neesShare the lowest cell's median share.
 struct Measured {
-  double posRmse = 0;    ///< metres (median over the runs)
-  double neesShare = 0;  ///< median share of steps inside the band, 0..1
+  double posRmse = 0;                       ///< metres (median over the runs)
+  double neesShare = 0;                     ///< median share of steps inside the band, 0..1
+  std::vector<double> cellRmse, cellShare;  ///< per cell, in cell order (empty: one cell)
 };
 
 struct Trial {

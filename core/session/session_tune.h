@@ -35,4 +35,14 @@ SessionTune tuneSession(
     const std::function<void(const experiment::Trial&, int index)>& progress = {},
     const std::function<bool()>& cancelled = {});
 
+/// The same search over several cells (e.g. homes × tasks), each run on every seed; one set of
+/// values must serve them all (experiment::Measured says how the cells combine). The cells must
+/// share one condition and estimator: LoadError naming the cell that differs. The tuned session
+/// is the first cell's.
+SessionTune tuneCells(const std::vector<LoadedSession>& cells,
+                      const std::vector<std::uint64_t>& seeds,
+                      const std::vector<std::string>& specs, const experiment::SearchConfig& config,
+                      const std::function<void(const experiment::Trial&, int index)>& progress = {},
+                      const std::function<bool()>& cancelled = {});
+
 }  // namespace toponav::session

@@ -328,6 +328,25 @@ TEST(Cli, TuneWritesTrialsAndASessionWithTheBestValues) {
   const Result bad = run(kCli + " tune --params ekf.nope --out " + out.string());
   EXPECT_NE(bad.code, 0);
   EXPECT_NE(bad.out.find("not a tunable number"), std::string::npos) << bad.out;
+  const Result both = run(kCli +
+                          " tune --scene Studio --scenes Studio,2BedroomApartment"
+                          " --params ekf.forwardSd --out " +
+                          out.string());
+  EXPECT_NE(both.code, 0);
+  EXPECT_NE(both.out.find("--scenes"), std::string::npos) << both.out;
+  // Several cells: each gets its RMSE and share columns, named home/task.
+  const fs::path cells = out / "cells";
+  const Result multi = run(kCli +
+                           " tune --condition full --seeds 1000..1000 --tasks 1,2-immediate"
+                           " --params ekf.forwardSd --evaluations 1 --size 64 --budget 100 --out " +
+                           cells.string());
+  ASSERT_EQ(multi.code, 0) << multi.out;
+  std::ifstream cellsCsv(cells / "trials.csv");
+  std::getline(cellsCsv, header);
+  EXPECT_EQ(header,
+            "trial,ekf.forwardSd,pos_rmse,nees_in_band,feasible,objective,"
+            "pos_rmse[2BedroomApartment/1],nees_in_band[2BedroomApartment/1],"
+            "pos_rmse[2BedroomApartment/2-immediate],nees_in_band[2BedroomApartment/2-immediate]");
   fs::remove_all(out);
 }
 
