@@ -105,11 +105,12 @@ OdometryResult matchScans(const DepthScan& before, const DepthScan& after, const
   // the motion is the command's, with zero variance, as in Ekf::predict: such an axis is pinned
   // in the solve and left out of the covariance. Elsewhere a floor keeps the information finite.
   std::vector<int> free;
+  bool fixed[3];
   Eigen::Matrix3d priorCov = prior.covariance;
   for (int i = 0; i < 3; ++i) {
-    const bool fixed = !(prior.covariance(i, i) > 0.0);
-    priorCov(i, i) += fixed ? 1e-12 : 1e-6;
-    if (!fixed) free.push_back(i);
+    fixed[i] = !(prior.covariance(i, i) > 0.0);
+    priorCov(i, i) += fixed[i] ? 1e-12 : 1e-6;
+    if (!fixed[i]) free.push_back(i);
   }
   const Eigen::Matrix3d priorInfo = priorCov.inverse();
   const Eigen::Vector3d u = vec(prior.delta);
@@ -152,7 +153,7 @@ OdometryResult matchScans(const DepthScan& before, const DepthScan& after, const
     cov(free, free) = freeCov;
   }
   for (int i = 0; i < 3; ++i)
-    if (std::find(free.begin(), free.end(), i) == free.end()) x(i) = u(i);
+    if (fixed[i]) x(i) = u(i);
   out.valid = true;
   out.motion.delta = Pose2(x(0), x(1), x(2));
   out.motion.covariance = 0.5 * (cov + cov.transpose());

@@ -175,9 +175,8 @@ void Localizer::measure(const Observation& obs) {
       const Pose2 before = filter_->pose();
       const Eigen::Matrix3d beforeCov = filter_->covariance();
       const bool plus = condition_ == PoseCondition::FullPlus;
-      const Eigen::Matrix3d B = plus ? inherited(k, pairObjects) : Eigen::Matrix3d::Zero();
       const UpdateResult u = filter_->update(k.pose, k.covariance);
-      if (u.accepted && plus) mapShare_ = B;
+      if (u.accepted && plus) mapShare_ = inherited(k, pairObjects);
       last_.accepted = u.accepted;
       last_.mahalanobis2 = u.mahalanobis2;
       if (plus) {
@@ -186,7 +185,7 @@ void Localizer::measure(const Observation& obs) {
         } else if (recovery_.rejected({frame_, before, beforeCov, k.pose, k.covariance, k.matches,
                                        last_.objectsMatched})) {
           filter_->reset(k.pose, k.covariance);
-          mapShare_ = B;
+          mapShare_ = inherited(k, pairObjects);
           last_.recovered = true;
         }
       }
