@@ -107,7 +107,7 @@ void writeTrace(experiment::EpisodeRunner& runner, std::uint64_t seed, control::
                 std::ostream& csv) {
   csv << "step,action,phase,macro_target,current_target,progress,true_x,true_z,true_yaw_deg,est_x,"
          "est_z,est_yaw_deg,node,nodes,objects,collided,measured,accepted,recovered,matches,"
-         "matched_objects,meas_x,meas_z,meas_yaw_deg,nis,pos_sd,odometry,map_write\n"
+         "matched_objects,meas_x,meas_z,meas_yaw_deg,nis,pos_sd,odometry,map_write,nees\n"
       << std::setprecision(5);
   runner.begin(seed, policy);
   while (runner.step()) {
@@ -125,7 +125,7 @@ void writeTrace(experiment::EpisodeRunner& runner, std::uint64_t seed, control::
     csv << l.measured << ',' << l.accepted << ',' << l.recovered << ',' << l.matches << ','
         << l.objectsMatched << ',' << z.x() << ',' << z.z() << ',' << rad2deg(z.yaw()) << ','
         << (l.measured ? l.mahalanobis2 : 0.0) << ',' << localization::positionSd(l.covariance)
-        << ',' << l.odometry << ',' << l.trustworthy << '\n';
+        << ',' << l.odometry << ',' << l.trustworthy << ',' << runner.lastNees() << '\n';
   }
 }
 
