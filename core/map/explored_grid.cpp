@@ -95,11 +95,33 @@ void ExploredGrid::integrate(const Observation& obs, const Pose2& camera, double
     }
     // Ground direction of the column in the camera's local frame (x right, z backward).
     const double dx = a / slant, dz = -1.0 / slant;
-    for (double t = 0.0; t < end - step; t += step)
-      mark(indexOf(camera.transform({dx * t, dz * t})), Cell::Free);
-    if (hit <= config_.maxRange)
-      cells_[key(indexOf(camera.transform({dx * hit, dz * hit})))] = Cell::Occupied;
+    const bool blocked = hit <= config_.maxRange;
+    const Index last = indexOf(camera.transform({dx * hit, dz * hit}));
+    std::int64_t previous = 0;  // a ray votes once per cell it crosses
+    bool any = false;
+    for (double t = 0.0; t < end - step; t += step) {
+      const Index c = indexOf(camera.transform({dx * t, dz * t}));
+      if ((any && key(c) == previous) || (blocked && key(c) == key(last))) continue;
+      previous = key(c);
+      any = true;
+      vote(c, false);
+    }
+    if (blocked) vote(last, true);
   }
+}
+
+void ExploredGrid::vote(const Index& c, bool hit) {
+  const int n = config_.hitVotes;
+  if (n <= 0) {
+    if (hit)
+      cells_[key(c)] = Cell::Occupied;
+    else
+      mark(c, Cell::Free);
+    return;
+  }
+  int& v = votes_[key(c)];
+  v = std::clamp(v + (hit ? n : -1), -2 * n, 4 * n);
+  cells_[key(c)] = v > 0 ? Cell::Occupied : Cell::Free;
 }
 
 bool ExploredGrid::frontier(const Index& c) const {

@@ -34,6 +34,11 @@ struct ExploredGridConfig {
   /// walk (pathToward) avoids, for gaps the rays pass and the body does not. 0 = no marks.
   double bumpAhead = 0.2;
   double minApproachGain = 1.0;  ///< metres an approach walk must bring the goal nearer
+  /// 0: a cell a ray ended in stays occupied (rays through it grazed its free part). N > 0:
+  /// occupancy by votes, as a log-odds occupancy grid (Moravec & Elfes; OctoMap): a ray ending
+  /// in a cell adds N, one crossing it takes 1, the sum clamped to [-2N, 4N]; occupied while
+  /// it is positive. A doorway edge that a drifted pose once painted shut reopens as rays pass.
+  int hitVotes = 0;
 };
 template <class V>
 void describe(V& v, ExploredGridConfig& c) {
@@ -49,6 +54,7 @@ void describe(V& v, ExploredGridConfig& c) {
   v("holeDepth", c.holeDepth, Range::within(0, 10));
   v("bumpAhead", c.bumpAhead, Range::within(0, 10));
   v("minApproachGain", c.minApproachGain, Range::within(0, 100));
+  v("hitVotes", c.hitVotes, Range::within(0, 100));
 }
 
 class ExploredGrid {
@@ -64,6 +70,7 @@ class ExploredGrid {
   void setConfig(const ExploredGridConfig& c);
   void clear() {
     cells_.clear();
+    votes_.clear();
     bumps_.clear();
   }
 
@@ -110,6 +117,8 @@ class ExploredGrid {
   static std::int64_t key(const Index& c);
   static Index indexOfKey(std::int64_t key);
   void mark(const Index& c, Cell kind);
+  /// One ray's verdict on a cell: it ended there (`hit`) or crossed it.
+  void vote(const Index& c, bool hit);
   double holeStart(const Observation& obs, int u, double slant, double cameraHeight,
                    double limit) const;
   bool walkable(const Index& c) const;
@@ -126,6 +135,7 @@ class ExploredGrid {
 
   ExploredGridConfig config_;
   std::unordered_map<std::int64_t, Cell> cells_;
+  std::unordered_map<std::int64_t, int> votes_;  ///< hitVotes > 0 only
   std::unordered_set<std::int64_t> bumps_;
 };
 

@@ -62,6 +62,31 @@ TEST(ExploredGrid, AnObstacleCellStaysOneWhenALaterRayPassesThrough) {
   EXPECT_EQ(cellAhead(g, 3.0, 0.0), Cell::Free);
 }
 
+TEST(ExploredGrid, WithHitVotesRaysThatPassReopenACellAndAWellSeenWallOutlastsAStrayPass) {
+  ExploredGridConfig c;
+  c.hitVotes = 2;
+  // A cell a drifted pose once saw a wall in: the same place seen open again and again.
+  ExploredGrid g(c);
+  g.integrate(render(64, {{-10, 10, 2.1, 2.2, 3.0}}), kCam, kCamH);
+  ASSERT_EQ(cellAhead(g, 2.15, 0.0), Cell::Occupied);
+  g.integrate(render(64, {}), kCam, kCamH);  // one pass per ray weighs half a hit
+  EXPECT_EQ(cellAhead(g, 2.15, 0.0), Cell::Occupied);
+  g.integrate(render(64, {}), kCam, kCamH);
+  g.integrate(render(64, {}), kCam, kCamH);
+  EXPECT_EQ(cellAhead(g, 2.15, 0.0), Cell::Free);
+  EXPECT_EQ(cellAhead(g, 3.0, 0.0), Cell::Free);
+  // A wall seen many times is capped at 4 hits' worth: one open view does not clear it.
+  ExploredGrid w(c);
+  for (int i = 0; i < 10; ++i) w.integrate(render(64, {{-10, 10, 2.1, 2.2, 3.0}}), kCam, kCamH);
+  w.integrate(render(64, {}), kCam, kCamH);
+  EXPECT_EQ(cellAhead(w, 2.15, 0.0), Cell::Occupied);
+  // ... and the cap bounds how long it takes: enough open views clear it.
+  for (int i = 0; i < 10; ++i) w.integrate(render(64, {}), kCam, kCamH);
+  EXPECT_EQ(cellAhead(w, 2.15, 0.0), Cell::Free);
+  // The free floor in front of the wall stays free throughout.
+  EXPECT_EQ(cellAhead(w, 1.2, 0.0), Cell::Free);
+}
+
 TEST(ExploredGrid, WhereTheFloorEndsTheRaysStopWithAWallAndTheVoidIsNoFrontier) {
   // A terrace whose floor ends 2.05 m ahead; beyond it the rays hit nothing.
   const std::vector<Box> voidAhead = {{-100, 100, 2.05, 1000, 0}};
