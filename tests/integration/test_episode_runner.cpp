@@ -10,6 +10,7 @@
 #include "core/common/json_util.h"
 #include "core/experiment/episode_runner.h"
 #include "core/experiment/oracle_policy.h"
+#include "core/localization/consistency.h"
 
 using namespace toponav;
 using namespace toponav::experiment;
@@ -133,8 +134,13 @@ TEST(EpisodeRunner, PerStepNeesAndNisAreTheFiltersOwn) {
     if (var.minCoeff() > 1e-8) {
       const double expected = e.dot(ls.covariance.inverse() * e);
       ASSERT_NEAR(runner.lastNees(), expected, 1e-6 * std::max(1.0, expected)) << steps;
-    } else if (var.minCoeff() == 0.0) {
-      EXPECT_TRUE(std::isnan(runner.lastNees())) << steps;  // before the first forward step
+    } else if (var(0) == 0.0 && var(1) == 0.0 && var(2) > 1e-8) {
+      // Before the first forward step only the yaw is uncertain: one degree of freedom, on the
+      // χ²(3) scale by its probability (the position is exact, and so is the truth's).
+      ASSERT_LT(e.head<2>().norm(), 1e-9) << steps;
+      const double v1 = e(2) * e(2) / var(2);
+      EXPECT_NEAR(localization::chi2Cdf(3, runner.lastNees()), localization::chi2Cdf(1, v1), 1e-9)
+          << steps;
     }
     if (ls.measured) {
       ++measured;
