@@ -95,18 +95,19 @@ void ExploredGrid::integrate(const Observation& obs, const Pose2& camera, double
     }
     // Ground direction of the column in the camera's local frame (x right, z backward).
     const double dx = a / slant, dz = -1.0 / slant;
+    // Only a ray that ended on something has a last cell (an open ray's `hit` is infinite).
     const bool blocked = hit <= config_.maxRange;
-    const Index last = indexOf(camera.transform({dx * hit, dz * hit}));
+    const std::int64_t last = blocked ? key(indexOf(camera.transform({dx * hit, dz * hit}))) : 0;
     std::int64_t previous = 0;  // a ray votes once per cell it crosses
     bool any = false;
     for (double t = 0.0; t < end - step; t += step) {
-      const Index c = indexOf(camera.transform({dx * t, dz * t}));
-      if ((any && key(c) == previous) || (blocked && key(c) == key(last))) continue;
-      previous = key(c);
+      const std::int64_t c = key(indexOf(camera.transform({dx * t, dz * t})));
+      if ((any && c == previous) || (blocked && c == last)) continue;
+      previous = c;
       any = true;
-      vote(c, false);
+      vote(indexOfKey(c), false);
     }
-    if (blocked) vote(last, true);
+    if (blocked) vote(indexOfKey(last), true);
   }
 }
 

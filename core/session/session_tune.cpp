@@ -57,12 +57,12 @@ SessionTune tuneCells(const std::vector<LoadedSession>& cells,
   if (seeds.empty()) throw LoadError(first.file, "seeds", "name at least one episode seed");
   SessionTune out;
   const experiment::LiveTuning start = estimatorOf(first.session.runner);
+  const auto paths = experiment::tunablePaths();
   for (std::size_t k = 1; k < cells.size(); ++k) {
     if (cells[k].session.runner.condition != first.session.runner.condition)
       throw LoadError(cellName(cells[k], k), "runner.condition",
                       "every cell of one tuning runs the first cell's condition");
     const experiment::LiveTuning other = estimatorOf(cells[k].session.runner);
-    const auto paths = experiment::tunablePaths();
     if (std::any_of(paths.begin(), paths.end(), [&](const std::string& p) {
           return experiment::tuningValue(other, p) != experiment::tuningValue(start, p);
         }))
