@@ -318,6 +318,7 @@ bool EpisodeRunner::step() {
     t = SteadyClock::now();
     sim_.step(s.action);
     times_.sim += secondsSince(t);
+    if (s.action == Action::MoveForward && sim_.observation().collided) ++record_.bumps;
     times_.triangles += double(sim_.renderer().lastStats().trianglesDrawn);
     const Vec2 after = sim_.truePose().position();
     record_.pathLength += std::hypot(after.x - before.x, after.z - before.z);

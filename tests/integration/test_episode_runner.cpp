@@ -123,8 +123,9 @@ TEST(EpisodeRunner, PerStepNeesAndNisAreTheFiltersOwn) {
   EpisodeRunner runner(sim, rc);
   control::RandomPolicy random;
   runner.begin(5, random);
-  int inBand = 0, steps = 0, measured = 0;
+  int inBand = 0, steps = 0, measured = 0, bumps = 0;
   while (runner.step()) {
+    bumps += runner.lastControl().action == Action::MoveForward && sim.observation().collided;
     const auto& ls = runner.localizer().last();
     const Pose2 t = runner.trueInStartFrame();
     // e = truth − estimate with the yaw wrapped, against the filter's covariance.
@@ -157,6 +158,8 @@ TEST(EpisodeRunner, PerStepNeesAndNisAreTheFiltersOwn) {
   ASSERT_GT(steps, 100);
   EXPECT_NEAR(r.neesInBand, double(inBand) / steps, 0.01);  // the record also counts the start
   EXPECT_GT(measured, 0);
+  EXPECT_GT(bumps, 0);  // a random walk of 300 steps in a flat meets a wall
+  EXPECT_EQ(r.bumps, bumps);
 }
 
 TEST(EpisodeRunner, AnEpisodeReplaysIdentically) {
