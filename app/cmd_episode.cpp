@@ -30,6 +30,8 @@ void addEpisodeSetupOptions(CLI::App* sub, EpisodeSetup& o) {
                 "ours: a frontier walk after each unrewarded macro of a DQN or Random-Macro");
   sub->add_flag("--retrace-when-lost", o.retraceWhenLost,
                 "ours: long without an accepted measurement, undo the way back to the last one");
+  sub->add_flag("--depth-stop", o.depthStop,
+                "ours: withhold a forward step into what the depth images showed (no bump)");
 }
 
 sim::SimConfig simConfig(const EpisodeSetup& o) {
@@ -46,6 +48,7 @@ experiment::RunnerConfig runnerConfig(const EpisodeSetup& o, const std::string& 
   rc.stepBudget = o.budget;
   rc.controller.walkAfterMacro = o.walkAfterMacro;
   rc.controller.retraceWhenLost = o.retraceWhenLost;
+  rc.controller.depthStop = o.depthStop;
   return rc;
 }
 

@@ -112,6 +112,7 @@ struct EpisodeSetup {
   int size = 128, budget = 10000;
   bool walkAfterMacro = false;   ///< controller.walkAfterMacro
   bool retraceWhenLost = false;  ///< controller.retraceWhenLost
+  bool depthStop = false;        ///< controller.depthStop
 };
 /// --scene, --task, --size and --budget on `sub`, bound to `o`.
 void addEpisodeSetupOptions(CLI::App* sub, EpisodeSetup& o);

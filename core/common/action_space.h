@@ -1,8 +1,8 @@
 #pragma once
 // The agent's commanded motion and body as its own stack assumes them: one struct, defined by
 // the simulator's configuration (sim.actuation.forwardStep / turnDeg, sim.agent.cameraHeight /
-// radius) and handed to the localizer and the map builder, so that no copy of a step size or
-// height can disagree with what the simulator executes (the controller needs none of it).
+// radius / height) and handed to the localizer, the map builder and the controller, so that no
+// copy of a step size or height can disagree with what the simulator executes.
 
 #include "core/common/action.h"
 #include "core/common/pose2.h"
@@ -14,6 +14,7 @@ struct ActionSpace {
   double turnDeg = 10.0;       ///< degrees, one TurnLeft / TurnRight as commanded
   double cameraHeight = 1.25;  ///< metres, the camera above the floor
   double agentRadius = 0.1;    ///< metres, the body's radius
+  double agentHeight = 1.5;    ///< metres, the body's height
 
   /// Metres forward that `a` commands.
   double forward(Action a) const { return a == Action::MoveForward ? forwardStep : 0.0; }

@@ -47,6 +47,10 @@ void Controller::reset(std::uint64_t episodeSeed) {
   path_.clear();
   macroSteps_ = 0;
   lastAction_ = Action::Found;
+  near_.clear();
+  withheld_ = false;
+  disarmed_ = 0;
+  depthStops_ = 0;
   walk_.clear();
   triedFrontiers_.clear();
   script_.clear();
@@ -114,6 +118,11 @@ ControlStep Controller::stall(const ControlInput& in, const char* reason) {
   phase_ = Phase::Recover;
   counter_ = config_.recoverTurns + config_.recoverSteps;
   recoverDir_ = rng_.uniform() < 0.5 ? 1 : -1;
+  if (config_.depthStop) {
+    // Away from the side the depth showed more of, within a metre (a tie keeps the draw).
+    const int left = near_.countSide(true, 1.0), right = near_.countSide(false, 1.0);
+    if (left != right) recoverDir_ = left < right ? 1 : -1;
+  }
   bumps_ = 0;
   path_.clear();
   return recoverStep(in);
@@ -155,10 +164,48 @@ ControlStep Controller::next(const ControlInput& in) {
   TOPONAV_ASSERT(in.map && in.observation);
   const bool inMacro = phase_ == Phase::Route || phase_ == Phase::Search || phase_ == Phase::Home ||
                        phase_ == Phase::Recover;
+  if (config_.depthStop) {
+    // What the last command did: a bumped step moved nothing (nor did a FOUND).
+    const bool moved = lastAction_ != Action::Found &&
+                       !(lastAction_ == Action::MoveForward && in.observation->collided);
+    if (moved) near_.moved(in.actions.motion(lastAction_));
+    if (lastAction_ == Action::MoveForward && !in.observation->collided && disarmed_ > 0)
+      --disarmed_;
+    near_.add(*in.observation, in.actions, config_.stopHeightMin, config_.stopMemory);
+  }
   ControlStep s;
   if (inMacro && ++macroSteps_ > config_.macroTimeout) {
     s = found(FoundCause::GaveUp, "timeout");
   } else {
+    s = phaseStep(in);
+    // A withheld step is answered at once, as a bump would be the step after. A retrace is a
+    // script to undo; maxBumps + 1 answers end any phase's forward steps but a recovery's.
+    const auto stop = [&] {
+      return config_.depthStop && disarmed_ == 0 && phase_ != Phase::Retrace &&
+             s.action == Action::MoveForward;
+    };
+    if (stop() && near_.blocksStep(in.actions)) {
+      for (int k = 0; stop() && k <= config_.maxBumps; ++k) {
+        ++depthStops_;
+        lastAction_ = Action::MoveForward;
+        withheld_ = true;
+        s = phaseStep(in);
+      }
+      if (phase_ == Phase::Recover) disarmed_ = config_.stopRearm;
+    }
+    withheld_ = false;
+  }
+  lastAction_ = s.action;
+  return s;
+}
+
+bool Controller::bumpedLast(const ControlInput& in) const {
+  return lastAction_ == Action::MoveForward && (in.observation->collided || withheld_);
+}
+
+ControlStep Controller::phaseStep(const ControlInput& in) {
+  ControlStep s;
+  {
     if ((phase_ == Phase::Route || phase_ == Phase::Search) && targetInView(in)) {
       const auto* seen = targetInView(in);
       if (phase_ == Phase::Search || cameraDistance(seen->point) <= config_.homingRange) {
@@ -206,7 +253,6 @@ ControlStep Controller::next(const ControlInput& in) {
         break;
     }
   }
-  lastAction_ = s.action;
   return s;
 }
 
@@ -228,7 +274,7 @@ ControlStep Controller::routeStep(const ControlInput& in) {
     return searchStep(in);
   }
   const double d = dist(pos, at(waypoint_));
-  const bool bumped = lastAction_ == Action::MoveForward && in.observation->collided;
+  const bool bumped = bumpedLast(in);
   if (bumped && d > lastDistance_ - 0.05) {
     if (++bumps_ >= config_.maxBumps) return stall(in, "blocked");
   } else if (lastAction_ == Action::MoveForward) {
@@ -267,7 +313,7 @@ ControlStep Controller::homeStep(const ControlInput& in,
   homeGoal_ = in.estimate.transform({seen.point[0], -seen.point[2]});  // local: right, -forward
   const double tol = deg2rad(config_.homingToleranceDeg);
   if (d <= config_.arriveDistance) return found(FoundCause::Arrived, "arrived");
-  const bool bumped = lastAction_ == Action::MoveForward && in.observation->collided;
+  const bool bumped = bumpedLast(in);
   if (bumped) {
     // Touching it, centred: as close as the body allows.
     if (std::fabs(b) <= tol && d <= config_.contactDistance)
@@ -289,7 +335,7 @@ ControlStep Controller::homeBlind(const ControlInput& in) {
     return searchStep(in);
   }
   // Consecutive bumps only, as on a route and in seen homing: a clean forward step resets them.
-  if (lastAction_ == Action::MoveForward) bumps_ = in.observation->collided ? bumps_ + 1 : 0;
+  if (lastAction_ == Action::MoveForward) bumps_ = bumpedLast(in) ? bumps_ + 1 : 0;
   if (bumps_ >= config_.maxBumps) return stall(in, "blocked homing");
   return face(bearingTo(in.estimate, homeGoal_), deg2rad(config_.homingToleranceDeg));
 }
@@ -333,7 +379,7 @@ ControlStep Controller::endWalk() {
 }
 
 ControlStep Controller::frontierStep(const ControlInput& in) {
-  if (lastAction_ == Action::MoveForward) bumps_ = in.observation->collided ? bumps_ + 1 : 0;
+  if (lastAction_ == Action::MoveForward) bumps_ = bumpedLast(in) ? bumps_ + 1 : 0;
   if (--counter_ <= 0 || bumps_ >= config_.maxBumps) return endWalk();
   // The walk's last cell counts as reached within twice the reach: it is a frontier, not a node.
   waypoint_ = nextWaypoint(
@@ -349,7 +395,7 @@ ControlStep Controller::exploreStep(const ControlInput& in) {
     --turnsLeft_;
     return {Action::TurnLeft};
   }
-  const bool bumped = lastAction_ == Action::MoveForward && in.observation->collided;
+  const bool bumped = bumpedLast(in);
   if (counter_-- > 0 && !bumped) return {Action::MoveForward};
   return endWalk();
 }

@@ -22,10 +22,12 @@
 #include <vector>
 
 #include "core/common/action.h"
+#include "core/common/action_space.h"
 #include "core/common/json_util.h"
 #include "core/common/observation.h"
 #include "core/common/pose2.h"
 #include "core/common/rng.h"
+#include "core/control/near_obstacles.h"
 #include "core/map/topological_map.h"
 #include "core/perception/perception.h"
 
@@ -62,6 +64,17 @@ struct ControllerConfig {
   int retraceAfterSteps = 300;  ///< steps since the last accepted measurement
   double retraceSigma = 1.0;    ///< metres, position σ = √(σx² + σz²) that counts as lost
   int retraceMaxSteps = 400;    ///< the latest actions kept for undoing (older ones are dropped)
+  /// Ours (issue 22): a forward step that would sweep the body into what the depth images of
+  /// the last steps showed (NearObstacles) is not commanded; the phase answers as to a bump
+  /// that moved nothing (on a route or in homing: a stall, whose recovery turns away from the
+  /// side that showed more). A bump under Full is a whole step of false odometry. After such a
+  /// stall, forward steps go through (the bump sensor decides) until stopRearm of them moved
+  /// the body, so that clutter the body would slide past does not hold it. Off: the paper's
+  /// controller, which learns of an obstacle by hitting it.
+  bool depthStop = false;
+  double stopHeightMin = 0.1;  ///< metres above the floor; lower returns are floor or sill
+  double stopMemory = 2.0;     ///< metres round the body within which returns are kept
+  int stopRearm = 2;           ///< clean forward steps after a depth-stop stall
 };
 template <class V>
 void describe(V& v, ControllerConfig& c) {
@@ -87,6 +100,10 @@ void describe(V& v, ControllerConfig& c) {
   v("retraceAfterSteps", c.retraceAfterSteps, Range::within(1, 1000000));
   v("retraceSigma", c.retraceSigma, Range::within(0, 100));
   v("retraceMaxSteps", c.retraceMaxSteps, Range::within(1, 1000000));
+  v("depthStop", c.depthStop);
+  v("stopHeightMin", c.stopHeightMin, Range::within(0, 10));
+  v("stopMemory", c.stopMemory, Range::within(0, 100));
+  v("stopRearm", c.stopRearm, Range::within(0, 1000000));
 }
 
 enum class FoundCause { Arrived, GaveUp };
@@ -108,6 +125,7 @@ struct ControlInput {
   const Observation* observation = nullptr;  ///< for collided
   const std::vector<perception::ObjectObservation>* objects = nullptr;
   const map::TopologicalMap* map = nullptr;
+  ActionSpace actions;  ///< step and body, for depthStop
 };
 
 class Controller {
@@ -140,6 +158,9 @@ class Controller {
   /// The next elementary action. After a FOUND the controller is idle, or looks around first
   /// if it arrived.
   ControlStep next(const ControlInput& in);
+  /// Forward steps not commanded this episode because the depth showed them blocked.
+  int depthStops() const { return depthStops_; }
+  const NearObstacles& nearObstacles() const { return near_; }
 
   std::uint32_t macroTarget() const { return target_; }
   int macroSteps() const { return macroSteps_; }
@@ -147,6 +168,10 @@ class Controller {
   const std::vector<int>& route() const { return path_; }
 
  private:
+  /// The current phase's step (next() without the time-out and the depth stop).
+  ControlStep phaseStep(const ControlInput& in);
+  /// The previous forward step bumped, or was withheld as blocked (depthStop).
+  bool bumpedLast(const ControlInput& in) const;
   ControlStep routeStep(const ControlInput& in);
   /// Records the distance to the goal; true once it has not shrunk by 0.1 m for stallWindow
   /// steps.
@@ -188,6 +213,10 @@ class Controller {
   Vec2 homeGoal_;                      ///< where the target was last seen, map frame
   double lastDistance_ = 0.0;          ///< to the waypoint or target, the previous step
   Action lastAction_ = Action::Found;  ///< what the previous next() commanded
+  NearObstacles near_;
+  bool withheld_ = false;  ///< lastAction_ is a forward step the depth stop withheld
+  int disarmed_ = 0;       ///< clean forward steps still to go before the depth stop acts again
+  int depthStops_ = 0;
   std::vector<Vec2> walk_;             ///< frontier walk waypoints; empty: a random walk
   std::vector<Vec2> triedFrontiers_;
   std::vector<Action> script_;  ///< a retrace's actions

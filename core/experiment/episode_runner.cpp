@@ -306,6 +306,7 @@ bool EpisodeRunner::step() {
   in.observation = &sim_.observation();
   in.objects = &objects_;
   in.map = &mapBuilder_.map();
+  in.actions = sim_.config().actions();
   const control::ControlStep s = controller_.next(in);
   times_.control += secondsSince(t);
   lastControl_ = s;
@@ -341,6 +342,7 @@ void EpisodeRunner::finish() {
   record_.nisInBand = consistency_.nisShare();
   record_.objectsKnown = static_cast<int>(mapBuilder_.map().objects().size());
   record_.backboneNodes = mapBuilder_.map().nodeCount();
+  record_.depthStops = controller_.depthStops();
   scoreFounds(record_);
   const double best = record_.optimalLength;
   record_.spl =

@@ -91,6 +91,7 @@ struct EpisodeRecord {
   int frontierWalks = 0;  ///< walks to the explored floor's frontier (not macros)
   int approachWalks = 0;  ///< walks round bumped cells towards a given-up macro's object
   int bumps = 0;          ///< forward steps the body was blocked on (the bump sensor fired)
+  int depthStops = 0;     ///< forward steps withheld as the depth showed them blocked (depthStop)
   double reward = 0;      ///< sum of rewards of the task type
   double posRmse = 0;     ///< metres, estimate vs truth in the start-aligned frame
   double yawRmseDeg = 0;  ///< degrees, wrapped
@@ -127,6 +128,7 @@ void describe(V& v, EpisodeRecord& c) {
   v("frontierWalks", c.frontierWalks);
   v("approachWalks", c.approachWalks);
   v("bumps", c.bumps);
+  v("depthStops", c.depthStops);
   v("reward", c.reward);
   v("posRmse", c.posRmse);
   v("yawRmseDeg", c.yawRmseDeg);

@@ -28,7 +28,8 @@ struct SimConfig {
   NavGridConfig navGrid;
   /// The action space this simulator executes: what the agent's stack is given.
   ActionSpace actions() const {
-    return {actuation.forwardStep, actuation.turnDeg, agent.cameraHeight, agent.radius};
+    return {actuation.forwardStep, actuation.turnDeg, agent.cameraHeight, agent.radius,
+            agent.height};
   }
 };
 template <class V>

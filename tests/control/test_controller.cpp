@@ -78,14 +78,14 @@ struct Rig {
       return {Action::Found, FoundCause::GaveUp, "idle"};
     }
     if (visible) objects = {seen(world.pose, object)};
-    const ControlInput in{world.pose, &world.obs, &objects, &map};
+    const ControlInput in{world.pose, &world.obs, &objects, &map, actions};
     const ControlStep s = ctl.next(in);
     world.apply(s.action, actions.turnDeg);
     if (writePoses) map.addPose(world.pose, 0);
     return s;
   }
   void hide() { visible = false, objects.clear(); }
-  ControlInput input() const { return {world.pose, &world.obs, &objects, &map}; }
+  ControlInput input() const { return {world.pose, &world.obs, &objects, &map, actions}; }
   // A new episode whose start look-around is done (the world not turned), for frontier walks.
   void startIdle() {
     ctl.setConfig(cfg);
@@ -263,7 +263,7 @@ TEST(ControllerHoming, TurnsTowardsTheMaskSideAndArrivesWithinArriveDistance) {
     const Observation frame = maskFrame(c.u0, c.u1, c.depth);
     r.objects = perception::perceive(frame);
     ASSERT_EQ(r.objects.size(), 1u);
-    const ControlStep s = r.ctl.next({r.world.pose, &frame, &r.objects, &r.map});
+    const ControlStep s = r.ctl.next({r.world.pose, &frame, &r.objects, &r.map, r.actions});
     EXPECT_EQ(s.action, c.expected) << "mask columns " << c.u0 << ".." << c.u1;
     EXPECT_EQ(s.cause, FoundCause::Arrived);  // a FOUND here must be an arrival
     EXPECT_EQ(r.ctl.phase(), c.expected == Action::Found ? Phase::LookAround : Phase::Home);
@@ -490,4 +490,91 @@ TEST(ControllerFrontierWalk, ConsecutiveBumpsEndItAndOnlyConsecutiveOnes) {
   for (int i = 0; i < r.cfg.maxBumps; ++i) EXPECT_EQ(r.act(), Action::MoveForward) << i;
   EXPECT_EQ(r.act(), Action::TurnLeft);  // the look-around that ends the walk
   EXPECT_EQ(r.ctl.phase(), Phase::LookAround);
+}
+
+namespace {
+// A 64×64 depth frame, 90° HFOV: something at `depth` across the whole view.
+Observation depthWall(float depth) {
+  Observation obs;
+  obs.intrinsics = Intrinsics::fromHfov(64, 64, deg2rad(90.0));
+  obs.depth.assign(64 * 64, depth);
+  return obs;
+}
+}  // namespace
+
+TEST(ControllerDepthStop, AWithheldStepIsABumpThatMovedNothing) {
+  const ActionSpace a;
+  const ControllerConfig defaults;
+  const double nearD = 0.5 * (defaults.arriveDistance + defaults.contactDistance);
+  const double farD = defaults.contactDistance + 0.5;
+  for (const bool on : {false, true})
+    for (const double d : {nearD, farD}) {
+      Rig r;
+      r.cfg.depthStop = on;
+      r.chain({{0, 0}});
+      r.target({0, -d}, {0});
+      r.visible = true;
+      // Something 0.3 m ahead across the whole view; the world itself has no wall.
+      r.world.obs = depthWall(float(0.85 * (a.agentRadius + a.forwardStep)));
+      r.start(Pose2(0, 0, 0));
+      const ControlStep s = r.step();
+      if (!on) {
+        EXPECT_EQ(s.action, Action::MoveForward);  // the paper's controller steps into it
+        EXPECT_EQ(r.ctl.depthStops(), 0);
+      } else if (d == nearD) {
+        // Centred and within contact distance: arrived, as on a bump, without the step.
+        EXPECT_EQ(s.action, Action::Found);
+        EXPECT_EQ(s.reason, "arrived (contact)");
+        EXPECT_EQ(r.ctl.depthStops(), 1);
+      } else {
+        // maxBumps withheld steps in a row are a stall: the recovery's first turn, at once.
+        EXPECT_TRUE(s.action == Action::TurnLeft || s.action == Action::TurnRight);
+        EXPECT_EQ(r.ctl.phase(), Phase::Recover);
+        EXPECT_EQ(r.ctl.depthStops(), defaults.maxBumps);
+        EXPECT_NEAR(r.world.pose.z(), 0.0, 1e-12);
+      }
+    }
+}
+
+TEST(ControllerDepthStop, WhatWasSeenFartherStopsTheStepThatWouldHitIt) {
+  const ActionSpace a;
+  Rig r;
+  r.cfg.depthStop = true;
+  r.chain({{0, 0}});
+  r.target({0, -2.0}, {0});  // ahead within homing range, in view: homing
+  r.visible = true;
+  // 0.5 m ahead in every frame the rig shows, as a wall the body never reaches would look.
+  r.world.obs = depthWall(0.5f);
+  r.start(Pose2(0, 0, 0));
+  EXPECT_EQ(r.step().action, Action::MoveForward);  // 0.5 m is beyond the swept 0.35 m
+  // The first frame's returns, carried one step, now lie 0.25 m ahead: a stall, no step.
+  const ControlStep s = r.step();
+  EXPECT_TRUE(s.action == Action::TurnLeft || s.action == Action::TurnRight);
+  EXPECT_EQ(r.ctl.phase(), Phase::Recover);
+  EXPECT_NEAR(r.world.pose.z(), -a.forwardStep, 1e-12);
+  // After the stall the recovery's forward steps go through (the bump sensor decides).
+  const std::string rec = r.run(r.cfg.recoverTurns - 1 + r.cfg.recoverSteps);
+  EXPECT_EQ(rec.substr(rec.size() - std::size_t(r.cfg.recoverSteps)),
+            rep(r.cfg.recoverSteps, 'F'));
+}
+
+TEST(ControllerDepthStop, TheRecoveryTurnsAwayFromTheSideThatShowedMore) {
+  for (const bool leftBlocked : {true, false}) {
+    Rig r;
+    r.cfg.depthStop = true;
+      r.chain({{0, 0}});
+    r.target({0, -2.0}, {0});
+    r.visible = true;
+    // Blocked ahead, and a wall on one side only (columns of that half at 0.3 m).
+    Observation obs = depthWall(0.0f);
+    for (int v = 0; v < 64; ++v)
+      for (int u = 0; u < 64; ++u) {
+        const bool left = u < 32;
+        if (left == leftBlocked || (u >= 28 && u < 36)) obs.depth[std::size_t(v) * 64 + u] = 0.3f;
+      }
+    r.world.obs = obs;
+    r.start(Pose2(0, 0, 0));
+    const ControlStep s = r.step();
+    EXPECT_EQ(s.action, leftBlocked ? Action::TurnRight : Action::TurnLeft) << leftBlocked;
+  }
 }

@@ -69,7 +69,7 @@ class Controller : public ::testing::Test {
   control::ControlStep runMacro(int limit, const map::TopologicalMap* m = nullptr) {
     for (int i = 0; i < limit; ++i) {
       control::ControlInput in{estimate(), &sim_->observation(), &objects_,
-                               m ? m : &builder_.map()};
+                               m ? m : &builder_.map(), sim_->config().actions()};
       const control::ControlStep s = controller_.next(in);
       if (s.action == Action::Found) return s;
       act(s.action);
@@ -81,7 +81,8 @@ class Controller : public ::testing::Test {
   /// Finishes the episode-start look-around.
   void lookAround() {
     while (controller_.phase() == control::Phase::LookAround) {
-      control::ControlInput in{estimate(), &sim_->observation(), &objects_, &builder_.map()};
+      control::ControlInput in{estimate(), &sim_->observation(), &objects_, &builder_.map(),
+                               sim_->config().actions()};
       act(controller_.next(in).action);
     }
   }
