@@ -217,7 +217,7 @@ class Controller {
   bool withheld_ = false;  ///< lastAction_ is a forward step the depth stop withheld
   int disarmed_ = 0;       ///< clean forward steps still to go before the depth stop acts again
   int depthStops_ = 0;
-  std::vector<Vec2> walk_;             ///< frontier walk waypoints; empty: a random walk
+  std::vector<Vec2> walk_;  ///< frontier walk waypoints; empty: a random walk
   std::vector<Vec2> triedFrontiers_;
   std::vector<Action> script_;  ///< a retrace's actions
   std::size_t scriptNext_ = 0;

@@ -554,15 +554,14 @@ TEST(ControllerDepthStop, WhatWasSeenFartherStopsTheStepThatWouldHitIt) {
   EXPECT_NEAR(r.world.pose.z(), -a.forwardStep, 1e-12);
   // After the stall the recovery's forward steps go through (the bump sensor decides).
   const std::string rec = r.run(r.cfg.recoverTurns - 1 + r.cfg.recoverSteps);
-  EXPECT_EQ(rec.substr(rec.size() - std::size_t(r.cfg.recoverSteps)),
-            rep(r.cfg.recoverSteps, 'F'));
+  EXPECT_EQ(rec.substr(rec.size() - std::size_t(r.cfg.recoverSteps)), rep(r.cfg.recoverSteps, 'F'));
 }
 
 TEST(ControllerDepthStop, TheRecoveryTurnsAwayFromTheSideThatShowedMore) {
   for (const bool leftBlocked : {true, false}) {
     Rig r;
     r.cfg.depthStop = true;
-      r.chain({{0, 0}});
+    r.chain({{0, 0}});
     r.target({0, -2.0}, {0});
     r.visible = true;
     // Blocked ahead, and a wall on one side only (columns of that half at 0.3 m).

@@ -68,8 +68,8 @@ class Controller : public ::testing::Test {
   /// Runs the controller until its FOUND (or `limit` steps); returns the FOUND.
   control::ControlStep runMacro(int limit, const map::TopologicalMap* m = nullptr) {
     for (int i = 0; i < limit; ++i) {
-      control::ControlInput in{estimate(), &sim_->observation(), &objects_,
-                               m ? m : &builder_.map(), sim_->config().actions()};
+      control::ControlInput in{estimate(), &sim_->observation(), &objects_, m ? m : &builder_.map(),
+                               sim_->config().actions()};
       const control::ControlStep s = controller_.next(in);
       if (s.action == Action::Found) return s;
       act(s.action);
