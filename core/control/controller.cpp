@@ -205,53 +205,51 @@ bool Controller::bumpedLast(const ControlInput& in) const {
 
 ControlStep Controller::phaseStep(const ControlInput& in) {
   ControlStep s;
-  {
-    if ((phase_ == Phase::Route || phase_ == Phase::Search) && targetInView(in)) {
+  if ((phase_ == Phase::Route || phase_ == Phase::Search) && targetInView(in)) {
+    const auto* seen = targetInView(in);
+    if (phase_ == Phase::Search || cameraDistance(seen->point) <= config_.homingRange) {
+      phase_ = Phase::Home;
+      sinceProgress_ = 0;
+      bestDistance_ = kInf;
+    }
+  }
+  switch (phase_) {
+    case Phase::Idle:
+      TOPONAV_ASSERT_MSG(false, "Controller::next while idle: start a macro or explore");
+      break;
+    case Phase::LookAround:
+      if (--counter_ <= 0) phase_ = Phase::Idle;
+      s = {Action::TurnLeft};
+      break;
+    case Phase::Explore:
+      s = exploreStep(in);
+      break;
+    case Phase::Route:
+      s = routeStep(in);
+      break;
+    case Phase::Search:
+      s = searchStep(in);
+      break;
+    case Phase::Home: {
       const auto* seen = targetInView(in);
-      if (phase_ == Phase::Search || cameraDistance(seen->point) <= config_.homingRange) {
-        phase_ = Phase::Home;
-        sinceProgress_ = 0;
-        bestDistance_ = kInf;
-      }
-    }
-    switch (phase_) {
-      case Phase::Idle:
-        TOPONAV_ASSERT_MSG(false, "Controller::next while idle: start a macro or explore");
-        break;
-      case Phase::LookAround:
-        if (--counter_ <= 0) phase_ = Phase::Idle;
-        s = {Action::TurnLeft};
-        break;
-      case Phase::Explore:
-        s = exploreStep(in);
-        break;
-      case Phase::Route:
+      if (seen) {
+        s = homeStep(in, *seen);
+      } else if (++lostSteps_ > config_.lostPatience) {
+        phase_ = Phase::Route;  // lost it: route again from here
+        path_.clear();
+        lostSteps_ = 0;
         s = routeStep(in);
-        break;
-      case Phase::Search:
-        s = searchStep(in);
-        break;
-      case Phase::Home: {
-        const auto* seen = targetInView(in);
-        if (seen) {
-          s = homeStep(in, *seen);
-        } else if (++lostSteps_ > config_.lostPatience) {
-          phase_ = Phase::Route;  // lost it: route again from here
-          path_.clear();
-          lostSteps_ = 0;
-          s = routeStep(in);
-        } else {
-          s = homeBlind(in);
-        }
-        break;
+      } else {
+        s = homeBlind(in);
       }
-      case Phase::Recover:
-        s = recoverStep(in);
-        break;
-      case Phase::Retrace:
-        s = scriptNext_ < script_.size() ? ControlStep{script_[scriptNext_++]} : endWalk();
-        break;
+      break;
     }
+    case Phase::Recover:
+      s = recoverStep(in);
+      break;
+    case Phase::Retrace:
+      s = scriptNext_ < script_.size() ? ControlStep{script_[scriptNext_++]} : endWalk();
+      break;
   }
   return s;
 }
