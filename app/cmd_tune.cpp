@@ -1,5 +1,6 @@
 // toponav tune: searches the estimator's noise and gate parameters for the lowest median position
 // RMSE subject to filter consistency, on seeded or session runs (core/experiment/noise_search.h).
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -26,13 +27,14 @@ namespace fs = std::filesystem;
 namespace {
 
 struct TuneOpts : EpisodeSetup {
-  std::string condition = "full", session, seeds = "1000..1004", params, out, scenes, tasks;
-  int evaluations = 30;
+  std::string condition = "full", session, seeds = "1000..1004", params, out, scenes, tasks,
+              validateSeeds;
+  int evaluations = 30, validateTop = 3;
   double minNeesShare = 0.7;
 };
 
-/// "A..B" (inclusive) → the seeds; LoadError naming --seeds.
-std::vector<std::uint64_t> parseSeeds(const std::string& s) {
+/// "A..B" (inclusive) → the seeds; LoadError naming `flag`.
+std::vector<std::uint64_t> parseSeeds(const std::string& s, const std::string& flag) {
   const auto dots = s.find("..");
   try {
     if (dots == std::string::npos) throw std::invalid_argument("no ..");
@@ -46,8 +48,7 @@ std::vector<std::uint64_t> parseSeeds(const std::string& s) {
     for (unsigned long long k = lo; k <= hi; ++k) out.push_back(k);
     return out;
   } catch (const std::exception&) {
-    throw LoadError("", "--seeds",
-                    "expected A..B with A <= B (at most 10000 seeds), got '" + s + "'");
+    throw LoadError("", flag, "expected A..B with A <= B (at most 10000 seeds), got '" + s + "'");
   }
 }
 
@@ -61,10 +62,14 @@ std::vector<std::string> split(const std::string& s) {
 
 /// trials.csv and trials.md: every trial's values, RMSE, NEES share and objective (best in bold).
 /// Over several cells, each cell's RMSE and share follow, headed by its label.
-void writeTrials(const std::string& out, const std::vector<experiment::TuneParam>& params,
-                 const experiment::SearchResult& result, const std::vector<std::string>& cells) {
-  std::ofstream csv(fs::path(out) / "trials.csv");
-  std::ofstream md(fs::path(out) / "trials.md");
+/// `file` is the table's base name; `index` maps a row to its trial number (identity if empty);
+/// `bold` is the row set in bold.
+void writeTrials(const std::string& out, const std::string& file,
+                 const std::vector<experiment::TuneParam>& params,
+                 const std::vector<experiment::Trial>& trials, const std::vector<int>& index,
+                 int bold, const std::vector<std::string>& cells) {
+  std::ofstream csv(fs::path(out) / (file + ".csv"));
+  std::ofstream md(fs::path(out) / (file + ".md"));
   csv << "trial";
   md << "| trial |";
   for (const auto& p : params) {
@@ -81,12 +86,11 @@ void writeTrials(const std::string& out, const std::vector<experiment::TuneParam
   md << "\n|---:|";
   for (std::size_t i = 0; i < params.size() + 3 + cells.size(); ++i) md << "---:|";
   md << '\n';
-  for (std::size_t k = 0; k < result.trials.size(); ++k) {
-    const auto& t = result.trials[k];
-    csv << k + 1;
-    md << "| "
-       << (int(k) == result.best ? "**" + std::to_string(k + 1) + "**" : std::to_string(k + 1))
-       << " |";
+  for (std::size_t k = 0; k < trials.size(); ++k) {
+    const auto& t = trials[k];
+    const std::string n = std::to_string((index.empty() ? int(k) : index[k]) + 1);
+    csv << n;
+    md << "| " << (int(k) == bold ? "**" + n + "**" : n) << " |";
     for (double v : t.values) {
       csv << ',' << v;
       md << ' ' << std::setprecision(4) << v << " |";
@@ -128,7 +132,7 @@ int runTune(const TuneOpts& o, CLI::App* sub) {
     const auto tasks = o.tasks.empty() ? std::vector<std::string>{o.task} : split(o.tasks);
     if (scenes.empty()) throw LoadError("", "--scenes", "name at least one home");
     if (tasks.empty()) throw LoadError("", "--tasks", "name at least one task");
-    seeds = parseSeeds(o.seeds);
+    seeds = parseSeeds(o.seeds, "--seeds");
     for (const std::string& scene : scenes)
       for (const std::string& task : tasks) {
         EpisodeSetup e = o;
@@ -152,33 +156,62 @@ int runTune(const TuneOpts& o, CLI::App* sub) {
   experiment::SearchConfig sc;
   sc.maxEvaluations = o.evaluations;
   sc.minNeesShare = o.minNeesShare;
+  session::ValidationPlan vp;
+  if (!o.validateSeeds.empty()) vp.seeds = parseSeeds(o.validateSeeds, "--validate-seeds");
+  vp.top = o.validateTop;
+  for (std::uint64_t v : vp.seeds)
+    if (std::find(seeds.begin(), seeds.end(), v) != seeds.end())
+      throw LoadError("", "--validate-seeds",
+                      "seed " + std::to_string(v) + " is also a tuning seed; validate on others");
+  // The validation re-measures at most top + 1 trials, each on its own seeds.
+  const double perTrial = double(vp.seeds.size()) / double(seeds.size());
+  const double work = o.evaluations + (vp.seeds.empty() ? 0.0 : (o.validateTop + 1) * perTrial);
   const auto t0 = SteadyClock::now();
-  const session::SessionTune tune =
-      session::tuneCells(cells, seeds, split(o.params), sc, [&](const experiment::Trial& t, int k) {
-        const double s = secondsSince(t0);
-        std::cerr << "tune " << (k + 1) << "/" << o.evaluations << std::fixed
-                  << std::setprecision(3) << "  pos RMSE " << t.measured.posRmse
-                  << " m  NEES in band " << std::setprecision(0) << 100 * t.measured.neesShare
-                  << " %" << (labels.empty() ? "" : " (lowest cell)")
-                  << (t.feasible ? "" : " (below the floor)") << "  ETA "
-                  << duration(s / (k + 1) * (o.evaluations - k - 1)) << "\n";
-      });
+  auto line = [&](const char* what, const experiment::Trial& t, int k, int of, double done) {
+    const double s = secondsSince(t0);
+    std::cerr << what << ' ' << (k + 1) << "/" << of << std::fixed << std::setprecision(3)
+              << "  pos RMSE " << t.measured.posRmse << " m  NEES in band " << std::setprecision(0)
+              << 100 * t.measured.neesShare << " %" << (labels.empty() ? "" : " (lowest cell)")
+              << (t.feasible ? "" : " (below the floor)") << "  ETA "
+              << duration(s / done * std::max(0.0, work - done)) << "\n";
+  };
+  vp.progress = [&](const experiment::Trial& t, int k) {
+    line("validate", t, k, o.validateTop + 1, o.evaluations + (k + 1) * perTrial);
+  };
+  const session::SessionTune tune = session::tuneCells(
+      cells, seeds, split(o.params), sc,
+      [&](const experiment::Trial& t, int k) { line("tune", t, k, o.evaluations, k + 1.0); }, {},
+      vp);
   const auto& result = tune.search;
   const auto& params = tune.params;
   const auto& x0 = tune.start;
-  const experiment::Trial& best = result.trials[result.best];
+  const bool validated = tune.validation.best >= 0;
+  const experiment::Trial& best =
+      validated ? tune.validation.measured[tune.validation.best] : result.trials[tune.chosen];
 
-  writeTrials(o.out, params, result, labels);
+  writeTrials(o.out, "trials", params, result.trials, {}, tune.chosen, labels);
+  if (validated)
+    writeTrials(o.out, "validation", params, tune.validation.measured, tune.validation.trials,
+                tune.validation.best, labels);
   // The best values as a session: the input session (or one made from the options) with them.
   session::Session tuned = tune.tuned;
   const std::string tunedFile = (fs::path(o.out) / "tuned_session.json").string();
   if (!ls.file.empty()) tuned = session::rebaseSession(tuned, ls.file, tunedFile);
   session::saveSession(tuned, tunedFile);
-  std::cout << "best of " << result.trials.size() << " trials: trial " << (result.best + 1)
-            << ", pos RMSE " << best.measured.posRmse << " m, NEES in band "
-            << 100 * best.measured.neesShare
-            << " % (start: " << result.trials.front().measured.posRmse << " m, "
-            << 100 * result.trials.front().measured.neesShare << " %)"
+  // The start as measured where `best` was: on the validation seeds if it was re-measured there.
+  const auto& vt = tune.validation.trials;
+  const auto at0 = std::find(vt.begin(), vt.end(), 0);
+  const experiment::Trial& start = validated && at0 != vt.end()
+                                       ? tune.validation.measured[at0 - vt.begin()]
+                                       : result.trials.front();
+  std::cout << "best of " << result.trials.size() << " trials"
+            << (validated ? " after validating " + std::to_string(tune.validation.trials.size()) +
+                                " on " + std::to_string(vp.seeds.size()) + " seeds of their own"
+                          : std::string())
+            << ": trial " << (tune.chosen + 1) << ", pos RMSE " << best.measured.posRmse
+            << " m, NEES in band " << 100 * best.measured.neesShare
+            << " % (start: " << start.measured.posRmse << " m, " << 100 * start.measured.neesShare
+            << " %)"
             << (labels.empty() ? "" : "; RMSE: geometric mean of the cells, NEES: lowest cell")
             << "\n";
   for (std::size_t c = 0; c < labels.size(); ++c)
@@ -186,7 +219,8 @@ int runTune(const TuneOpts& o, CLI::App* sub) {
               << " m, NEES in band " << 100 * best.measured.cellShare[c] << " %\n";
   for (std::size_t i = 0; i < params.size(); ++i)
     std::cout << "  " << params[i].path << " = " << best.values[i] << " (was " << x0[i] << ")\n";
-  std::cout << "wrote " << o.out << "/trials.csv, trials.md, tuned_session.json\n";
+  std::cout << "wrote " << o.out << "/trials.csv, trials.md, "
+            << (validated ? "validation.csv, validation.md, " : "") << "tuned_session.json\n";
   return 0;
 }
 
@@ -216,6 +250,12 @@ Command addTune(CLI::App& app) {
                       choiceText(experiment::tunablePaths()))
       ->required();
   addRanged(sub, "--evaluations", o->evaluations, "trials (each runs every seed)", 1, 10000);
+  sub->add_option("--validate-seeds", o->validateSeeds,
+                  "re-measure the best trials on these seeds A..B (not tuning seeds) and return "
+                  "the best there");
+  addRanged(sub, "--validate-top", o->validateTop,
+            "with --validate-seeds: the lowest-objective trials to re-measure (the start joins)", 1,
+            1000);
   addRanged(sub, "--min-nees-share", o->minNeesShare,
             "consistency floor: median share of steps with NEES in the chi2 95 % band", 0.0, 1.0);
   sub->add_option("--out", o->out, "output directory")->required();

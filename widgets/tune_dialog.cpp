@@ -166,19 +166,19 @@ void TuneDialog::finish() {
     return;
   }
   result_ = pending_;
-  if (!result_ || result_->search.best < 0) {
+  if (!result_ || result_->chosen < 0) {
     status_->setText(tr("Cancelled before the first trial ended."));
     emit tuningFinished();
     return;
   }
   const auto& r = *result_;
-  const auto& best = r.search.trials[r.search.best];
+  const auto& best = r.search.trials[r.chosen];
   const auto& first = r.search.trials.front();
   QString text = tr("%1 trials%2. Best: trial %3, position RMSE %4 m (start %5), NEES in band "
                     "%6 % (start %7 %).")
                      .arg(r.search.trials.size())
                      .arg(r.cancelled ? tr(" (cancelled)") : QString())
-                     .arg(r.search.best + 1)
+                     .arg(r.chosen + 1)
                      .arg(best.measured.posRmse, 0, 'f', 3)
                      .arg(first.measured.posRmse, 0, 'f', 3)
                      .arg(100 * best.measured.neesShare, 0, 'f', 0)
@@ -196,7 +196,7 @@ void TuneDialog::finish() {
 }
 
 Tuning TuneDialog::tunedTuning() const {
-  if (!result_ || result_->search.best < 0) return current_;
+  if (!result_ || result_->chosen < 0) return current_;
   Tuning t = result_->best;  // the estimator searched; the actuation is the world's, kept
   t.actuation = current_.actuation;
   return t;

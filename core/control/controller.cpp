@@ -166,11 +166,9 @@ ControlStep Controller::next(const ControlInput& in) {
                        phase_ == Phase::Recover;
   if (config_.depthStop) {
     // What the last command did: a bumped step moved nothing (nor did a FOUND).
-    const bool moved = lastAction_ != Action::Found &&
-                       !(lastAction_ == Action::MoveForward && in.observation->collided);
-    if (moved) near_.moved(in.actions.motion(lastAction_));
-    if (lastAction_ == Action::MoveForward && !in.observation->collided && disarmed_ > 0)
-      --disarmed_;
+    const bool bumped = lastAction_ == Action::MoveForward && in.observation->collided;
+    if (lastAction_ != Action::Found && !bumped) near_.moved(in.actions.motion(lastAction_));
+    if (lastAction_ == Action::MoveForward && !bumped && disarmed_ > 0) --disarmed_;
     near_.add(*in.observation, in.actions, config_.stopHeightMin, config_.stopMemory);
   }
   ControlStep s;

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <unordered_set>
 
+#include "core/perception/perception.h"
+
 namespace toponav::control {
 
 void NearObstacles::moved(const Pose2& motion) {
@@ -21,9 +23,11 @@ void NearObstacles::add(const Observation& obs, const ActionSpace& actions, doub
       for (int u = 0; u < k.width; u += stride) {
         const float z = obs.depth[static_cast<std::size_t>(v) * k.width + u];
         if (!(z > 0.0f) || z > keep) continue;
-        const double height = actions.cameraHeight - (v - k.cy) / k.fy * z;
+        double c[3];  // camera frame: x right, y down, z ahead
+        perception::backProject(k, u, v, z, c);
+        const double height = actions.cameraHeight - c[1];
         if (height < minHeight || height > actions.agentHeight) continue;
-        points_.push_back({(u - k.cx) / k.fx * z, -double(z)});
+        points_.push_back({c[0], -c[2]});
       }
   }
   // One point per 5 cm cell, the newest first (it carries the least dead-reckoning error).

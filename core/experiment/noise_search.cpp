@@ -61,10 +61,7 @@ double objective(unsigned n, const double* x, double*, void* data) {
     t.values.push_back(std::clamp(std::exp(x[i]), p.lo, p.hi));
   }
   t.measured = (*c.evaluate)(t.values);
-  const double shortfall = std::max(0.0, c.config->minNeesShare - t.measured.neesShare);
-  t.feasible = shortfall == 0.0;
-  t.objective = t.measured.posRmse + c.config->penalty * shortfall;
-  if (!std::isfinite(t.objective)) t.objective = 1e12;
+  t.objective = objectiveOf(t.measured, *c.config, &t.feasible);
   SearchResult& r = *c.result;
   r.trials.push_back(t);
   const int k = static_cast<int>(r.trials.size()) - 1;
@@ -74,6 +71,13 @@ double objective(unsigned n, const double* x, double*, void* data) {
 }
 
 }  // namespace
+
+double objectiveOf(const Measured& m, const SearchConfig& config, bool* feasible) {
+  const double shortfall = std::max(0.0, config.minNeesShare - m.neesShare);
+  if (feasible) *feasible = shortfall == 0.0;
+  const double f = m.posRmse + config.penalty * shortfall;
+  return std::isfinite(f) ? f : 1e12;
+}
 
 std::optional<Range> tuningFieldRange(const std::string& path) {
   static const std::vector<NumericField> fields = numericFields(LiveTuning{});
@@ -169,6 +173,40 @@ SearchResult searchNoise(const std::vector<TuneParam>& params, const std::vector
   nlopt_optimize(opt, x.data(), &f);  // stopping at maxeval or xtol is the normal end
   nlopt_destroy(opt);
   return result;
+}
+
+Validation validateTrials(const SearchResult& result, int top,
+                          const std::function<Measured(const std::vector<double>&)>& evaluate,
+                          const SearchConfig& config,
+                          const std::function<void(const Trial&, int index)>& progress) {
+  Validation v;
+  if (result.trials.empty()) return v;
+  std::vector<int> order(result.trials.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return result.trials[a].objective < result.trials[b].objective;
+  });
+  auto taken = [&](int k) {
+    return std::any_of(v.trials.begin(), v.trials.end(),
+                       [&](int j) { return result.trials[j].values == result.trials[k].values; });
+  };
+  for (int k : order) {
+    if (static_cast<int>(v.trials.size()) >= std::max(0, top)) break;
+    if (!taken(k)) v.trials.push_back(k);
+  }
+  if (!taken(0)) v.trials.push_back(0);  // the start always competes: tuning must not lose to it
+  for (std::size_t i = 0; i < v.trials.size(); ++i) {
+    if (config.cancelled && config.cancelled()) break;
+    Trial t;
+    t.values = result.trials[v.trials[i]].values;
+    t.measured = evaluate(t.values);
+    t.objective = objectiveOf(t.measured, config, &t.feasible);
+    v.measured.push_back(t);
+    if (v.best < 0 || t.objective < v.measured[v.best].objective) v.best = static_cast<int>(i);
+    if (progress) progress(t, static_cast<int>(i));
+  }
+  v.trials.resize(v.measured.size());
+  return v;
 }
 
 }  // namespace toponav::experiment

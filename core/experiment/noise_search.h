@@ -50,6 +50,29 @@ struct SearchResult {
   int best = -1;              ///< index of the lowest objective
 };
 
+/// The search's objective of `m`: RMSE plus `penalty` per unit share below the floor (1e12 if
+/// not finite); `feasible` (optional) says whether the floor holds.
+double objectiveOf(const Measured& m, const SearchConfig& config, bool* feasible = nullptr);
+
+/// Validation (ours): the lowest objective on the tuning seeds is the best of many noisy
+/// measurements, so it flatters its trial, and a trial on the floor's edge there may lie below
+/// it on other seeds. The `top` lowest-objective trials (distinct values) and the start (trial 1)
+/// are measured again on seeds of their own; the lowest objective there is the answer.
+struct Validation {
+  std::vector<int> trials;      ///< indices into SearchResult::trials, best tuning objective first
+  std::vector<Trial> measured;  ///< the same trials measured on the validation seeds
+  int best = -1;                ///< index into `trials` / `measured` of the lowest objective
+  int bestTrial() const { return best < 0 ? -1 : trials[best]; }
+};
+
+/// Runs the validation of `result` with `evaluate` (the validation seeds' measure). `progress`
+/// sees each candidate as it is measured (index into Validation::trials). Stops early when
+/// `config.cancelled` says so; the best is then among those measured.
+Validation validateTrials(const SearchResult& result, int top,
+                          const std::function<Measured(const std::vector<double>&)>& evaluate,
+                          const SearchConfig& config,
+                          const std::function<void(const Trial&, int index)>& progress = {});
+
 /// A number field of LiveTuning by its dotted path; LoadError(where, path) naming the tunable
 /// fields if it is not one.
 double tuningValue(const LiveTuning& t, const std::string& path, const std::string& where = {});

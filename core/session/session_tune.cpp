@@ -49,12 +49,16 @@ SessionTune tuneCells(const std::vector<LoadedSession>& cells,
                       const std::vector<std::uint64_t>& seeds,
                       const std::vector<std::string>& specs, const experiment::SearchConfig& config,
                       const std::function<void(const experiment::Trial&, int)>& progress,
-                      const std::function<bool()>& cancelled) {
+                      const std::function<bool()>& cancelled, const ValidationPlan& validation) {
   if (cells.empty()) throw LoadError("", "cells", "name at least one home and task to tune on");
   const LoadedSession& first = cells.front();
   if (first.session.runner.condition == localization::PoseCondition::GtPose)
     throw LoadError(first.file, "runner.condition", "gt-pose has no estimator to tune");
   if (seeds.empty()) throw LoadError(first.file, "seeds", "name at least one episode seed");
+  for (std::uint64_t v : validation.seeds)
+    if (std::find(seeds.begin(), seeds.end(), v) != seeds.end())
+      throw LoadError(first.file, "validation seeds",
+                      "seed " + std::to_string(v) + " is also a tuning seed; validate on others");
   SessionTune out;
   const experiment::LiveTuning start = estimatorOf(first.session.runner);
   const auto paths = experiment::tunablePaths();
@@ -89,7 +93,7 @@ SessionTune tuneCells(const std::vector<LoadedSession>& cells,
       t = experiment::withTuningValue(t, out.params[i].path, v[i]);
     return t;
   };
-  auto evaluate = [&](const std::vector<double>& v) {
+  auto measureOn = [&](const std::vector<std::uint64_t>& on, const std::vector<double>& v) {
     experiment::Measured m;
     double logSum = 0;
     for (const Cell& c : runs) {
@@ -98,7 +102,7 @@ SessionTune tuneCells(const std::vector<LoadedSession>& cells,
       experiment::EpisodeRunner runner(*c.sim, rc);
       auto policy = makePolicy(c.policyPath, runner);
       std::vector<double> rmse, share;
-      for (std::uint64_t seed : seeds) {
+      for (std::uint64_t seed : on) {
         const experiment::EpisodeRecord r = runner.run(seed, *policy);
         rmse.push_back(r.posRmse);
         share.push_back(std::max(0.0, r.neesInBand));
@@ -114,10 +118,20 @@ SessionTune tuneCells(const std::vector<LoadedSession>& cells,
   };
   experiment::SearchConfig sc = config;
   sc.cancelled = cancelled;
-  out.search = experiment::searchNoise(out.params, out.start, evaluate, sc, progress);
+  out.search = experiment::searchNoise(
+      out.params, out.start, [&](const std::vector<double>& v) { return measureOn(seeds, v); }, sc,
+      progress);
+  out.chosen = out.search.best;
+  if (!validation.seeds.empty() && out.search.best >= 0 && !(cancelled && cancelled())) {
+    out.validation = experiment::validateTrials(
+        out.search, validation.top,
+        [&](const std::vector<double>& v) { return measureOn(validation.seeds, v); }, sc,
+        validation.progress);
+    if (out.validation.best >= 0) out.chosen = out.validation.bestTrial();
+  }
   out.cancelled = cancelled && cancelled();
-  if (out.search.best < 0) return out;  // cancelled before the first trial ended
-  out.best = tuningAt(out.search.trials[out.search.best].values);
+  if (out.chosen < 0) return out;  // cancelled before the first trial ended
+  out.best = tuningAt(out.search.trials[out.chosen].values);
   out.tuned = first.session;
   setEstimator(out.tuned.runner, out.best);
   out.tuned.recording.clear();

@@ -17,13 +17,23 @@ namespace toponav::session {
 experiment::LiveTuning estimatorOf(const experiment::RunnerConfig& rc);
 void setEstimator(experiment::RunnerConfig& rc, const experiment::LiveTuning& t);
 
+/// Seeds of their own on which the search's best trials are measured again
+/// (experiment::validateTrials); none: the tuning seeds' best is the answer.
+struct ValidationPlan {
+  std::vector<std::uint64_t> seeds;  ///< must not overlap the tuning seeds
+  int top = 3;                       ///< lowest-objective trials to re-measure (the start joins)
+  std::function<void(const experiment::Trial&, int index)> progress;  ///< per re-measured trial
+};
+
 struct SessionTune {
   std::vector<experiment::TuneParam> params;
-  std::vector<double> start;        ///< the session's values, in params order
-  experiment::SearchResult search;  ///< every trial; search.best indexes the best
-  experiment::LiveTuning best;      ///< the session's estimator with the best values
-  Session tuned;                    ///< the session with `best` as its estimator
-  bool cancelled = false;           ///< stopped early; `best` is the best so far
+  std::vector<double> start;          ///< the session's values, in params order
+  experiment::SearchResult search;    ///< every trial; search.best indexes the tuning seeds' best
+  experiment::Validation validation;  ///< empty without validation seeds
+  int chosen = -1;                    ///< the trial returned: validation's best, else search.best
+  experiment::LiveTuning best;        ///< the session's estimator with the chosen values
+  Session tuned;                      ///< the session with `best` as its estimator
+  bool cancelled = false;             ///< stopped early; `best` is the best so far
 };
 
 /// Tunes the fields `specs` ("ekf.forwardSd" or "ekf.forwardSd=LO:HI") of `ls`'s estimator on
@@ -38,11 +48,13 @@ SessionTune tuneSession(
 /// The same search over several cells (e.g. homes × tasks), each run on every seed; one set of
 /// values must serve them all (experiment::Measured says how the cells combine). The cells must
 /// share one condition and estimator: LoadError naming the cell that differs. The tuned session
-/// is the first cell's.
+/// is the first cell's. With validation seeds (LoadError if they overlap `seeds`), the chosen
+/// trial is the validation's best.
 SessionTune tuneCells(const std::vector<LoadedSession>& cells,
                       const std::vector<std::uint64_t>& seeds,
                       const std::vector<std::string>& specs, const experiment::SearchConfig& config,
                       const std::function<void(const experiment::Trial&, int index)>& progress = {},
-                      const std::function<bool()>& cancelled = {});
+                      const std::function<bool()>& cancelled = {},
+                      const ValidationPlan& validation = {});
 
 }  // namespace toponav::session

@@ -347,6 +347,30 @@ TEST(Cli, TuneWritesTrialsAndASessionWithTheBestValues) {
             "trial,ekf.forwardSd,pos_rmse,nees_in_band,feasible,objective,"
             "pos_rmse[2BedroomApartment/1],nees_in_band[2BedroomApartment/1],"
             "pos_rmse[2BedroomApartment/2-immediate],nees_in_band[2BedroomApartment/2-immediate]");
+  // Validation: the best trials and the start re-measured on seeds of their own.
+  const fs::path val = out / "validated";
+  const Result validated =
+      run(kCli +
+          " tune --condition full --seeds 1000..1000 --validate-seeds 1001..1002"
+          " --validate-top 1 --params ekf.forwardSd --evaluations 2 --size 64"
+          " --budget 100 --out " +
+          val.string());
+  ASSERT_EQ(validated.code, 0) << validated.out;
+  EXPECT_NE(validated.out.find("validate 1/2"), std::string::npos) << validated.out;
+  EXPECT_NE(validated.out.find("on 2 seeds of their own"), std::string::npos) << validated.out;
+  std::ifstream valCsv(val / "validation.csv");
+  std::getline(valCsv, header);
+  EXPECT_EQ(header, "trial,ekf.forwardSd,pos_rmse,nees_in_band,feasible,objective");
+  int valRows = 0;
+  while (std::getline(valCsv, line)) ++valRows;
+  EXPECT_GE(valRows, 1);
+  EXPECT_LE(valRows, 2);
+  const Result overlap = run(kCli +
+                             " tune --condition full --seeds 1000..1001 --validate-seeds 1001..1002"
+                             " --params ekf.forwardSd --out " +
+                             val.string());
+  EXPECT_NE(overlap.code, 0);
+  EXPECT_NE(overlap.out.find("--validate-seeds"), std::string::npos) << overlap.out;
   fs::remove_all(out);
 }
 

@@ -82,3 +82,65 @@ TEST(NoiseSearch, ParametersAreNamedFieldsWithBounds) {
   EXPECT_NE(message("ekf.forwardSd=0.1").find("PATH=LO:HI"), std::string::npos);
   EXPECT_NE(message("ekf.bumpSensor").find("not a tunable number"), std::string::npos);  // bool
 }
+
+namespace {
+
+Trial trialAt(double value, double objective) {
+  Trial t;
+  t.values = {value};
+  t.objective = objective;
+  return t;
+}
+
+}  // namespace
+
+TEST(NoiseSearch, ValidationReMeasuresTheBestTrialsAndTheStart) {
+  // Tuning objectives: trial 3 (value 4) is best, then 2 (value 3, twice: 5 repeats it), then 4.
+  SearchResult r;
+  r.trials = {trialAt(1, 9.0), trialAt(2, 5.0), trialAt(3, 2.0),
+              trialAt(4, 1.0), trialAt(5, 3.0), trialAt(3, 2.0)};
+  r.best = 3;
+  SearchConfig c;
+  c.minNeesShare = 0.7;
+  c.penalty = 100;
+  // On the validation seeds, value 4 falls below the floor and value 3 holds it.
+  std::vector<double> measuredAt;
+  const auto validate = [&](const std::vector<double>& v) {
+    measuredAt.push_back(v[0]);
+    Measured m;
+    m.posRmse = 0.1 * v[0];
+    m.neesShare = v[0] == 4 ? 0.6 : 0.75;
+    return m;
+  };
+  const Validation val = validateTrials(r, 3, validate, c);
+  // The top three distinct values (4, 3, 5), then the start; the repeat of 3 is not re-run.
+  ASSERT_EQ(val.trials, (std::vector<int>{3, 2, 4, 0}));
+  EXPECT_EQ(measuredAt, (std::vector<double>{4, 3, 5, 1}));
+  ASSERT_EQ(val.measured.size(), 4u);
+  EXPECT_FALSE(val.measured[0].feasible);
+  EXPECT_NEAR(val.measured[0].objective, 0.4 + 100 * 0.1, 1e-9);
+  EXPECT_NEAR(val.measured[1].objective, 0.3, 1e-12);
+  // The start (0.1 m, consistent) is the best on the validation seeds.
+  EXPECT_EQ(val.bestTrial(), 0);
+  EXPECT_EQ(val.best, 3);
+
+  // The start among the top: it is not measured twice.
+  measuredAt.clear();
+  const Validation two = validateTrials(r, 5, validate, c);
+  EXPECT_EQ(two.trials, (std::vector<int>{3, 2, 4, 1, 0}));
+  EXPECT_EQ(measuredAt.size(), 5u);
+
+  // Cancelled after the first: the best is among those measured.
+  int calls = 0;
+  SearchConfig cancel = c;
+  cancel.cancelled = [&] { return calls > 0; };
+  const Validation cut = validateTrials(
+      r, 3,
+      [&](const std::vector<double>& v) {
+        ++calls;
+        return validate(v);
+      },
+      cancel);
+  EXPECT_EQ(cut.trials, (std::vector<int>{3}));
+  EXPECT_EQ(cut.bestTrial(), 3);
+}

@@ -100,3 +100,38 @@ TEST(SessionTune, CellsMustShareConditionAndEstimator) {
   cells[1].session.runner.condition = localization::PoseCondition::MotionOnly;
   EXPECT_THROW(tuneCells(cells, {1000}, {"ekf.forwardSd"}, sc), LoadError);
 }
+
+TEST(SessionTune, ValidationSeedsReMeasureTheStartOnTheirOwnEpisodes) {
+  if (!haveCatalog()) GTEST_SKIP() << "no furniture catalog (run scripts/setup.sh)";
+  const LoadedSession ls = cell("Studio", experiment::TaskType::One);
+  experiment::SearchConfig sc;
+  sc.maxEvaluations = 2;
+  ValidationPlan vp;
+  vp.seeds = {1002, 1003};
+  vp.top = 1;
+  int seen = 0;
+  vp.progress = [&](const experiment::Trial&, int) { ++seen; };
+  const SessionTune t = tuneCells({ls}, {1000}, {"ekf.forwardSd"}, sc, {}, {}, vp);
+  ASSERT_EQ(t.search.trials.size(), 2u);
+  // The tuning's best, then the start unless it is that best.
+  const auto& vt = t.validation.trials;
+  ASSERT_FALSE(vt.empty());
+  EXPECT_EQ(vt.front(), t.search.best);
+  EXPECT_EQ(vt.back(), 0);
+  EXPECT_EQ(seen, static_cast<int>(vt.size()));
+  // The start's validation figures are its episodes on the validation seeds, run on their own.
+  const auto [rmse, share] = runAlone(ls, vp.seeds);
+  EXPECT_DOUBLE_EQ(t.validation.measured.back().measured.posRmse, rmse);
+  EXPECT_DOUBLE_EQ(t.validation.measured.back().measured.neesShare, share);
+  EXPECT_EQ(t.chosen, t.validation.bestTrial());
+  EXPECT_DOUBLE_EQ(t.best.ekf.forwardSd, t.search.trials[t.chosen].values[0]);
+
+  // Validation seeds that are tuning seeds are refused by name.
+  vp.seeds = {1000};
+  try {
+    tuneCells({ls}, {1000}, {"ekf.forwardSd"}, sc, {}, {}, vp);
+    FAIL() << "a tuning seed was accepted as a validation seed";
+  } catch (const LoadError& e) {
+    EXPECT_NE(std::string(e.what()).find("1000"), std::string::npos) << e.what();
+  }
+}
