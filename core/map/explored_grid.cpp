@@ -166,7 +166,12 @@ bool ExploredGrid::search(const Index& start, bool avoidBumps, double diagonal, 
                           Stop&& stop, Index* found) const {
   // Dijkstra, ties popped in the order found: with diagonal = 1 that is breadth-first (the
   // fewest cells); with sqrt 2 the shortest walk through cell centres.
-  auto open = [&](const Index& c) { return walkable(c) && !(avoidBumps && bumped(c)); };
+  const bool cross = config_.occupiedCost > 0;
+  auto open = [&](const Index& c) {
+    const Cell kind = at(c);
+    if (kind == Cell::Unknown || ((avoidBumps || cross) && bumped(c))) return false;
+    return kind == Cell::Free || cross;
+  };
   using Entry = std::tuple<double, std::uint64_t, std::int64_t>;  // cost, order, cell
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
   std::unordered_map<std::int64_t, double> cost;
@@ -190,7 +195,8 @@ bool ExploredGrid::search(const Index& start, bool avoidBumps, double diagonal, 
         if (!open(n)) continue;
         // A diagonal move needs both cells it passes between.
         if (di != 0 && dk != 0 && (!open({c.i + di, c.k}) || !open({c.i, c.k + dk}))) continue;
-        const double nd = d + (di != 0 && dk != 0 ? diagonal : 1.0);
+        const double step = di != 0 && dk != 0 ? diagonal : 1.0;
+        const double nd = d + (walkable(n) ? step : step * (1.0 + config_.occupiedCost));
         const auto known = cost.find(key(n));
         if (known != cost.end() && known->second <= nd) continue;
         cost[key(n)] = nd;

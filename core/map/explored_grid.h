@@ -39,6 +39,11 @@ struct ExploredGridConfig {
   /// in a cell adds N, one crossing it takes 1, the sum clamped to [-2N, 4N]; occupied while
   /// it is positive. A doorway edge that a drifted pose once painted shut reopens as rays pass.
   int hitVotes = 0;
+  /// Ours, 0 = off (the default): extra cells a walk pays to step onto an occupied cell, which is
+  /// then passable unless bumped; frontier walks then avoid bumped cells too. A wall drawn from a
+  /// pose a cell off can seal a doorway on the grid; the body, which slides, may still pass,
+  /// and where it cannot, the bump closes the cell for the next walk.
+  double occupiedCost = 0;
 };
 template <class V>
 void describe(V& v, ExploredGridConfig& c) {
@@ -55,6 +60,7 @@ void describe(V& v, ExploredGridConfig& c) {
   v("bumpAhead", c.bumpAhead, Range::within(0, 10));
   v("minApproachGain", c.minApproachGain, Range::within(0, 100));
   v("hitVotes", c.hitVotes, Range::within(0, 100));
+  v("occupiedCost", c.occupiedCost, Range::within(0, 1000));
 }
 
 class ExploredGrid {
@@ -104,7 +110,8 @@ class ExploredGrid {
     for (const auto& e : cells_) f(indexOfKey(e.first), e.second);
   }
 
-  /// The shortest walk over free cells (8-connected, no corner cutting) from `from` to the nearest
+  /// The shortest walk over free cells (8-connected, no corner cutting; occupied ones at
+  /// occupiedCost, config) from `from` to the nearest
   /// frontier goal: a frontier cell with enough frontier around it, at least minFrontierDistance
   /// away and not within triedRadius of a `tried` point. Cell centres, the start's first; empty if
   /// there is none.
@@ -123,7 +130,8 @@ class ExploredGrid {
                    double limit) const;
   bool walkable(const Index& c) const;
   using Parents = std::unordered_map<std::int64_t, std::int64_t>;
-  /// Cheapest-first from `start` over walkable cells (unbumped ones too if `avoidBumps`), 8-
+  /// Cheapest-first from `start` over walkable cells (unbumped ones too if `avoidBumps`; occupied,
+  /// unbumped ones at occupiedCost per step when that is on), 8-
   /// connected without corner cutting, a diagonal move costing `diagonal` cells: true at the
   /// first cell `stop` accepts (put in `found`), else false once every reachable cell was
   /// visited. `parent` gets the search tree.

@@ -156,6 +156,62 @@ TEST(ExploredGrid, TheWalkLeadsThroughFreeCellsToTheNearestFrontierAndNotBackToA
   }
 }
 
+TEST(ExploredGrid, WithOccupiedCostAWalkCrossesAWallCellThatSealedADoorwayUntilItIsBumped) {
+  // The corridor of the test above, its gap seen open from the start, then seen shut face-on
+  // from 2 m along the corridor (as a wall drawn from a pose a cell off would paint it): the
+  // room beyond stays free but is cut off.
+  const std::vector<Box> open = {{-0.7, -0.6, 0.0, 1.5, 3.0},
+                                 {-0.7, -0.6, 2.5, 3.2, 3.0},
+                                 {0.6, 0.7, 0.0, 3.2, 3.0},
+                                 {-0.7, 0.7, 3.0, 3.1, 3.0}};
+  // Facing -x from (0, -2): a point f ahead and r to the right is the map point (-f, -2 - r).
+  const std::vector<Box> shut = {{-0.6, 0.6, 0.51, 0.74, 3.0}};
+  const Pose2 inCorridor(0.0, -2.0, kPi / 2);
+  ExploredGridConfig c;
+  c.minFrontierDistance = 0.6;
+  auto sealed = [&](const ExploredGridConfig& config) {
+    ExploredGrid g(config);
+    g.integrate(render(96, open), kCam, kCamH);
+    g.integrate(render(96, shut), inCorridor, kCamH);
+    return g;
+  };
+  EXPECT_TRUE(sealed(c).pathToFrontier(kCam.position(), {}).empty());  // the default: no way
+
+  c.occupiedCost = 4;
+  ExploredGrid g = sealed(c);
+  std::vector<Vec2> path = g.pathToFrontier(kCam.position(), {});
+  ASSERT_GE(path.size(), 2u);
+  EXPECT_LT(path.back().x, -0.75);  // the goal lies beyond the wall
+  auto occupiedOn = [&](const std::vector<Vec2>& p) {
+    std::vector<ExploredGrid::Index> out;
+    for (const Vec2& q : p)
+      if (g.at(g.indexOf(q)) == Cell::Occupied) out.push_back(g.indexOf(q));
+    return out;
+  };
+  // The first walk crosses one cell of the gap's wall.
+  const auto first = occupiedOn(path);
+  ASSERT_EQ(first.size(), 1u);
+  EXPECT_GT(g.centre(first[0]).x, -0.75);
+  EXPECT_LT(g.centre(first[0]).x, -0.5);
+  // Bumped cells are not crossed: bump the crossed cells each time (from the cell beside each,
+  // facing it) until the way is shut again.
+  int walks = 0;
+  for (; !path.empty() && walks < 20; ++walks) {
+    const auto onPath = occupiedOn(path);
+    ASSERT_FALSE(onPath.empty()) << "walk " << walks;  // free cells alone never reach it
+    for (const auto& cell : onPath) {
+      EXPECT_FALSE(g.bumped(cell));
+      const Vec2 at = g.centre(cell);
+      g.markBump(Pose2(at.x + c.cellSize, at.z, kPi / 2));  // facing -x, 0.2 m short of it
+      ASSERT_TRUE(g.bumped(cell));
+    }
+    path = g.pathToFrontier(kCam.position(), {});
+  }
+  EXPECT_TRUE(path.empty());
+  EXPECT_GE(walks, 2);  // the gap is wider than one cell
+  EXPECT_LT(walks, 20);
+}
+
 TEST(ExploredGrid, TheApproachWalkGoesRoundABumpedCellAndNeedsToGainAMetre) {
   ExploredGrid g;
   g.integrate(render(64, {}), kCam, kCamH);  // open floor: free up to the range ahead
