@@ -18,6 +18,10 @@ std::vector<Vec2> frontierWalk(const map::MapBuilder& b, const localization::Loc
   return b.explored().pathToFrontier(l.pose().position(), c.triedFrontiers());
 }
 
+map::PoseSpread spreadOf(const Eigen::Matrix3d& P) {
+  return {localization::positionSd(P), std::sqrt(std::max(0.0, P(2, 2)))};
+}
+
 const RunnerConfig& checked(const RunnerConfig& c) {
   checkRanges(c, "runner");  // before any part is built from it
   return c;
@@ -135,7 +139,8 @@ void EpisodeRunner::observe(Action commanded) {
   const auto& ls = localizer_->step(commanded, sim_.observation(), &truth);
   times_.localizer += secondsSince(t);
   t = SteadyClock::now();
-  mapBuilder_.update(steps_, commanded, ls.estimate, ls.trustworthy, sim_.observation(), objects_);
+  mapBuilder_.update(steps_, commanded, ls.estimate, ls.trustworthy, sim_.observation(), objects_,
+                     spreadOf(ls.covariance));
   times_.map += secondsSince(t);
   account(ls, truth);
   const bool fix = ls.accepted || ls.recovered;

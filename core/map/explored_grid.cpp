@@ -70,7 +70,18 @@ double ExploredGrid::holeStart(const Observation& obs, int u, double slant, doub
   return run <= limit ? run : inf;
 }
 
-void ExploredGrid::integrate(const Observation& obs, const Pose2& camera, double cameraHeight) {
+double ExploredGrid::driftRange(double positionSd, double yawSd) const {
+  const double inf = std::numeric_limits<double>::infinity();
+  if (config_.maxDrift <= 0.0) return inf;
+  if (!(positionSd < config_.maxDrift)) return 0.0;  // NaN too
+  if (!(yawSd > 0.0)) return inf;
+  return (config_.maxDrift - positionSd) / yawSd;
+}
+
+void ExploredGrid::integrate(const Observation& obs, const Pose2& camera, double cameraHeight,
+                             double range) {
+  const double maxRange = std::min(config_.maxRange, range);
+  if (!(maxRange > 0.0)) return;
   const Intrinsics& k = obs.intrinsics;
   const int w = k.width, h = k.height;
   if (w <= 0 || h <= 0 || k.fx <= 0 || k.fy <= 0) return;
@@ -88,7 +99,7 @@ void ExploredGrid::integrate(const Observation& obs, const Pose2& camera, double
       if (height >= config_.obstacleMin && height <= config_.obstacleMax)
         hit = std::min(hit, z * slant);
     }
-    double end = std::min(hit, config_.maxRange);  // where the ray stops, metres of ground
+    double end = std::min(hit, maxRange);  // where the ray stops, metres of ground
     if (config_.holeLength > 0.0) {
       const double hole = holeStart(obs, u, slant, cameraHeight, end);
       if (hole < end) hit = end = hole;
@@ -96,7 +107,7 @@ void ExploredGrid::integrate(const Observation& obs, const Pose2& camera, double
     // Ground direction of the column in the camera's local frame (x right, z backward).
     const double dx = a / slant, dz = -1.0 / slant;
     // Only a ray that ended on something has a last cell (an open ray's `hit` is infinite).
-    const bool blocked = hit <= config_.maxRange;
+    const bool blocked = hit <= maxRange;
     const std::int64_t last = blocked ? key(indexOf(camera.transform({dx * hit, dz * hit}))) : 0;
     std::int64_t previous = 0;  // a ray votes once per cell it crosses
     bool any = false;

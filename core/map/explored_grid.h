@@ -6,6 +6,7 @@
 // with it; the map builder writes it only while the map-write gate is open.
 
 #include <cstdint>
+#include <limits>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
@@ -44,6 +45,11 @@ struct ExploredGridConfig {
   /// pose a cell off can seal a doorway on the grid; the body, which slides, may still pass,
   /// and where it cannot, the bump closes the cell for the next walk.
   double occupiedCost = 0;
+  /// Ours, 0 = off (the default): metres a drawn cell may lie off for the pose's 1σ spread.
+  /// A ray is cut where positionSd + range × yawSd reaches it, and nothing is drawn (nor a bump
+  /// marked) once positionSd alone does: at 4 m a 10° yaw error moves a wall by 0.7 m, onto floor
+  /// seen free before, and occupied cells are kept.
+  double maxDrift = 0;
 };
 template <class V>
 void describe(V& v, ExploredGridConfig& c) {
@@ -61,6 +67,7 @@ void describe(V& v, ExploredGridConfig& c) {
   v("minApproachGain", c.minApproachGain, Range::within(0, 100));
   v("hitVotes", c.hitVotes, Range::within(0, 100));
   v("occupiedCost", c.occupiedCost, Range::within(0, 1000));
+  v("maxDrift", c.maxDrift, Range::within(0, 100));
 }
 
 class ExploredGrid {
@@ -83,8 +90,13 @@ class ExploredGrid {
   /// Marks the rays of one depth image taken by a camera at `camera` (map frame, looking along
   /// its local -z) `cameraHeight` above the floor. An obstacle cell stays one: a ray through it
   /// only grazed its free part. A ray also ends where the floor below it goes missing for
-  /// holeLength (config): the agent cannot walk where it sees no floor.
-  void integrate(const Observation& obs, const Pose2& camera, double cameraHeight);
+  /// holeLength (config): the agent cannot walk where it sees no floor. Rays end at `range`
+  /// metres of ground if that is short of maxRange (config).
+  void integrate(const Observation& obs, const Pose2& camera, double cameraHeight,
+                 double range = std::numeric_limits<double>::infinity());
+  /// The ray length maxDrift (config) allows for a pose spread (1σ position in metres, yaw in
+  /// radians): infinite when off or for no spread, 0 when nothing may be drawn.
+  double driftRange(double positionSd, double yawSd) const;
 
   /// A blocked forward step at `pose` (map frame): marks the cell bumpAhead in front of it,
   /// unless that is the cell the pose stands in.

@@ -63,7 +63,8 @@ int MapBuilder::releasePending(const Pose2& estimate) {
 
 MapUpdate MapBuilder::update(int step, Action commanded, const Pose2& estimate, bool trustworthy,
                              const Observation& obs,
-                             const std::vector<perception::ObjectObservation>& objects) {
+                             const std::vector<perception::ObjectObservation>& objects,
+                             const PoseSpread& spread) {
   MapUpdate out;
   if (map_.currentNode() >= 0) carryPending(commanded);  // the first update moves nothing
 
@@ -77,8 +78,11 @@ MapUpdate MapBuilder::update(int step, Action commanded, const Pose2& estimate, 
   out.newNode = map_.nodeCount() > before;
 
   if (trustworthy) {
-    explored_.integrate(obs, estimate, actions_.cameraHeight);
-    if (commanded == Action::MoveForward && obs.collided) explored_.markBump(estimate);
+    const double range = explored_.driftRange(spread.positionSd, spread.yawSd);
+    if (range > 0.0) {
+      explored_.integrate(obs, estimate, actions_.cameraHeight, range);
+      if (commanded == Action::MoveForward && obs.collided) explored_.markBump(estimate);
+    }
     // This step's sightings first: seen from a trusted pose they beat a carried one; a queued
     // sighting of the same id then only adds its patch and node.
     for (const auto& o : objects) {

@@ -51,6 +51,12 @@ struct MapUpdate {
   int pending = 0;          ///< queue length after the step
 };
 
+/// The estimate's 1σ spread, for what the explored floor may draw (ExploredGridConfig::maxDrift).
+struct PoseSpread {
+  double positionSd = 0;  ///< metres, √(σx² + σz²)
+  double yawSd = 0;       ///< radians
+};
+
 class MapBuilder {
  public:
   explicit MapBuilder(const MapBuilderConfig& config = {}, const ActionSpace& actions = {});
@@ -62,10 +68,11 @@ class MapBuilder {
   /// One step: `commanded` is the action just executed (MoveForward, TurnLeft, TurnRight; Found
   /// and the first call of an episode move nothing), `estimate` the localizer's pose after it,
   /// `trustworthy` the map-write gate's verdict, `obs` the new observation (depth for seen
-  /// edges) and `objects` its perceived objects.
+  /// edges) and `objects` its perceived objects; `spread` the estimate's (zero: exact).
   MapUpdate update(int step, Action commanded, const Pose2& estimate, bool trustworthy,
                    const Observation& obs,
-                   const std::vector<perception::ObjectObservation>& objects);
+                   const std::vector<perception::ObjectObservation>& objects,
+                   const PoseSpread& spread = {});
 
   const TopologicalMap& map() const { return map_; }
   /// The floor seen from trusted poses (written while the map-write gate is open).

@@ -259,3 +259,26 @@ TEST(ExploredGrid, TheApproachWalkGoesRoundABumpedCellAndNeedsToGainAMetre) {
   h.markBump(Pose2(0.1, -1.0, 0.0));
   EXPECT_EQ(h.bumpCount(), 0);
 }
+
+TEST(ExploredGrid, MaxDriftCutsTheRaysWhereThePoseSpreadWouldMoveACellTooFar) {
+  ExploredGridConfig c;
+  ExploredGrid off(c);
+  EXPECT_TRUE(std::isinf(off.driftRange(5.0, 1.0)));  // off by default
+  c.maxDrift = 0.25;
+  ExploredGrid g(c);
+  EXPECT_TRUE(std::isinf(g.driftRange(0.0, 0.0)));  // an exact pose
+  EXPECT_NEAR(g.driftRange(0.05, 0.1), 2.0, 1e-12);  // 0.05 + 2 × 0.1 = 0.25
+  EXPECT_EQ(g.driftRange(0.25, 0.0), 0.0);
+  EXPECT_EQ(g.driftRange(std::nan(""), 0.0), 0.0);
+  // Cut at 2 m: a wall 3.1 m ahead is not drawn, nor the floor before it past the cut.
+  g.integrate(render(64, {{-10, 10, 3.1, 3.2, 3.0}}), kCam, kCamH, g.driftRange(0.05, 0.1));
+  EXPECT_EQ(cellAhead(g, 1.0, 0.0), Cell::Free);
+  EXPECT_EQ(cellAhead(g, 1.6, 0.0), Cell::Free);
+  EXPECT_EQ(cellAhead(g, 2.6, 0.0), Cell::Unknown);
+  EXPECT_EQ(cellAhead(g, 3.15, 0.0), Cell::Unknown);
+  EXPECT_EQ(g.count(Cell::Occupied), 0);
+  // Uncut, the same image draws the wall.
+  ExploredGrid full(c);
+  full.integrate(render(64, {{-10, 10, 3.1, 3.2, 3.0}}), kCam, kCamH);
+  EXPECT_EQ(cellAhead(full, 3.15, 0.0), Cell::Occupied);
+}

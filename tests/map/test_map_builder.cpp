@@ -233,3 +233,21 @@ TEST(MapBuilder, ConfigRoundTripsThroughJson) {
     EXPECT_EQ(e.where(), "map.linkRadius");
   }
 }
+
+TEST(MapBuilder, WithMaxDriftAWideSpreadDrawsNoFloorAndAnExactPoseDrawsItAll) {
+  MapBuilderConfig c;
+  c.explored.maxDrift = 0.25;
+  using Cell = ExploredGrid::Cell;
+  MapBuilder wide(c);
+  wide.update(0, Action::Found, Pose2(), true, kOpen, {}, {0.3, 0.0});  // 0.3 m > 0.25 m
+  EXPECT_EQ(wide.explored().count(Cell::Free), 0);
+  MapBuilder exact(c);
+  exact.update(0, Action::Found, Pose2(), true, kOpen, {});
+  MapBuilder narrow(c);
+  narrow.update(0, Action::Found, Pose2(), true, kOpen, {}, {0.05, 0.2});  // rays cut at 1 m
+  EXPECT_GT(exact.explored().count(Cell::Free), narrow.explored().count(Cell::Free));
+  EXPECT_GT(narrow.explored().count(Cell::Free), 0);
+  const auto far = exact.explored().indexOf({0.0, -3.0});
+  EXPECT_EQ(exact.explored().at(far), Cell::Free);
+  EXPECT_EQ(narrow.explored().at(far), Cell::Unknown);
+}
