@@ -32,6 +32,8 @@ void addEpisodeSetupOptions(CLI::App* sub, EpisodeSetup& o) {
                 "ours: long without an accepted measurement, undo the way back to the last one");
   sub->add_flag("--depth-stop", o.depthStop,
                 "ours: withhold a forward step into what the depth images showed (no bump)");
+  sub->add_flag("--gt-pose-noise", o.gtPoseNoise,
+                "ours, a diagnostic: GT-Pose keeps the actuation noise (the paper's has none)");
 }
 
 sim::SimConfig simConfig(const EpisodeSetup& o) {
@@ -49,6 +51,7 @@ experiment::RunnerConfig runnerConfig(const EpisodeSetup& o, const std::string& 
   rc.controller.walkAfterMacro = o.walkAfterMacro;
   rc.controller.retraceWhenLost = o.retraceWhenLost;
   rc.controller.depthStop = o.depthStop;
+  rc.gtPoseNoise = o.gtPoseNoise;
   return rc;
 }
 

@@ -113,6 +113,7 @@ struct EpisodeSetup {
   bool walkAfterMacro = false;   ///< controller.walkAfterMacro
   bool retraceWhenLost = false;  ///< controller.retraceWhenLost
   bool depthStop = false;        ///< controller.depthStop
+  bool gtPoseNoise = false;      ///< runner.gtPoseNoise
 };
 /// --scene, --task, --size and --budget on `sub`, bound to `o`.
 void addEpisodeSetupOptions(CLI::App* sub, EpisodeSetup& o);

@@ -43,7 +43,9 @@ EpisodeRunner::EpisodeRunner(sim::Simulator& sim, const RunnerConfig& config)
                                                          sim.config().actions());
 }
 
-EpisodeRunner::~EpisodeRunner() = default;
+// GT-Pose turned the simulator's noise off: a runner built on it later would take that as the
+// world's actuation.
+EpisodeRunner::~EpisodeRunner() { sim_.setActuation(actuation_); }
 
 std::uint32_t EpisodeRunner::currentTargetId() const {
   if (spec_.targets.empty()) return 0;
@@ -53,13 +55,16 @@ std::uint32_t EpisodeRunner::currentTargetId() const {
 
 Pose2 EpisodeRunner::trueInStartFrame() const { return spec_.start().between(sim_.truePose()); }
 
+bool EpisodeRunner::noiseless() const {
+  return config_.condition == localization::PoseCondition::GtPose && !config_.gtPoseNoise;
+}
+
 void EpisodeRunner::setActuation(const sim::ActuationConfig& a) {
   sim::ActuationConfig n = a;
   n.forwardStep = actuation_.forwardStep;
   n.turnDeg = actuation_.turnDeg;
   actuation_ = n;
-  const bool gt = config_.condition == localization::PoseCondition::GtPose;
-  sim_.setActuation(gt ? n.noiseless() : n);
+  sim_.setActuation(noiseless() ? n.noiseless() : n);
 }
 
 void EpisodeRunner::setLocalizerTuning(const LiveTuning& t) {
@@ -77,8 +82,7 @@ void EpisodeRunner::setStepBudget(int steps) {
 void EpisodeRunner::begin(std::uint64_t seed, control::Policy& policy) {
   started_ = SteadyClock::now();
   policy_ = &policy;
-  const bool gt = config_.condition == localization::PoseCondition::GtPose;
-  sim_.setActuation(gt ? actuation_.noiseless() : actuation_);
+  sim_.setActuation(noiseless() ? actuation_.noiseless() : actuation_);
   spec_ = factory_->sample(sim_, seed);
   factory_->apply(sim_, spec_);
   policy.reset(deriveSeed(seed, "policy"));

@@ -36,6 +36,9 @@ struct RunnerConfig {
   localization::LocalizerConfig localizer;  ///< its condition is set from `condition`
   map::MapBuilderConfig map;
   control::ControllerConfig controller;
+  /// Ours, off: GT-Pose keeps the actuation noise (a diagnostic: the noise without pose error,
+  /// where the paper's GT-Pose has neither).
+  bool gtPoseNoise = false;
 };
 template <class V>
 void describe(V& v, RunnerConfig& c) {
@@ -47,6 +50,7 @@ void describe(V& v, RunnerConfig& c) {
   v("localizer", c.localizer);
   v("map", c.map);
   v("controller", c.controller);
+  v("gtPoseNoise", c.gtPoseNoise);
 }
 
 /// Seconds spent per stage over an episode (for `toponav bench episode`).
@@ -68,7 +72,8 @@ struct MacroRecord {
 class EpisodeRunner {
  public:
   /// The simulator's scene must have room for the task's targets (LoadError otherwise, on
-  /// begin). The simulator's actuation is set noiseless for GT-Pose and restored otherwise.
+  /// begin). The simulator's actuation is set noiseless for GT-Pose (unless gtPoseNoise) and
+  /// restored otherwise, and when the runner goes (with any live tuning of it kept).
   EpisodeRunner(sim::Simulator& sim, const RunnerConfig& config);
   ~EpisodeRunner();
   const RunnerConfig& config() const { return config_; }
@@ -123,6 +128,7 @@ class EpisodeRunner {
   bool collidedLast() const { return sim_.observation().collided; }
 
  private:
+  bool noiseless() const;  ///< GT-Pose without gtPoseNoise: the paper's noiseless actuation
   void observe(Action commanded);
   /// Pose error, NEES / NIS and recoveries of one localizer step.
   void account(const localization::LocalizationStep& ls, const Pose2& truth);

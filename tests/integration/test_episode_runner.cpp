@@ -178,3 +178,33 @@ TEST(EpisodeRunner, AnEpisodeReplaysIdentically) {
 }
 
 }  // namespace
+
+TEST(EpisodeRunner, GtPoseNoiseMovesTheTrueAgentOffItsNoiselessPathWithNoPoseError) {
+  if (!haveCatalog()) GTEST_SKIP() << "furniture catalogs missing: run scripts/setup.sh";
+  sim::Simulator sim(smallSim());
+  RunnerConfig rc;
+  rc.condition = localization::PoseCondition::GtPose;
+  rc.stepBudget = 60;  // the look-around and a little more: turns and steps
+  auto endPose = [&](bool noise) {
+    RunnerConfig c = rc;
+    c.gtPoseNoise = noise;
+    EpisodeRunner runner(sim, c);
+    OraclePolicy oracle([&] { return runner.currentTargetId(); });
+    const EpisodeRecord r = runner.run(7, oracle);
+    EXPECT_EQ(r.posRmse, 0.0);  // the estimate is the truth either way
+    EXPECT_EQ(r.yawRmseDeg, 0.0);
+    return sim.truePose();
+  };
+  const double turnNoise = sim.config().actuation.turnNoiseSdDeg;
+  ASSERT_GT(turnNoise, 0.0);
+  const Pose2 quiet = endPose(false), again = endPose(false);
+  // A GT-Pose runner that is gone leaves the simulator's noise as it found it.
+  EXPECT_EQ(sim.config().actuation.turnNoiseSdDeg, turnNoise);
+  const Pose2 noisy = endPose(true);
+  EXPECT_EQ(quiet.x(), again.x());  // noiseless: the same path twice
+  EXPECT_EQ(quiet.yaw(), again.yaw());
+  // 1° of turn noise per turn over the opening look-around alone moves the heading.
+  EXPECT_GT(std::fabs(noisy.yaw() - quiet.yaw()) + std::hypot(noisy.x() - quiet.x(),
+                                                              noisy.z() - quiet.z()),
+            1e-3);
+}
