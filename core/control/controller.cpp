@@ -53,6 +53,8 @@ void Controller::reset(std::uint64_t episodeSeed) {
   depthStops_ = 0;
   walk_.clear();
   triedFrontiers_.clear();
+  forgiven_.clear();
+  checkLook_ = lookWrote_ = false;
   script_.clear();
   scriptNext_ = 0;
 }
@@ -216,7 +218,12 @@ ControlStep Controller::phaseStep(const ControlInput& in) {
       TOPONAV_ASSERT_MSG(false, "Controller::next while idle: start a macro or explore");
       break;
     case Phase::LookAround:
-      if (--counter_ <= 0) phase_ = Phase::Idle;
+      lookWrote_ = lookWrote_ || in.mapWritten;
+      if (--counter_ <= 0) {
+        phase_ = Phase::Idle;
+        if (checkLook_ && !lookWrote_) forgiveLastWalk();
+        checkLook_ = false;
+      }
       s = {Action::TurnLeft};
       break;
     case Phase::Explore:
@@ -246,7 +253,7 @@ ControlStep Controller::phaseStep(const ControlInput& in) {
       s = recoverStep(in);
       break;
     case Phase::Retrace:
-      s = scriptNext_ < script_.size() ? ControlStep{script_[scriptNext_++]} : endWalk();
+      s = scriptNext_ < script_.size() ? ControlStep{script_[scriptNext_++]} : endWalk(false);
       break;
   }
   return s;
@@ -366,22 +373,34 @@ std::vector<Vec2> Controller::walkAhead() const {
   return {walk_.begin() + static_cast<std::ptrdiff_t>(waypoint_), walk_.end()};
 }
 
-ControlStep Controller::endWalk() {
+ControlStep Controller::endWalk(bool frontier) {
   walk_.clear();
   phase_ = Phase::LookAround;
   counter_ = config_.lookAroundTurns - 1;
   if (counter_ <= 0) phase_ = Phase::Idle;
+  // The views that count start with this turn's, which the next call sees.
+  checkLook_ = frontier && config_.retryBlindWalks && phase_ == Phase::LookAround;
+  lookWrote_ = false;
   return {Action::TurnLeft};
+}
+
+void Controller::forgiveLastWalk() {
+  if (triedFrontiers_.empty()) return;
+  const Vec2 goal = triedFrontiers_.back();
+  const auto same = [&](const Vec2& p) { return p.x == goal.x && p.z == goal.z; };
+  if (std::any_of(forgiven_.begin(), forgiven_.end(), same)) return;
+  triedFrontiers_.pop_back();
+  forgiven_.push_back(goal);
 }
 
 ControlStep Controller::frontierStep(const ControlInput& in) {
   if (lastAction_ == Action::MoveForward) bumps_ = bumpedLast(in) ? bumps_ + 1 : 0;
-  if (--counter_ <= 0 || bumps_ >= config_.maxBumps) return endWalk();
+  if (--counter_ <= 0 || bumps_ >= config_.maxBumps) return endWalk(true);
   // The walk's last cell counts as reached within twice the reach: it is a frontier, not a node.
   waypoint_ = nextWaypoint(
       in.estimate.position(), waypoint_, walk_.size(), [&](std::size_t k) { return walk_[k]; },
       config_.waypointReached, 2 * config_.waypointReached);
-  if (waypoint_ == walk_.size()) return endWalk();
+  if (waypoint_ == walk_.size()) return endWalk(true);
   return face(bearingTo(in.estimate, walk_[waypoint_]), deg2rad(config_.faceToleranceDeg));
 }
 
@@ -393,7 +412,7 @@ ControlStep Controller::exploreStep(const ControlInput& in) {
   }
   const bool bumped = bumpedLast(in);
   if (counter_-- > 0 && !bumped) return {Action::MoveForward};
-  return endWalk();
+  return endWalk(false);
 }
 
 }  // namespace toponav::control

@@ -75,6 +75,10 @@ struct ControllerConfig {
   double stopHeightMin = 0.1;  ///< metres above the floor; lower returns are floor or sill
   double stopMemory = 2.0;     ///< metres round the body within which returns are kept
   int stopRearm = 2;           ///< clean forward steps after a depth-stop stall
+  /// Ours, off: a frontier walk whose closing look-around wrote nothing into the map (the
+  /// map-write gate was closed throughout) does not retire its goal, once per goal: the agent
+  /// learned nothing there, and under a closed gate a frontier stays one.
+  bool retryBlindWalks = false;
 };
 template <class V>
 void describe(V& v, ControllerConfig& c) {
@@ -104,6 +108,7 @@ void describe(V& v, ControllerConfig& c) {
   v("stopHeightMin", c.stopHeightMin, Range::within(0, 10));
   v("stopMemory", c.stopMemory, Range::within(0, 100));
   v("stopRearm", c.stopRearm, Range::within(0, 1000000));
+  v("retryBlindWalks", c.retryBlindWalks);
 }
 
 enum class FoundCause { Arrived, GaveUp };
@@ -126,6 +131,7 @@ struct ControlInput {
   const std::vector<perception::ObjectObservation>* objects = nullptr;
   const map::TopologicalMap* map = nullptr;
   ActionSpace actions;  ///< step and body, for depthStop
+  bool mapWritten = true;  ///< the map-write gate let the last view into the map
 };
 
 class Controller {
@@ -183,7 +189,8 @@ class Controller {
   ControlStep exploreStep(const ControlInput& in);
   ControlStep frontierStep(const ControlInput& in);
   /// Ends an exploration walk with a look-around (its first turn returned).
-  ControlStep endWalk();
+  ControlStep endWalk(bool frontier);  ///< `frontier`: the walk had a frontier goal
+  void forgiveLastWalk();              ///< retryBlindWalks: the last goal is untried, once
   ControlStep found(FoundCause cause, const char* reason);
   ControlStep stall(const ControlInput& in, const char* reason);
   bool plan(const ControlInput& in);
@@ -219,6 +226,9 @@ class Controller {
   int depthStops_ = 0;
   std::vector<Vec2> walk_;  ///< frontier walk waypoints; empty: a random walk
   std::vector<Vec2> triedFrontiers_;
+  std::vector<Vec2> forgiven_;  ///< goals a blind look-around gave back once (retryBlindWalks)
+  bool checkLook_ = false;      ///< the look-around closes a frontier walk
+  bool lookWrote_ = false;      ///< ... and some of its views were written
   std::vector<Action> script_;  ///< a retrace's actions
   std::size_t scriptNext_ = 0;
 };

@@ -57,6 +57,7 @@ struct Rig {
   bool visible = false;  // re-perceive the target at `object` each step
   Vec2 object;
   bool writePoses = false;  // grow the backbone as the episode runner does
+  bool mapWritten = true;   // the map-write gate's verdict the controller is told
 
   // Backbone nodes in order (consecutive ones joined by walked edges); the last is current.
   void chain(const std::vector<Vec2>& nodes) {
@@ -78,14 +79,16 @@ struct Rig {
       return {Action::Found, FoundCause::GaveUp, "idle"};
     }
     if (visible) objects = {seen(world.pose, object)};
-    const ControlInput in{world.pose, &world.obs, &objects, &map, actions};
+    const ControlInput in{world.pose, &world.obs, &objects, &map, actions, mapWritten};
     const ControlStep s = ctl.next(in);
     world.apply(s.action, actions.turnDeg);
     if (writePoses) map.addPose(world.pose, 0);
     return s;
   }
   void hide() { visible = false, objects.clear(); }
-  ControlInput input() const { return {world.pose, &world.obs, &objects, &map, actions}; }
+  ControlInput input() const {
+    return {world.pose, &world.obs, &objects, &map, actions, mapWritten};
+  }
   // A new episode whose start look-around is done (the world not turned), for frontier walks.
   void startIdle() {
     ctl.setConfig(cfg);
@@ -472,6 +475,33 @@ TEST(ControllerFrontierWalk, FollowsThePathThenLooksAroundAndGoesIdle) {
   EXPECT_EQ(r.ctl.phase(), Phase::LookAround);
   for (int i = 1; i < r.cfg.lookAroundTurns; ++i) EXPECT_EQ(r.act(), Action::TurnLeft);
   EXPECT_TRUE(r.ctl.idle());
+}
+
+TEST(ControllerFrontierWalk, WithRetryBlindWalksABlindLookAroundGivesItsGoalBackOnce) {
+  std::vector<Vec2> path;
+  for (int k = 0; k <= 4; ++k) path.push_back({0.0, -0.25 * k});
+  auto walk = [](Rig& r, const std::vector<Vec2>& p, bool written) {
+    r.ctl.exploreTo(p);
+    r.mapWritten = written;
+    for (int steps = 0; !r.ctl.idle() && steps < 200; ++steps) r.act();
+    EXPECT_TRUE(r.ctl.idle());
+  };
+  Rig r;
+  r.cfg.retryBlindWalks = true;
+  r.startIdle();
+  walk(r, path, false);  // the gate closed throughout: the goal is untried again
+  EXPECT_TRUE(r.ctl.triedFrontiers().empty());
+  walk(r, path, false);  // the same goal blind a second time: it stays tried
+  ASSERT_EQ(r.ctl.triedFrontiers().size(), 1u);
+  EXPECT_DOUBLE_EQ(r.ctl.triedFrontiers()[0].z, -1.0);
+  std::vector<Vec2> other = {{0.0, -1.0}, {-0.25, -1.0}, {-0.5, -1.0}};
+  walk(r, other, true);  // a written look-around retires its goal
+  EXPECT_EQ(r.ctl.triedFrontiers().size(), 2u);
+
+  Rig off;  // the default: a blind look-around retires the goal too
+  off.startIdle();
+  walk(off, path, false);
+  EXPECT_EQ(off.ctl.triedFrontiers().size(), 1u);
 }
 
 TEST(ControllerFrontierWalk, ConsecutiveBumpsEndItAndOnlyConsecutiveOnes) {
