@@ -130,7 +130,7 @@ struct ControlInput {
   const Observation* observation = nullptr;  ///< for collided
   const std::vector<perception::ObjectObservation>* objects = nullptr;
   const map::TopologicalMap* map = nullptr;
-  ActionSpace actions;  ///< step and body, for depthStop
+  ActionSpace actions;     ///< step and body, for depthStop
   bool mapWritten = true;  ///< the map-write gate let the last view into the map
 };
 

@@ -204,7 +204,7 @@ TEST(EpisodeRunner, GtPoseNoiseMovesTheTrueAgentOffItsNoiselessPathWithNoPoseErr
   EXPECT_EQ(quiet.x(), again.x());  // noiseless: the same path twice
   EXPECT_EQ(quiet.yaw(), again.yaw());
   // 1° of turn noise per turn over the opening look-around alone moves the heading.
-  EXPECT_GT(std::fabs(noisy.yaw() - quiet.yaw()) + std::hypot(noisy.x() - quiet.x(),
-                                                              noisy.z() - quiet.z()),
+  EXPECT_GT(std::fabs(noisy.yaw() - quiet.yaw()) +
+                std::hypot(noisy.x() - quiet.x(), noisy.z() - quiet.z()),
             1e-3);
 }

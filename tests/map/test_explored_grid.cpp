@@ -266,7 +266,7 @@ TEST(ExploredGrid, MaxDriftCutsTheRaysWhereThePoseSpreadWouldMoveACellTooFar) {
   EXPECT_TRUE(std::isinf(off.driftRange(5.0, 1.0)));  // off by default
   c.maxDrift = 0.25;
   ExploredGrid g(c);
-  EXPECT_TRUE(std::isinf(g.driftRange(0.0, 0.0)));  // an exact pose
+  EXPECT_TRUE(std::isinf(g.driftRange(0.0, 0.0)));   // an exact pose
   EXPECT_NEAR(g.driftRange(0.05, 0.1), 2.0, 1e-12);  // 0.05 + 2 × 0.1 = 0.25
   EXPECT_EQ(g.driftRange(0.25, 0.0), 0.0);
   EXPECT_EQ(g.driftRange(std::nan(""), 0.0), 0.0);
