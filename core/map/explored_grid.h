@@ -50,6 +50,11 @@ struct ExploredGridConfig {
   /// marked) once positionSd alone does: at 4 m a 10° yaw error moves a wall by 0.7 m, onto floor
   /// seen free before, and occupied cells are kept.
   double maxDrift = 0;
+  /// Ours, 0 = off (the default): metres of position σ up to which the floor is drawn while
+  /// the map-write gate is closed (objects still wait for it). Where nothing is there to
+  /// measure against, as out of doors, the gate closes for staleness, and a frontier walked to
+  /// then stays one: its look-around draws nothing.
+  double closedGateSd = 0;
 };
 template <class V>
 void describe(V& v, ExploredGridConfig& c) {
@@ -68,6 +73,7 @@ void describe(V& v, ExploredGridConfig& c) {
   v("hitVotes", c.hitVotes, Range::within(0, 100));
   v("occupiedCost", c.occupiedCost, Range::within(0, 1000));
   v("maxDrift", c.maxDrift, Range::within(0, 100));
+  v("closedGateSd", c.closedGateSd, Range::within(0, 100));
 }
 
 class ExploredGrid {

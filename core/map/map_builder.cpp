@@ -77,12 +77,15 @@ MapUpdate MapBuilder::update(int step, Action commanded, const Pose2& estimate, 
   }
   out.newNode = map_.nodeCount() > before;
 
-  if (trustworthy) {
+  const double closedSd = explored_.config().closedGateSd;
+  if (trustworthy || (closedSd > 0.0 && spread.positionSd <= closedSd)) {
     const double range = explored_.driftRange(spread.positionSd, spread.yawSd);
     if (range > 0.0) {
       explored_.integrate(obs, estimate, actions_.cameraHeight, range);
       if (commanded == Action::MoveForward && obs.collided) explored_.markBump(estimate);
     }
+  }
+  if (trustworthy) {
     // This step's sightings first: seen from a trusted pose they beat a carried one; a queued
     // sighting of the same id then only adds its patch and node.
     for (const auto& o : objects) {

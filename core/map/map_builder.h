@@ -75,7 +75,8 @@ class MapBuilder {
                    const PoseSpread& spread = {});
 
   const TopologicalMap& map() const { return map_; }
-  /// The floor seen from trusted poses (written while the map-write gate is open).
+  /// The floor seen from trusted poses (written while the map-write gate is open, and with
+  /// explored.closedGateSd while it is closed and the position σ is small enough).
   const ExploredGrid& explored() const { return explored_; }
   int pending() const { return static_cast<int>(pending_.size()); }
 

@@ -251,3 +251,21 @@ TEST(MapBuilder, WithMaxDriftAWideSpreadDrawsNoFloorAndAnExactPoseDrawsItAll) {
   EXPECT_EQ(exact.explored().at(far), Cell::Free);
   EXPECT_EQ(narrow.explored().at(far), Cell::Unknown);
 }
+
+TEST(MapBuilder, WithClosedGateSdTheFloorIsDrawnUnderAClosedGateWhileThePoseIsTightEnough) {
+  using Cell = ExploredGrid::Cell;
+  const ObjectObservation chair = seen(7, 0.0, 0.5, 2.0);
+  MapBuilder off;  // the default: a closed gate draws nothing
+  off.update(0, Action::Found, Pose2(), false, kOpen, {chair}, {0.3, 0.0});
+  EXPECT_EQ(off.explored().count(Cell::Free), 0);
+  MapBuilderConfig c;
+  c.explored.closedGateSd = 0.5;
+  MapBuilder tight(c);
+  const MapUpdate u = tight.update(0, Action::Found, Pose2(), false, kOpen, {chair}, {0.3, 0.0});
+  EXPECT_GT(tight.explored().count(Cell::Free), 0);
+  EXPECT_EQ(u.objectsWritten, 0);  // objects still wait for the gate
+  EXPECT_FALSE(tight.map().knows(7));
+  MapBuilder loose(c);
+  loose.update(0, Action::Found, Pose2(), false, kOpen, {chair}, {0.6, 0.0});
+  EXPECT_EQ(loose.explored().count(Cell::Free), 0);
+}
