@@ -205,9 +205,10 @@ bool Controller::bumpedLast(const ControlInput& in) const {
 
 ControlStep Controller::phaseStep(const ControlInput& in) {
   ControlStep s;
-  if ((phase_ == Phase::Route || phase_ == Phase::Search) && targetInView(in)) {
-    const auto* seen = targetInView(in);
-    if (phase_ == Phase::Search || cameraDistance(seen->point) <= config_.homingRange) {
+  const auto* inView =
+      phase_ == Phase::Route || phase_ == Phase::Search ? targetInView(in) : nullptr;
+  if (inView) {
+    if (phase_ == Phase::Search || cameraDistance(inView->point) <= config_.homingRange) {
       phase_ = Phase::Home;
       sinceProgress_ = 0;
       bestDistance_ = kInf;

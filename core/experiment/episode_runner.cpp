@@ -118,7 +118,6 @@ void EpisodeRunner::begin(std::uint64_t seed, control::Policy& policy) {
   times_.localizer += secondsSince(t);
   t = SteadyClock::now();
   mapBuilder_.update(0, Action::Found, ls.estimate, ls.trustworthy, sim_.observation(), objects_);
-  lastTrusted_ = ls.trustworthy;
   times_.map += secondsSince(t);
   account(ls, truth);
 }
@@ -146,7 +145,6 @@ void EpisodeRunner::observe(Action commanded) {
   t = SteadyClock::now();
   mapBuilder_.update(steps_, commanded, ls.estimate, ls.trustworthy, sim_.observation(), objects_,
                      spreadOf(ls.covariance));
-  lastTrusted_ = ls.trustworthy;
   times_.map += secondsSince(t);
   account(ls, truth);
   const bool fix = ls.accepted || ls.recovered;
@@ -318,7 +316,7 @@ bool EpisodeRunner::step() {
   in.objects = &objects_;
   in.map = &mapBuilder_.map();
   in.actions = sim_.config().actions();
-  in.mapWritten = lastTrusted_;
+  in.mapWritten = localizer_->last().trustworthy;
   const control::ControlStep s = controller_.next(in);
   times_.control += secondsSince(t);
   lastControl_ = s;

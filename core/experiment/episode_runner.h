@@ -163,7 +163,6 @@ class EpisodeRunner {
   PoseErrorAccumulator errors_;
   localization::ConsistencyCounter consistency_;
   double lastNees_ = 0, lastNis_ = 0;
-  bool lastTrusted_ = true;  ///< the map-write gate's verdict on the last view
   StageTimes times_;
   std::chrono::steady_clock::time_point started_;
   control::ControlStep lastControl_;

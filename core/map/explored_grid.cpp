@@ -158,8 +158,6 @@ int ExploredGrid::frontierCount() const {
 
 // No margin round obstacles: an occupied cell only says some surface lies in its 0.25 m, and
 // a doorway of 0.8 m is three cells between two such; the body is 0.2 m wide and slides.
-bool ExploredGrid::walkable(const Index& c) const { return at(c) == Cell::Free; }
-
 bool ExploredGrid::goal(const Index& c, const Vec2& from, const std::vector<Vec2>& tried) const {
   if (!frontier(c)) return false;
   const Vec2 p = centre(c);
@@ -177,11 +175,13 @@ bool ExploredGrid::search(const Index& start, bool avoidBumps, double diagonal, 
                           Stop&& stop, Index* found) const {
   // Dijkstra, ties popped in the order found: with diagonal = 1 that is breadth-first (the
   // fewest cells); with sqrt 2 the shortest walk through cell centres.
+  // Cells per step onto `c`: 0 where it is closed, more than 1 for a crossed occupied cell.
   const bool cross = config_.occupiedCost > 0;
-  auto open = [&](const Index& c) {
+  auto factor = [&](const Index& c) {
     const Cell kind = at(c);
-    if (kind == Cell::Unknown || ((avoidBumps || cross) && bumped(c))) return false;
-    return kind == Cell::Free || cross;
+    if (kind == Cell::Unknown || ((avoidBumps || cross) && bumped(c))) return 0.0;
+    if (kind == Cell::Free) return 1.0;
+    return cross ? 1.0 + config_.occupiedCost : 0.0;
   };
   using Entry = std::tuple<double, std::uint64_t, std::int64_t>;  // cost, order, cell
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
@@ -203,11 +203,13 @@ bool ExploredGrid::search(const Index& start, bool avoidBumps, double diagonal, 
       for (int dk = -1; dk <= 1; ++dk) {
         if (di == 0 && dk == 0) continue;
         const Index n{c.i + di, c.k + dk};
-        if (!open(n)) continue;
+        const double f = factor(n);
+        if (f == 0.0) continue;
         // A diagonal move needs both cells it passes between.
-        if (di != 0 && dk != 0 && (!open({c.i + di, c.k}) || !open({c.i, c.k + dk}))) continue;
-        const double step = di != 0 && dk != 0 ? diagonal : 1.0;
-        const double nd = d + (walkable(n) ? step : step * (1.0 + config_.occupiedCost));
+        if (di != 0 && dk != 0 &&
+            (factor({c.i + di, c.k}) == 0.0 || factor({c.i, c.k + dk}) == 0.0))
+          continue;
+        const double nd = d + f * (di != 0 && dk != 0 ? diagonal : 1.0);
         const auto known = cost.find(key(n));
         if (known != cost.end() && known->second <= nd) continue;
         cost[key(n)] = nd;

@@ -146,9 +146,8 @@ class ExploredGrid {
   void vote(const Index& c, bool hit);
   double holeStart(const Observation& obs, int u, double slant, double cameraHeight,
                    double limit) const;
-  bool walkable(const Index& c) const;
   using Parents = std::unordered_map<std::int64_t, std::int64_t>;
-  /// Cheapest-first from `start` over walkable cells (unbumped ones too if `avoidBumps`; occupied,
+  /// Cheapest-first from `start` over free cells (unbumped ones too if `avoidBumps`; occupied,
   /// unbumped ones at occupiedCost per step when that is on), 8-
   /// connected without corner cutting, a diagonal move costing `diagonal` cells: true at the
   /// first cell `stop` accepts (put in `found`), else false once every reachable cell was
