@@ -55,6 +55,23 @@ experiment::RunnerConfig runnerConfig(const EpisodeSetup& o, const std::string& 
   return rc;
 }
 
+/// One line of an explored-floor dump: the step, both poses (the true one in the start frame,
+/// which the map frame starts as) and the grid with its walks' goals (map::toJson).
+Json exploredLine(const experiment::EpisodeRunner& runner) {
+  const Pose2 t = runner.trueInStartFrame(), e = runner.localizer().pose();
+  const control::Controller& c = runner.controller();
+  Json tried = Json::array(), walk = Json::array();
+  for (const Vec2& p : c.triedFrontiers()) tried.push_back({p.x, p.z});
+  for (const Vec2& p : c.walkAhead()) walk.push_back({p.x, p.z});
+  return Json{{"step", runner.steps()},
+              {"true", {t.x(), t.z(), t.yaw()}},
+              {"estimate", {e.x(), e.z(), e.yaw()}},
+              {"phase", enumName(c.phase())},
+              {"tried", tried},
+              {"walk", walk},
+              {"grid", map::toJson(runner.explored(), e.position(), c.triedFrontiers())}};
+}
+
 namespace {
 
 struct EpisodeOpts : EpisodeSetup {
@@ -62,6 +79,7 @@ struct EpisodeOpts : EpisodeSetup {
   int giveUpLimit = 2;
   std::string out, session, record, localizer;
   bool trace = false;
+  int dumpExplored = 0;
   std::uint64_t seed = 0;
   int episodes = 1;
 };
@@ -108,31 +126,42 @@ void printSummary(std::ostream& os, const EpisodeOpts& o, const experiment::Summ
   }
 }
 
-/// Runs one episode, one CSV row per step.
-void writeTrace(experiment::EpisodeRunner& runner, std::uint64_t seed, control::Policy& policy,
-                std::ostream& csv) {
-  csv << "step,action,phase,macro_target,current_target,progress,true_x,true_z,true_yaw_deg,est_x,"
-         "est_z,est_yaw_deg,node,nodes,objects,collided,measured,accepted,recovered,matches,"
-         "matched_objects,meas_x,meas_z,meas_yaw_deg,nis,pos_sd,odometry,map_write,nees\n"
-      << std::setprecision(5);
+/// Runs one episode with a CSV row per step (if `csv`) and an explored-floor line every
+/// `every` steps and at the end (if `dump`).
+void runTraced(experiment::EpisodeRunner& runner, std::uint64_t seed, control::Policy& policy,
+               std::ostream* csv, std::ostream* dump, int every) {
+  if (csv)
+    *csv << "step,action,phase,macro_target,current_target,progress,true_x,true_z,true_yaw_deg,"
+            "est_x,est_z,est_yaw_deg,node,nodes,objects,collided,measured,accepted,recovered,"
+            "matches,matched_objects,meas_x,meas_z,meas_yaw_deg,nis,pos_sd,odometry,map_write,"
+            "nees\n"
+         << std::setprecision(5);
   runner.begin(seed, policy);
+  int dumpedAt = -1;
+  const auto dumpNow = [&] {
+    *dump << exploredLine(runner).dump() << '\n';
+    dumpedAt = runner.steps();
+  };
   while (runner.step()) {
+    if (dump && runner.steps() % every == 0) dumpNow();
+    if (!csv) continue;
     const Pose2 t = runner.trueInStartFrame(), e = runner.localizer().pose();
-    csv << runner.steps() << ',' << actionChar(runner.lastControl().action) << ','
-        << enumName(runner.controller().phase()) << ',' << runner.controller().macroTarget() << ','
-        << runner.currentTargetId() << ',' << runner.progressIndex() << ',' << t.x() << ',' << t.z()
-        << ',' << rad2deg(t.yaw()) << ',' << e.x() << ',' << e.z() << ',' << rad2deg(e.yaw()) << ','
-        << runner.map().currentNode() << ',' << runner.map().nodeCount() << ','
-        << runner.map().objects().size() << ',' << runner.collidedLast() << ',';
+    *csv << runner.steps() << ',' << actionChar(runner.lastControl().action) << ','
+         << enumName(runner.controller().phase()) << ',' << runner.controller().macroTarget() << ','
+         << runner.currentTargetId() << ',' << runner.progressIndex() << ',' << t.x() << ','
+         << t.z() << ',' << rad2deg(t.yaw()) << ',' << e.x() << ',' << e.z() << ','
+         << rad2deg(e.yaw()) << ',' << runner.map().currentNode() << ',' << runner.map().nodeCount()
+         << ',' << runner.map().objects().size() << ',' << runner.collidedLast() << ',';
     // The step's Kabsch fit, for telling a lost filter from bad measurements
     // (docs/localization.md).
     const localization::LocalizationStep& l = runner.localizer().last();
     const Pose2 z = l.measured ? l.measurement : Pose2();
-    csv << l.measured << ',' << l.accepted << ',' << l.recovered << ',' << l.matches << ','
-        << l.objectsMatched << ',' << z.x() << ',' << z.z() << ',' << rad2deg(z.yaw()) << ','
-        << (l.measured ? l.mahalanobis2 : 0.0) << ',' << localization::positionSd(l.covariance)
-        << ',' << l.odometry << ',' << l.trustworthy << ',' << runner.lastNees() << '\n';
+    *csv << l.measured << ',' << l.accepted << ',' << l.recovered << ',' << l.matches << ','
+         << l.objectsMatched << ',' << z.x() << ',' << z.z() << ',' << rad2deg(z.yaw()) << ','
+         << (l.measured ? l.mahalanobis2 : 0.0) << ',' << localization::positionSd(l.covariance)
+         << ',' << l.odometry << ',' << l.trustworthy << ',' << runner.lastNees() << '\n';
   }
+  if (dump && dumpedAt != runner.steps()) dumpNow();
 }
 
 /// Episodes of the options' task and condition (not a session's): JSON lines, summary, traces.
@@ -160,11 +189,15 @@ int runEpisodes(const EpisodeOpts& o) {
   std::vector<experiment::EpisodeRecord> records;
   for (int i = 0; i < o.episodes; ++i) {
     const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(i);
-    if (!o.trace) {
+    if (!o.trace && o.dumpExplored == 0) {
       runner.run(seed, *policy);
     } else {
-      std::ofstream csv(fs::path(o.out) / ("trace-" + std::to_string(seed) + ".csv"));
-      writeTrace(runner, seed, *policy, csv);
+      const std::string name = std::to_string(seed);
+      std::ofstream csv, dump;
+      if (o.trace) csv.open(fs::path(o.out) / ("trace-" + name + ".csv"));
+      if (o.dumpExplored > 0) dump.open(fs::path(o.out) / ("explored-" + name + ".jsonl"));
+      runTraced(runner, seed, *policy, o.trace ? &csv : nullptr,
+                o.dumpExplored > 0 ? &dump : nullptr, o.dumpExplored);
     }
     const auto& r = runner.record();
     lines << toJson(r).dump() << '\n' << std::flush;
@@ -216,6 +249,10 @@ Command addEpisode(CLI::App& app) {
                   "{\"maxGapSteps\": 300}} (the condition comes from --condition)");
   sub->add_flag("--trace", o->trace,
                 "also write trace-<seed>.csv per episode: phase, action and poses per step");
+  addRanged(sub, "--dump-explored", o->dumpExplored,
+            "also write explored-<seed>.jsonl: the explored floor every N steps and at the end "
+            "(scripts/explored_png.py draws it); 0 = off",
+            0, 1000000);
   return {sub, [o, sub] {
             if (!o->session.empty()) {
               for (const char* flag :
@@ -224,7 +261,7 @@ Command addEpisode(CLI::App& app) {
                 if (sub->count(flag) > 0)
                   throw LoadError(o->session, flag,
                                   "comes from the session file; do not combine it with --session");
-              return runSessionEpisodes(o->session, o->out, o->record);
+              return runSessionEpisodes(o->session, o->out, o->record, o->dumpExplored);
             }
             return runEpisodes(*o);
           }};

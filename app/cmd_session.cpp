@@ -18,7 +18,9 @@ namespace toponav::app {
 
 namespace fs = std::filesystem;
 
-int runSessionEpisodes(const std::string& file, const std::string& out, const std::string& record) {
+int runSessionEpisodes(const std::string& file, const std::string& out, const std::string& record,
+                       int dumpExplored) {
+  if (dumpExplored > 0 && out.empty()) throw LoadError("", "--dump-explored", "needs --out");
   const session::LoadedSession ls = session::loadSession(file);
   for (const auto& w : ls.warnings) std::cerr << "warning: " << w << "\n";
   std::ofstream lines;
@@ -39,8 +41,19 @@ int runSessionEpisodes(const std::string& file, const std::string& out, const st
   for (int i = 0; i < ls.session.episodes; ++i) {
     run.beginEpisode(i);
     if (writer) writer->append(run.last());
-    while (run.step())
+    std::ofstream dump;
+    if (dumpExplored > 0)
+      dump.open(fs::path(out) / ("explored-" + std::to_string(run.episodeSeed()) + ".jsonl"));
+    int dumpedAt = -1;
+    while (run.step()) {
       if (writer) writer->append(run.last());
+      if (dumpExplored > 0 && run.runner().steps() % dumpExplored == 0) {
+        dump << exploredLine(run.runner()).dump() << '\n';
+        dumpedAt = run.runner().steps();
+      }
+    }
+    if (dumpExplored > 0 && dumpedAt != run.runner().steps())
+      dump << exploredLine(run.runner()).dump() << '\n';
     const auto& r = run.runner().record();
     if (writer) writer->endEpisode(i, toJson(r));
     if (lines.is_open()) lines << toJson(r).dump() << '\n' << std::flush;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/json_util.h"
 #include "core/experiment/metrics.h"
 
 namespace toponav::localization {
@@ -18,8 +19,9 @@ struct RenderConfig;
 struct SimConfig;
 }  // namespace toponav::sim
 namespace toponav::experiment {
+class EpisodeRunner;
 struct RunnerConfig;
-}
+}  // namespace toponav::experiment
 
 namespace toponav::app {
 
@@ -48,8 +50,12 @@ int learningCurveFigure(const std::string& csv, int window, const std::string& t
                         const std::string& base);
 Command addReplay(CLI::App& app);
 /// `episode --session FILE`: the session's episodes, JSON lines in `out` (if set), a recording
-/// at `record` (if set).
-int runSessionEpisodes(const std::string& file, const std::string& out, const std::string& record);
+/// at `record` (if set), explored-floor dumps every `dumpExplored` steps (if > 0; needs `out`).
+int runSessionEpisodes(const std::string& file, const std::string& out, const std::string& record,
+                       int dumpExplored = 0);
+/// One line of `episode --dump-explored`: the step, the true and estimated poses, the
+/// controller's phase, tried goals and walk ahead, and the explored floor (map::toJson).
+Json exploredLine(const experiment::EpisodeRunner& runner);
 /// `bench train`, registered under the bench subcommand.
 Command addBenchTrain(CLI::App& bench);
 Command addExperiment(CLI::App& app);

@@ -1,6 +1,7 @@
 #include "core/map/explored_grid.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -264,6 +265,40 @@ void ExploredGrid::markBump(const Pose2& pose) {
   // The body stood in its own cell: marking it would bar walks from where the agent has been.
   const std::int64_t ahead = key(indexOf(pose.moved(config_.bumpAhead).position()));
   if (ahead != key(indexOf(pose.position()))) bumps_.insert(ahead);
+}
+
+std::vector<ExploredGrid::Index> ExploredGrid::reachable(const Vec2& from) const {
+  Parents parent;
+  Index unused;
+  search(
+      indexOf(from), false, 1.0, parent, [](const Index&) { return false; }, &unused);
+  std::vector<Index> cells;
+  cells.reserve(parent.size());
+  for (const auto& e : parent) cells.push_back(indexOfKey(e.first));
+  return cells;
+}
+
+Json toJson(const ExploredGrid& g, const Vec2& from, const std::vector<Vec2>& tried) {
+  using Cells = std::vector<std::array<int, 2>>;
+  Cells free, occupied, frontier, bumps, reachable, goals;
+  g.forEachCell([&](const ExploredGrid::Index& c, ExploredGrid::Cell kind) {
+    (kind == ExploredGrid::Cell::Occupied ? occupied : free).push_back({c.i, c.k});
+    if (g.frontier(c)) frontier.push_back({c.i, c.k});
+  });
+  g.forEachBump([&](const ExploredGrid::Index& c) { bumps.push_back({c.i, c.k}); });
+  for (const ExploredGrid::Index& c : g.reachable(from)) {
+    reachable.push_back({c.i, c.k});
+    if (g.goal(c, from, tried)) goals.push_back({c.i, c.k});
+  }
+  for (Cells* l : {&free, &occupied, &frontier, &bumps, &reachable, &goals})
+    std::sort(l->begin(), l->end());
+  return Json{{"cellSize", g.config().cellSize},
+              {"free", free},
+              {"occupied", occupied},
+              {"frontier", frontier},
+              {"bumps", bumps},
+              {"reachable", reachable},
+              {"goals", goals}};
 }
 
 }  // namespace toponav::map

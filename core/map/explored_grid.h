@@ -137,6 +137,10 @@ class ExploredGrid {
   /// The shortest walk over free, unbumped cells from `from` to the reachable cell nearest
   /// `goal`, if that cell is at least minApproachGain nearer the goal than `from`; else empty.
   std::vector<Vec2> pathToward(const Vec2& from, const Vec2& goal) const;
+  /// The cells pathToFrontier could walk to from `from` (itself included), in no set order.
+  std::vector<Index> reachable(const Vec2& from) const;
+  /// Whether pathToFrontier would take `c` for a goal, walking from `from` after `tried`.
+  bool goal(const Index& c, const Vec2& from, const std::vector<Vec2>& tried) const;
 
  private:
   static std::int64_t key(const Index& c);
@@ -156,12 +160,16 @@ class ExploredGrid {
   bool search(const Index& start, bool avoidBumps, double diagonal, Parents& parent, Stop&& stop,
               Index* found) const;
   std::vector<Vec2> pathFrom(const Parents& parent, const Index& end) const;
-  bool goal(const Index& c, const Vec2& from, const std::vector<Vec2>& tried) const;
 
   ExploredGridConfig config_;
   std::unordered_map<std::int64_t, Cell> cells_;
   std::unordered_map<std::int64_t, int> votes_;  ///< hitVotes > 0 only
   std::unordered_set<std::int64_t> bumps_;
 };
+
+/// The grid as JSON, for dumps read outside the program (scripts/explored_png.py): cellSize and
+/// the [i, k] indices of its free, occupied, frontier and bumped cells, and of the cells a
+/// frontier walk from `from` reaches and takes for goals after `tried`; each list sorted.
+Json toJson(const ExploredGrid& g, const Vec2& from, const std::vector<Vec2>& tried);
 
 }  // namespace toponav::map

@@ -7,7 +7,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -177,6 +180,57 @@ bool haveData() {
                                  "furniture");
 }
 }  // namespace
+
+TEST(Cli, EpisodeDumpsTheExploredFloorAtItsTraceStepsAndTheScriptDrawsIt) {
+  if (!haveData()) GTEST_SKIP() << "Sweet Home 3D data missing: run scripts/setup.sh";
+  const auto dir = std::filesystem::temp_directory_path() / "toponav_cli_dump";
+  std::filesystem::remove_all(dir);
+  const Result r =
+      run(kCli + " episode --budget 45 --size 48 --trace --dump-explored 20 --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::vector<nlohmann::json> dumps;
+  std::ifstream in(dir / "explored-0.jsonl");
+  for (std::string line; std::getline(in, line);) dumps.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(dumps.size(), 3u);  // steps 20 and 40, and the budget's end
+  EXPECT_EQ(dumps[0]["step"], 20);
+  EXPECT_EQ(dumps[1]["step"], 40);
+  EXPECT_EQ(dumps[2]["step"], 45);
+  // Each dump's poses are the trace's row of that step (printed to 5 digits).
+  std::ifstream trace(dir / "trace-0.csv");
+  std::string row;
+  std::getline(trace, row);  // header
+  for (int step = 1; step <= 20; ++step) std::getline(trace, row);
+  double at[12];
+  ASSERT_EQ(std::sscanf(row.c_str(), "%lf,%*c,%*[^,],%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &at[0],
+                        &at[1], &at[2], &at[3], &at[4], &at[5], &at[6], &at[7], &at[8], &at[9]),
+            10)
+      << row;
+  EXPECT_EQ(at[0], 20);
+  EXPECT_NEAR(dumps[0]["true"][0].get<double>(), at[4], 1e-3);
+  EXPECT_NEAR(dumps[0]["true"][1].get<double>(), at[5], 1e-3);
+  EXPECT_NEAR(dumps[0]["estimate"][0].get<double>(), at[7], 1e-3);
+  EXPECT_NEAR(dumps[0]["estimate"][1].get<double>(), at[8], 1e-3);
+  // The look-around of the first steps has drawn floor, and the estimate stands on what it reaches.
+  EXPECT_GT(dumps[0]["grid"]["free"].size(), 10u);
+  EXPECT_FALSE(dumps[0]["grid"]["reachable"].empty());
+  // The script draws two panels of equal width, a 4-pixel gap between them.
+  if (std::system("python3 --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "no python3";
+  const auto png = dir / "floor.png";
+  const Result d =
+      run(std::string("python3 ") + TOPONAV_SCRIPTS + "/explored_png.py " + png.string() + " " +
+          (dir / "explored-0.jsonl").string() + ":20 " + (dir / "explored-0.jsonl").string());
+  ASSERT_EQ(d.code, 0) << d.out;
+  const cv::Mat img = cv::imread(png.string());
+  ASSERT_FALSE(img.empty());
+  EXPECT_EQ((img.cols - 4) % 2, 0);
+  const cv::Vec3b gap = img.at<cv::Vec3b>(img.rows / 2, (img.cols - 4) / 2 + 1);
+  EXPECT_EQ(gap, cv::Vec3b(255, 255, 255));
+  int green = 0;  // the estimate's 6 × 6 cell per panel, BGR; the true pose covers 2 × 2 of it
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) green += img.at<cv::Vec3b>(y, x) == cv::Vec3b(0, 220, 0);
+  EXPECT_GE(green, 2 * 32);
+  std::filesystem::remove_all(dir);
+}
 
 TEST(Cli, SessionRecordsAndReplayChecksIt) {
   if (!haveData()) GTEST_SKIP() << "Sweet Home 3D data missing: run scripts/setup.sh";

@@ -156,6 +156,47 @@ TEST(ExploredGrid, TheWalkLeadsThroughFreeCellsToTheNearestFrontierAndNotBackToA
   }
 }
 
+TEST(ExploredGrid, TheJsonDumpListsTheCellsAndTheReachableGoalsAWalkWouldTake) {
+  // The open corridor of the test above; the dump must say what the grid's own queries say.
+  const std::vector<Box> open = {{-0.7, -0.6, 0.0, 1.5, 3.0},
+                                 {-0.7, -0.6, 2.5, 3.2, 3.0},
+                                 {0.6, 0.7, 0.0, 3.2, 3.0},
+                                 {-0.7, 0.7, 3.0, 3.1, 3.0}};
+  ExploredGridConfig c;
+  c.minFrontierDistance = 0.6;
+  ExploredGrid g(c);
+  g.integrate(render(96, open), kCam, kCamH);
+  g.markBump(Pose2(0.0, -1.0, 0.0));
+  const auto has = [](const Json& list, const ExploredGrid::Index& x) {
+    for (const Json& e : list)
+      if (e[0] == x.i && e[1] == x.k) return true;
+    return false;
+  };
+  const Json j = toJson(g, kCam.position(), {});
+  EXPECT_EQ(j["cellSize"], c.cellSize);
+  EXPECT_EQ(j["free"].size(), static_cast<std::size_t>(g.count(Cell::Free)));
+  EXPECT_EQ(j["occupied"].size(), static_cast<std::size_t>(g.count(Cell::Occupied)));
+  EXPECT_EQ(j["frontier"].size(), static_cast<std::size_t>(g.frontierCount()));
+  ASSERT_EQ(j["bumps"].size(), 1u);
+  EXPECT_TRUE(has(j["bumps"], g.indexOf({0.0, -1.2})));      // bumpAhead in front of the pose
+  EXPECT_TRUE(has(j["occupied"], g.indexOf({0.65, -2.0})));  // the right wall
+  // Reachable: the corridor and the floor seen through the gap; not the wall, nor past it.
+  const Vec2 end = g.pathToFrontier(kCam.position(), {}).back();  // beyond the gap
+  EXPECT_TRUE(has(j["reachable"], g.indexOf({0.0, -2.0})));
+  EXPECT_TRUE(has(j["reachable"], g.indexOf(end)));
+  EXPECT_FALSE(has(j["reachable"], g.indexOf({0.65, -2.0})));
+  EXPECT_FALSE(has(j["reachable"], g.indexOf({1.2, -2.0})));
+  // The walk's goal is one of the goals; once it is tried, none is left near it.
+  EXPECT_TRUE(has(j["goals"], g.indexOf(end)));
+  for (const Json& e : j["goals"]) EXPECT_TRUE(g.frontier({e[0], e[1]}));
+  const Json tried = toJson(g, kCam.position(), {end});
+  EXPECT_LT(tried["goals"].size(), j["goals"].size());
+  for (const Json& e : tried["goals"]) {
+    const Vec2 p = g.centre({e[0], e[1]});
+    EXPECT_GE(std::hypot(p.x - end.x, p.z - end.z), c.triedRadius);
+  }
+}
+
 TEST(ExploredGrid, WithOccupiedCostAWalkCrossesAWallCellThatSealedADoorwayUntilItIsBumped) {
   // The corridor of the test above, its gap seen open from the start, then seen shut face-on
   // from 2 m along the corridor (as a wall drawn from a pose a cell off would paint it): the
