@@ -72,6 +72,44 @@ Json exploredLine(const experiment::EpisodeRunner& runner) {
               {"grid", map::toJson(runner.explored(), e.position(), c.triedFrontiers())}};
 }
 
+void writeTraceHeader(std::ostream& csv) {
+  csv << "step,action,phase,macro_target,current_target,progress,true_x,true_z,true_yaw_deg,est_x,"
+         "est_z,est_yaw_deg,node,nodes,objects,collided,measured,accepted,recovered,matches,"
+         "matched_objects,meas_x,meas_z,meas_yaw_deg,nis,pos_sd,odometry,map_write,nees\n"
+      << std::setprecision(5);
+}
+
+void writeTraceRow(const experiment::EpisodeRunner& runner, std::ostream& csv) {
+  const Pose2 t = runner.trueInStartFrame(), e = runner.localizer().pose();
+  csv << runner.steps() << ',' << actionChar(runner.lastControl().action) << ','
+      << enumName(runner.controller().phase()) << ',' << runner.controller().macroTarget() << ','
+      << runner.currentTargetId() << ',' << runner.progressIndex() << ',' << t.x() << ',' << t.z()
+      << ',' << rad2deg(t.yaw()) << ',' << e.x() << ',' << e.z() << ',' << rad2deg(e.yaw()) << ','
+      << runner.map().currentNode() << ',' << runner.map().nodeCount() << ','
+      << runner.map().objects().size() << ',' << runner.collidedLast() << ',';
+  // The step's Kabsch fit, for telling a lost filter from bad measurements
+  // (docs/localization.md).
+  const localization::LocalizationStep& l = runner.localizer().last();
+  const Pose2 z = l.measured ? l.measurement : Pose2();
+  csv << l.measured << ',' << l.accepted << ',' << l.recovered << ',' << l.matches << ','
+      << l.objectsMatched << ',' << z.x() << ',' << z.z() << ',' << rad2deg(z.yaw()) << ','
+      << (l.measured ? l.mahalanobis2 : 0.0) << ',' << localization::positionSd(l.covariance) << ','
+      << l.odometry << ',' << l.trustworthy << ',' << runner.lastNees() << '\n';
+}
+
+void ExploredDump::step(const experiment::EpisodeRunner& runner) {
+  if (out && runner.steps() % every == 0) write(runner);
+}
+
+void ExploredDump::end(const experiment::EpisodeRunner& runner) {
+  if (out && dumpedAt != runner.steps()) write(runner);
+}
+
+void ExploredDump::write(const experiment::EpisodeRunner& runner) {
+  *out << exploredLine(runner).dump() << '\n';
+  dumpedAt = runner.steps();
+}
+
 namespace {
 
 struct EpisodeOpts : EpisodeSetup {
@@ -130,38 +168,14 @@ void printSummary(std::ostream& os, const EpisodeOpts& o, const experiment::Summ
 /// `every` steps and at the end (if `dump`).
 void runTraced(experiment::EpisodeRunner& runner, std::uint64_t seed, control::Policy& policy,
                std::ostream* csv, std::ostream* dump, int every) {
-  if (csv)
-    *csv << "step,action,phase,macro_target,current_target,progress,true_x,true_z,true_yaw_deg,"
-            "est_x,est_z,est_yaw_deg,node,nodes,objects,collided,measured,accepted,recovered,"
-            "matches,matched_objects,meas_x,meas_z,meas_yaw_deg,nis,pos_sd,odometry,map_write,"
-            "nees\n"
-         << std::setprecision(5);
+  if (csv) writeTraceHeader(*csv);
   runner.begin(seed, policy);
-  int dumpedAt = -1;
-  const auto dumpNow = [&] {
-    *dump << exploredLine(runner).dump() << '\n';
-    dumpedAt = runner.steps();
-  };
+  ExploredDump d{dump, every};
   while (runner.step()) {
-    if (dump && runner.steps() % every == 0) dumpNow();
-    if (!csv) continue;
-    const Pose2 t = runner.trueInStartFrame(), e = runner.localizer().pose();
-    *csv << runner.steps() << ',' << actionChar(runner.lastControl().action) << ','
-         << enumName(runner.controller().phase()) << ',' << runner.controller().macroTarget() << ','
-         << runner.currentTargetId() << ',' << runner.progressIndex() << ',' << t.x() << ','
-         << t.z() << ',' << rad2deg(t.yaw()) << ',' << e.x() << ',' << e.z() << ','
-         << rad2deg(e.yaw()) << ',' << runner.map().currentNode() << ',' << runner.map().nodeCount()
-         << ',' << runner.map().objects().size() << ',' << runner.collidedLast() << ',';
-    // The step's Kabsch fit, for telling a lost filter from bad measurements
-    // (docs/localization.md).
-    const localization::LocalizationStep& l = runner.localizer().last();
-    const Pose2 z = l.measured ? l.measurement : Pose2();
-    *csv << l.measured << ',' << l.accepted << ',' << l.recovered << ',' << l.matches << ','
-         << l.objectsMatched << ',' << z.x() << ',' << z.z() << ',' << rad2deg(z.yaw()) << ','
-         << (l.measured ? l.mahalanobis2 : 0.0) << ',' << localization::positionSd(l.covariance)
-         << ',' << l.odometry << ',' << l.trustworthy << ',' << runner.lastNees() << '\n';
+    d.step(runner);
+    if (csv) writeTraceRow(runner, *csv);
   }
-  if (dump && dumpedAt != runner.steps()) dumpNow();
+  d.end(runner);
 }
 
 /// Episodes of the options' task and condition (not a session's): JSON lines, summary, traces.
@@ -257,11 +271,11 @@ Command addEpisode(CLI::App& app) {
             if (!o->session.empty()) {
               for (const char* flag :
                    {"--scene", "--task", "--condition", "--policy", "--seed", "--size", "--budget",
-                    "--episodes", "--trace", "--candidates", "--give-up-limit", "--localizer"})
+                    "--episodes", "--candidates", "--give-up-limit", "--localizer"})
                 if (sub->count(flag) > 0)
                   throw LoadError(o->session, flag,
                                   "comes from the session file; do not combine it with --session");
-              return runSessionEpisodes(o->session, o->out, o->record, o->dumpExplored);
+              return runSessionEpisodes(o->session, o->out, o->record, o->trace, o->dumpExplored);
             }
             return runEpisodes(*o);
           }};

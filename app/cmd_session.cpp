@@ -19,7 +19,8 @@ namespace toponav::app {
 namespace fs = std::filesystem;
 
 int runSessionEpisodes(const std::string& file, const std::string& out, const std::string& record,
-                       int dumpExplored) {
+                       bool trace, int dumpExplored) {
+  if (trace && out.empty()) throw LoadError("", "--trace", "needs --out");
   if (dumpExplored > 0 && out.empty()) throw LoadError("", "--dump-explored", "needs --out");
   const session::LoadedSession ls = session::loadSession(file);
   for (const auto& w : ls.warnings) std::cerr << "warning: " << w << "\n";
@@ -41,19 +42,20 @@ int runSessionEpisodes(const std::string& file, const std::string& out, const st
   for (int i = 0; i < ls.session.episodes; ++i) {
     run.beginEpisode(i);
     if (writer) writer->append(run.last());
-    std::ofstream dump;
-    if (dumpExplored > 0)
-      dump.open(fs::path(out) / ("explored-" + std::to_string(run.episodeSeed()) + ".jsonl"));
-    int dumpedAt = -1;
+    const std::string name = std::to_string(run.episodeSeed());
+    std::ofstream csv, dump;
+    if (trace) {
+      csv.open(fs::path(out) / ("trace-" + name + ".csv"));
+      writeTraceHeader(csv);
+    }
+    if (dumpExplored > 0) dump.open(fs::path(out) / ("explored-" + name + ".jsonl"));
+    ExploredDump d{dumpExplored > 0 ? &dump : nullptr, dumpExplored};
     while (run.step()) {
       if (writer) writer->append(run.last());
-      if (dumpExplored > 0 && run.runner().steps() % dumpExplored == 0) {
-        dump << exploredLine(run.runner()).dump() << '\n';
-        dumpedAt = run.runner().steps();
-      }
+      d.step(run.runner());
+      if (trace) writeTraceRow(run.runner(), csv);
     }
-    if (dumpExplored > 0 && dumpedAt != run.runner().steps())
-      dump << exploredLine(run.runner()).dump() << '\n';
+    d.end(run.runner());
     const auto& r = run.runner().record();
     if (writer) writer->endEpisode(i, toJson(r));
     if (lines.is_open()) lines << toJson(r).dump() << '\n' << std::flush;

@@ -50,12 +50,26 @@ int learningCurveFigure(const std::string& csv, int window, const std::string& t
                         const std::string& base);
 Command addReplay(CLI::App& app);
 /// `episode --session FILE`: the session's episodes, JSON lines in `out` (if set), a recording
-/// at `record` (if set), explored-floor dumps every `dumpExplored` steps (if > 0; needs `out`).
+/// at `record` (if set); with `out`, per episode a trace (if `trace`) and explored-floor dumps
+/// every `dumpExplored` steps (if > 0).
 int runSessionEpisodes(const std::string& file, const std::string& out, const std::string& record,
-                       int dumpExplored = 0);
+                       bool trace = false, int dumpExplored = 0);
+/// `episode --trace`: trace-<seed>.csv's header, and its row for the runner's last step.
+void writeTraceHeader(std::ostream& csv);
+void writeTraceRow(const experiment::EpisodeRunner& runner, std::ostream& csv);
 /// One line of `episode --dump-explored`: the step, the true and estimated poses, the
 /// controller's phase, tried goals and walk ahead, and the explored floor (map::toJson).
 Json exploredLine(const experiment::EpisodeRunner& runner);
+/// Writes exploredLine every `every` steps and at the episode's end, to `out` if set.
+struct ExploredDump {
+  std::ostream* out = nullptr;
+  int every = 0;
+  int dumpedAt = -1;
+  void step(const experiment::EpisodeRunner& runner);  ///< after each step
+  void end(const experiment::EpisodeRunner& runner);   ///< after the last
+ private:
+  void write(const experiment::EpisodeRunner& runner);
+};
 /// `bench train`, registered under the bench subcommand.
 Command addBenchTrain(CLI::App& bench);
 Command addExperiment(CLI::App& app);

@@ -181,7 +181,7 @@ bool haveData() {
 }
 }  // namespace
 
-TEST(Cli, EpisodeDumpsTheExploredFloorAtItsTraceStepsAndTheScriptDrawsIt) {
+TEST(Cli, EpisodeAndSessionDumpTheExploredFloorAtItsTraceStepsAndTheScriptDrawsIt) {
   if (!haveData()) GTEST_SKIP() << "Sweet Home 3D data missing: run scripts/setup.sh";
   const auto dir = std::filesystem::temp_directory_path() / "toponav_cli_dump";
   std::filesystem::remove_all(dir);
@@ -213,6 +213,22 @@ TEST(Cli, EpisodeDumpsTheExploredFloorAtItsTraceStepsAndTheScriptDrawsIt) {
   // The look-around of the first steps has drawn floor, and the estimate stands on what it reaches.
   EXPECT_GT(dumps[0]["grid"]["free"].size(), 10u);
   EXPECT_FALSE(dumps[0]["grid"]["reachable"].empty());
+  // A session's episodes write both too, one trace row per step.
+  const auto session = dir / "s.json";
+  std::ofstream(session) << R"({"schema": 1, "sim": {"render": {"width": 48, "height": 48}},
+      "runner": {"stepBudget": 25}, "policy": "oracle", "seed": 3, "episodes": 1})";
+  const Result s = run(kCli + " episode --session " + session.string() +
+                       " --trace --dump-explored 10 --out " + (dir / "s").string());
+  ASSERT_EQ(s.code, 0) << s.out;
+  std::ifstream sessionTrace(dir / "s" / "trace-3.csv");
+  int rows = -1;  // the header
+  for (std::string line; std::getline(sessionTrace, line);) ++rows;
+  EXPECT_EQ(rows, 25);
+  std::ifstream sessionDump(dir / "s" / "explored-3.jsonl");
+  std::vector<int> steps;
+  for (std::string line; std::getline(sessionDump, line);)
+    steps.push_back(nlohmann::json::parse(line)["step"]);
+  EXPECT_EQ(steps, (std::vector<int>{10, 20, 25}));
   // The script draws two panels of equal width, a 4-pixel gap between them.
   if (std::system("python3 --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "no python3";
   const auto png = dir / "floor.png";
