@@ -385,18 +385,25 @@ ControlStep Controller::endWalk(bool frontier) {
   return {Action::TurnLeft};
 }
 
-void Controller::forgiveLastWalk() {
-  if (triedFrontiers_.empty()) return;
+bool Controller::forgiveLastWalk() {
+  if (triedFrontiers_.empty()) return false;
   const Vec2 goal = triedFrontiers_.back();
   const auto same = [&](const Vec2& p) { return p.x == goal.x && p.z == goal.z; };
-  if (std::any_of(forgiven_.begin(), forgiven_.end(), same)) return;
+  if (std::any_of(forgiven_.begin(), forgiven_.end(), same)) return false;
   triedFrontiers_.pop_back();
   forgiven_.push_back(goal);
+  return true;
 }
 
 ControlStep Controller::frontierStep(const ControlInput& in) {
   if (lastAction_ == Action::MoveForward) bumps_ = bumpedLast(in) ? bumps_ + 1 : 0;
-  if (--counter_ <= 0 || bumps_ >= config_.maxBumps) return endWalk(true);
+  if (--counter_ <= 0) return endWalk(true);
+  if (bumps_ >= config_.maxBumps) {
+    // Short of the goal: given back, its look-around is not judged again (it has no goal now).
+    if (config_.retryBlockedWalks && waypoint_ + 1 < walk_.size() && forgiveLastWalk())
+      return endWalk(false);
+    return endWalk(true);
+  }
   // The walk's last cell counts as reached within twice the reach: it is a frontier, not a node.
   waypoint_ = nextWaypoint(
       in.estimate.position(), waypoint_, walk_.size(), [&](std::size_t k) { return walk_[k]; },

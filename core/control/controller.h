@@ -79,6 +79,11 @@ struct ControllerConfig {
   /// map-write gate was closed throughout) does not retire its goal, once per goal: the agent
   /// learned nothing there, and under a closed gate a frontier stays one.
   bool retryBlindWalks = false;
+  /// Ours, off: a frontier walk that maxBumps consecutive bumps end before its last cell does
+  /// not retire its goal, once per goal (as retryBlindWalks): the goal was never reached, and
+  /// the bumped cell (map.explored.bumpAhead) sends the next walk round it. Matters where walks
+  /// may cross occupied cells (map.explored.occupiedCost).
+  bool retryBlockedWalks = false;
 };
 template <class V>
 void describe(V& v, ControllerConfig& c) {
@@ -109,6 +114,7 @@ void describe(V& v, ControllerConfig& c) {
   v("stopMemory", c.stopMemory, Range::within(0, 100));
   v("stopRearm", c.stopRearm, Range::within(0, 1000000));
   v("retryBlindWalks", c.retryBlindWalks);
+  v("retryBlockedWalks", c.retryBlockedWalks);
 }
 
 enum class FoundCause { Arrived, GaveUp };
@@ -190,7 +196,8 @@ class Controller {
   ControlStep frontierStep(const ControlInput& in);
   /// Ends an exploration walk with a look-around (its first turn returned).
   ControlStep endWalk(bool frontier);  ///< `frontier`: the walk had a frontier goal
-  void forgiveLastWalk();              ///< retryBlindWalks: the last goal is untried, once
+  /// retryBlindWalks, retryBlockedWalks: the last goal is untried, once; false if it was before.
+  bool forgiveLastWalk();
   ControlStep found(FoundCause cause, const char* reason);
   ControlStep stall(const ControlInput& in, const char* reason);
   bool plan(const ControlInput& in);
@@ -226,7 +233,7 @@ class Controller {
   int depthStops_ = 0;
   std::vector<Vec2> walk_;  ///< frontier walk waypoints; empty: a random walk
   std::vector<Vec2> triedFrontiers_;
-  std::vector<Vec2> forgiven_;  ///< goals a blind look-around gave back once (retryBlindWalks)
+  std::vector<Vec2> forgiven_;  ///< goals given back once (retryBlindWalks, retryBlockedWalks)
   bool checkLook_ = false;      ///< the look-around closes a frontier walk
   bool lookWrote_ = false;      ///< ... and some of its views were written
   std::vector<Action> script_;  ///< a retrace's actions

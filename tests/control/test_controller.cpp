@@ -504,6 +504,42 @@ TEST(ControllerFrontierWalk, WithRetryBlindWalksABlindLookAroundGivesItsGoalBack
   EXPECT_EQ(off.ctl.triedFrontiers().size(), 1u);
 }
 
+TEST(ControllerFrontierWalk, WithRetryBlockedWalksAWalkBumpedShortOfItsGoalGivesItBackOnce) {
+  std::vector<Vec2> path;
+  for (int k = 0; k <= 8; ++k) path.push_back({0.0, -0.25 * k});
+  auto walk = [](Rig& r, const std::vector<Vec2>& p, bool wall) {
+    r.ctl.exploreTo(p);
+    r.world.wall = wall;
+    for (int steps = 0; !r.ctl.idle() && steps < 200; ++steps) r.act();
+    EXPECT_TRUE(r.ctl.idle());
+    r.world.wall = false;
+  };
+  Rig r;
+  r.cfg.retryBlockedWalks = true;
+  r.startIdle();
+  walk(r, path, true);  // blocked at its first cell: the goal is untried again
+  EXPECT_TRUE(r.ctl.triedFrontiers().empty());
+  walk(r, path, true);  // blocked a second time: it stays tried
+  ASSERT_EQ(r.ctl.triedFrontiers().size(), 1u);
+  EXPECT_DOUBLE_EQ(r.ctl.triedFrontiers()[0].z, -2.0);
+  const Pose2 before = r.world.pose;
+  std::vector<Vec2> open = {{0.0, -0.25}, {0.0, -0.5}};
+  for (Vec2& p : open) p = {before.x() + p.x, before.z() + p.z};
+  walk(r, open, false);  // reached: retired
+  EXPECT_EQ(r.ctl.triedFrontiers().size(), 2u);
+  // A walk blocked at its last cell counts as there: retired.
+  Rig last;
+  last.cfg.retryBlockedWalks = true;
+  last.startIdle();
+  walk(last, {path[0], path[1]}, true);
+  EXPECT_EQ(last.ctl.triedFrontiers().size(), 1u);
+
+  Rig off;  // the default: a blocked walk retires its goal too
+  off.startIdle();
+  walk(off, path, true);
+  EXPECT_EQ(off.ctl.triedFrontiers().size(), 1u);
+}
+
 TEST(ControllerFrontierWalk, ConsecutiveBumpsEndItAndOnlyConsecutiveOnes) {
   Rig r;
   r.startIdle();
