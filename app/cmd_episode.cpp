@@ -75,7 +75,8 @@ Json exploredLine(const experiment::EpisodeRunner& runner) {
 void writeTraceHeader(std::ostream& csv) {
   csv << "step,action,phase,macro_target,current_target,progress,true_x,true_z,true_yaw_deg,est_x,"
          "est_z,est_yaw_deg,node,nodes,objects,collided,measured,accepted,recovered,matches,"
-         "matched_objects,meas_x,meas_z,meas_yaw_deg,nis,pos_sd,odometry,map_write,nees\n"
+         "matched_objects,meas_x,meas_z,meas_yaw_deg,nis,pos_sd,odometry,map_write,nees,"
+         "walk_goal_x,walk_goal_z\n"
       << std::setprecision(5);
 }
 
@@ -94,7 +95,15 @@ void writeTraceRow(const experiment::EpisodeRunner& runner, std::ostream& csv) {
   csv << l.measured << ',' << l.accepted << ',' << l.recovered << ',' << l.matches << ','
       << l.objectsMatched << ',' << z.x() << ',' << z.z() << ',' << rad2deg(z.yaw()) << ','
       << (l.measured ? l.mahalanobis2 : 0.0) << ',' << localization::positionSd(l.covariance) << ','
-      << l.odometry << ',' << l.trustworthy << ',' << runner.lastNees() << '\n';
+      << l.odometry << ',' << l.trustworthy << ',' << runner.lastNees() << ',';
+  // The goal of the walk under way (its last cell), to tell where walks end from where they
+  // were sent; empty when none is.
+  const std::vector<Vec2> ahead = runner.controller().walkAhead();
+  if (!ahead.empty())
+    csv << ahead.back().x << ',' << ahead.back().z;
+  else
+    csv << ',';
+  csv << '\n';
 }
 
 void ExploredDump::step(const experiment::EpisodeRunner& runner) {

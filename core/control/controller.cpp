@@ -222,7 +222,7 @@ ControlStep Controller::phaseStep(const ControlInput& in) {
       lookWrote_ = lookWrote_ || in.mapWritten;
       if (--counter_ <= 0) {
         phase_ = Phase::Idle;
-        if (checkLook_ && !lookWrote_) forgiveLastWalk();
+        if (checkLook_ && !lookWrote_) forgiveLastWalk(1);
         checkLook_ = false;
       }
       s = {Action::TurnLeft};
@@ -385,13 +385,15 @@ ControlStep Controller::endWalk(bool frontier) {
   return {Action::TurnLeft};
 }
 
-bool Controller::forgiveLastWalk() {
+bool Controller::forgiveLastWalk(int times) {
   if (triedFrontiers_.empty()) return false;
   const Vec2 goal = triedFrontiers_.back();
-  const auto same = [&](const Vec2& p) { return p.x == goal.x && p.z == goal.z; };
-  if (std::any_of(forgiven_.begin(), forgiven_.end(), same)) return false;
+  auto it = std::find_if(forgiven_.begin(), forgiven_.end(),
+                         [&](const auto& f) { return f.first.x == goal.x && f.first.z == goal.z; });
+  if (it == forgiven_.end()) it = forgiven_.insert(forgiven_.end(), {goal, 0});
+  if (it->second >= times) return false;
+  ++it->second;
   triedFrontiers_.pop_back();
-  forgiven_.push_back(goal);
   return true;
 }
 
@@ -400,7 +402,7 @@ ControlStep Controller::frontierStep(const ControlInput& in) {
   if (--counter_ <= 0) return endWalk(true);
   if (bumps_ >= config_.maxBumps) {
     // Short of the goal: given back, its look-around is not judged again (it has no goal now).
-    if (config_.retryBlockedWalks && waypoint_ + 1 < walk_.size() && forgiveLastWalk())
+    if (waypoint_ + 1 < walk_.size() && forgiveLastWalk(config_.blockedWalkRetries))
       return endWalk(false);
     return endWalk(true);
   }

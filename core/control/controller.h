@@ -79,11 +79,11 @@ struct ControllerConfig {
   /// map-write gate was closed throughout) does not retire its goal, once per goal: the agent
   /// learned nothing there, and under a closed gate a frontier stays one.
   bool retryBlindWalks = false;
-  /// Ours, off: a frontier walk that maxBumps consecutive bumps end before its last cell does
-  /// not retire its goal, once per goal (as retryBlindWalks): the goal was never reached, and
-  /// the bumped cell (map.explored.bumpAhead) sends the next walk round it. Matters where walks
-  /// may cross occupied cells (map.explored.occupiedCost).
-  bool retryBlockedWalks = false;
+  /// Ours, 0 = off: times a frontier walk that maxBumps consecutive bumps end before its last
+  /// cell gives its goal back instead of retiring it: the goal was never reached, and the bumped
+  /// cell (map.explored.bumpAhead) sends the next walk round it. Matters where walks may cross
+  /// occupied cells (map.explored.occupiedCost), which may be real walls.
+  int blockedWalkRetries = 0;
 };
 template <class V>
 void describe(V& v, ControllerConfig& c) {
@@ -114,7 +114,7 @@ void describe(V& v, ControllerConfig& c) {
   v("stopMemory", c.stopMemory, Range::within(0, 100));
   v("stopRearm", c.stopRearm, Range::within(0, 1000000));
   v("retryBlindWalks", c.retryBlindWalks);
-  v("retryBlockedWalks", c.retryBlockedWalks);
+  v("blockedWalkRetries", c.blockedWalkRetries, Range::within(0, 1000000));
 }
 
 enum class FoundCause { Arrived, GaveUp };
@@ -196,8 +196,9 @@ class Controller {
   ControlStep frontierStep(const ControlInput& in);
   /// Ends an exploration walk with a look-around (its first turn returned).
   ControlStep endWalk(bool frontier);  ///< `frontier`: the walk had a frontier goal
-  /// retryBlindWalks, retryBlockedWalks: the last goal is untried, once; false if it was before.
-  bool forgiveLastWalk();
+  /// retryBlindWalks, blockedWalkRetries: the last goal is untried again unless it was given
+  /// back `times` times already (false then).
+  bool forgiveLastWalk(int times);
   ControlStep found(FoundCause cause, const char* reason);
   ControlStep stall(const ControlInput& in, const char* reason);
   bool plan(const ControlInput& in);
@@ -233,10 +234,10 @@ class Controller {
   int depthStops_ = 0;
   std::vector<Vec2> walk_;  ///< frontier walk waypoints; empty: a random walk
   std::vector<Vec2> triedFrontiers_;
-  std::vector<Vec2> forgiven_;  ///< goals given back once (retryBlindWalks, retryBlockedWalks)
-  bool checkLook_ = false;      ///< the look-around closes a frontier walk
-  bool lookWrote_ = false;      ///< ... and some of its views were written
-  std::vector<Action> script_;  ///< a retrace's actions
+  std::vector<std::pair<Vec2, int>> forgiven_;  ///< goals given back, and how often
+  bool checkLook_ = false;                      ///< the look-around closes a frontier walk
+  bool lookWrote_ = false;                      ///< ... and some of its views were written
+  std::vector<Action> script_;                  ///< a retrace's actions
   std::size_t scriptNext_ = 0;
 };
 

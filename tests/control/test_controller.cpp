@@ -504,7 +504,7 @@ TEST(ControllerFrontierWalk, WithRetryBlindWalksABlindLookAroundGivesItsGoalBack
   EXPECT_EQ(off.ctl.triedFrontiers().size(), 1u);
 }
 
-TEST(ControllerFrontierWalk, WithRetryBlockedWalksAWalkBumpedShortOfItsGoalGivesItBackOnce) {
+TEST(ControllerFrontierWalk, WithBlockedWalkRetriesAWalkBumpedShortOfItsGoalGivesItBack) {
   std::vector<Vec2> path;
   for (int k = 0; k <= 8; ++k) path.push_back({0.0, -0.25 * k});
   auto walk = [](Rig& r, const std::vector<Vec2>& p, bool wall) {
@@ -515,11 +515,13 @@ TEST(ControllerFrontierWalk, WithRetryBlockedWalksAWalkBumpedShortOfItsGoalGives
     r.world.wall = false;
   };
   Rig r;
-  r.cfg.retryBlockedWalks = true;
+  r.cfg.blockedWalkRetries = 2;
   r.startIdle();
   walk(r, path, true);  // blocked at its first cell: the goal is untried again
   EXPECT_TRUE(r.ctl.triedFrontiers().empty());
-  walk(r, path, true);  // blocked a second time: it stays tried
+  walk(r, path, true);  // and again
+  EXPECT_TRUE(r.ctl.triedFrontiers().empty());
+  walk(r, path, true);  // blocked a third time: it stays tried
   ASSERT_EQ(r.ctl.triedFrontiers().size(), 1u);
   EXPECT_DOUBLE_EQ(r.ctl.triedFrontiers()[0].z, -2.0);
   const Pose2 before = r.world.pose;
@@ -529,7 +531,7 @@ TEST(ControllerFrontierWalk, WithRetryBlockedWalksAWalkBumpedShortOfItsGoalGives
   EXPECT_EQ(r.ctl.triedFrontiers().size(), 2u);
   // A walk blocked at its last cell counts as there: retired.
   Rig last;
-  last.cfg.retryBlockedWalks = true;
+  last.cfg.blockedWalkRetries = 2;
   last.startIdle();
   walk(last, {path[0], path[1]}, true);
   EXPECT_EQ(last.ctl.triedFrontiers().size(), 1u);
