@@ -55,20 +55,26 @@ experiment::RunnerConfig runnerConfig(const EpisodeSetup& o, const std::string& 
   return rc;
 }
 
-/// One line of an explored-floor dump: the step, both poses (the true one in the start frame,
-/// which the map frame starts as) and the grid with its walks' goals (map::toJson).
+/// One line of an explored-floor dump: the step, both poses and the task's targets (the true
+/// ones in the start frame, which the map frame starts as) and the grid with its walks' goals
+/// (map::toJson).
 Json exploredLine(const experiment::EpisodeRunner& runner) {
   const Pose2 t = runner.trueInStartFrame(), e = runner.localizer().pose();
   const control::Controller& c = runner.controller();
-  Json tried = Json::array(), walk = Json::array();
+  Json tried = Json::array(), walk = Json::array(), targets = Json::array();
   for (const Vec2& p : c.triedFrontiers()) tried.push_back({p.x, p.z});
   for (const Vec2& p : c.walkAhead()) walk.push_back({p.x, p.z});
+  for (const sim::PlacedTarget& g : runner.spec().targets) {
+    const Pose2 p = runner.spec().start().between(Pose2(g.x, g.z, 0.0));
+    targets.push_back({p.x(), p.z()});
+  }
   return Json{{"step", runner.steps()},
               {"true", {t.x(), t.z(), t.yaw()}},
               {"estimate", {e.x(), e.z(), e.yaw()}},
               {"phase", enumName(c.phase())},
               {"tried", tried},
               {"walk", walk},
+              {"targets", targets},
               {"grid", map::toJson(runner.explored(), e.position(), c.triedFrontiers())}};
 }
 

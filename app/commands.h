@@ -57,8 +57,9 @@ int runSessionEpisodes(const std::string& file, const std::string& out, const st
 /// `episode --trace`: trace-<seed>.csv's header, and its row for the runner's last step.
 void writeTraceHeader(std::ostream& csv);
 void writeTraceRow(const experiment::EpisodeRunner& runner, std::ostream& csv);
-/// One line of `episode --dump-explored`: the step, the true and estimated poses, the
-/// controller's phase, tried goals and walk ahead, and the explored floor (map::toJson).
+/// One line of `episode --dump-explored`: the step, the true and estimated poses, the targets
+/// (start frame), the controller's phase, tried goals and walk ahead, and the explored floor
+/// (map::toJson).
 Json exploredLine(const experiment::EpisodeRunner& runner);
 /// Writes exploredLine every `every` steps and at the episode's end, to `out` if set.
 struct ExploredDump {

@@ -7,7 +7,8 @@ the last line). Map frame, x to the right, z down; every panel has the same scal
 Colours: dark = never seen; light grey = free and reachable by a frontier walk from the estimate;
 blue-grey = free, not reachable; brown = occupied; cyan = frontier; yellow = a goal a walk would
 take; red = bumped; orange = tried goals; blue = the walk ahead; green = the estimate; magenta =
-the true pose, a smaller square (start frame, which the map frame starts as).
+the true pose, a smaller square; white = the targets (true pose and targets in the start frame,
+which the map frame starts as).
 Pure Python (zlib): the machine has no imaging library.
 """
 import json
@@ -20,7 +21,8 @@ COLOURS = {
     "unknown": (40, 40, 40), "free": (200, 200, 200), "unreachable": (120, 130, 160),
     "occupied": (90, 60, 60), "frontier": (0, 200, 220), "goal": (250, 220, 0),
     "bump": (230, 0, 0), "tried": (255, 140, 0), "walk": (40, 80, 255),
-    "estimate": (0, 220, 0), "true": (230, 0, 230), "gap": (255, 255, 255),
+    "estimate": (0, 220, 0), "true": (230, 0, 230), "target": (255, 255, 255),
+    "gap": (255, 255, 255),
 }
 
 
@@ -54,6 +56,7 @@ def paint(d):
             cells[tuple(c)] = {"goals": "goal", "bumps": "bump"}.get(key, key)
     marks = [(cell_of(p, size), "walk") for p in d["walk"]]
     marks += [(cell_of(p, size), "tried") for p in d["tried"]]
+    marks += [(cell_of(p, size), "target") for p in d.get("targets", [])]
     marks += [(cell_of(d["estimate"], size), "estimate"), (cell_of(d["true"], size), "true")]
     return cells, marks
 
@@ -83,7 +86,7 @@ def main():
             fill(c, COLOURS[kind])
         for c, kind in marks:
             # The true pose inside the estimate's cell, so that both show where they meet.
-            fill(c, COLOURS[kind], {"estimate": 0, "true": 2}.get(kind, 1))
+            fill(c, COLOURS[kind], {"estimate": 0, "true": 2, "target": 0}.get(kind, 1))
     raw = b"".join(b"\0" + bytes(v for px in row for v in px) for row in img)
     png = b"\x89PNG\r\n\x1a\n"
     for tag, data in ((b"IHDR", struct.pack(">IIBBBBB", width, h, 8, 2, 0, 0, 0)),

@@ -212,6 +212,7 @@ TEST(Cli, EpisodeAndSessionDumpTheExploredFloorAtItsTraceStepsAndTheScriptDrawsI
   EXPECT_NEAR(dumps[0]["estimate"][1].get<double>(), at[8], 1e-3);
   // The look-around of the first steps has drawn floor, and the estimate stands on what it reaches.
   EXPECT_GT(dumps[0]["grid"]["free"].size(), 10u);
+  EXPECT_EQ(dumps[0]["targets"].size(), 1u);  // task 1
   EXPECT_FALSE(dumps[0]["grid"]["reachable"].empty());
   // A session's episodes write both too, one trace row per step.
   const auto session = dir / "s.json";
