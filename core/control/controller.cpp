@@ -53,6 +53,7 @@ void Controller::reset(std::uint64_t episodeSeed) {
   depthStops_ = 0;
   walk_.clear();
   triedFrontiers_.clear();
+  triedResets_ = 0;
   forgiven_.clear();
   checkLook_ = lookWrote_ = false;
   script_.clear();
@@ -355,6 +356,15 @@ ControlStep Controller::recoverStep(const ControlInput& in) {
   }
   if (left > config_.recoverSteps) return {recoverDir_ > 0 ? Action::TurnLeft : Action::TurnRight};
   return {Action::MoveForward};
+}
+
+std::vector<Vec2> Controller::frontierPath(const map::ExploredGrid& g, const Vec2& from) {
+  std::vector<Vec2> path = g.pathToFrontier(from, triedFrontiers_);
+  if (!path.empty() || !config_.retryTriedWhenStuck || triedFrontiers_.empty()) return path;
+  triedFrontiers_.clear();
+  forgiven_.clear();
+  ++triedResets_;
+  return g.pathToFrontier(from, triedFrontiers_);
 }
 
 void Controller::exploreTo(std::vector<Vec2> path) {

@@ -28,6 +28,7 @@
 #include "core/common/pose2.h"
 #include "core/common/rng.h"
 #include "core/control/near_obstacles.h"
+#include "core/map/explored_grid.h"
 #include "core/map/topological_map.h"
 #include "core/perception/perception.h"
 
@@ -84,6 +85,11 @@ struct ControllerConfig {
   /// cell (map.explored.bumpAhead) sends the next walk round it. Matters where walks may cross
   /// occupied cells (map.explored.occupiedCost), which may be real walls.
   int blockedWalkRetries = 0;
+  /// Ours, off: once no untried frontier goal is left, the tried ones are forgotten and the
+  /// nearest frontier is a goal again. A walk that cleared nothing (its look-around blind, its
+  /// floor drawn from a pose a cell off, bumped short) gets another try; so do dead ends, but
+  /// with no goal left the agent had nothing better to walk to.
+  bool retryTriedWhenStuck = false;
 };
 template <class V>
 void describe(V& v, ControllerConfig& c) {
@@ -115,6 +121,7 @@ void describe(V& v, ControllerConfig& c) {
   v("stopRearm", c.stopRearm, Range::within(0, 1000000));
   v("retryBlindWalks", c.retryBlindWalks);
   v("blockedWalkRetries", c.blockedWalkRetries, Range::within(0, 1000000));
+  v("retryTriedWhenStuck", c.retryTriedWhenStuck);
 }
 
 enum class FoundCause { Arrived, GaveUp };
@@ -167,6 +174,11 @@ class Controller {
   std::vector<Vec2> walkAhead() const;
   /// Frontier goals walked to this episode (not to be chosen again).
   const std::vector<Vec2>& triedFrontiers() const { return triedFrontiers_; }
+  /// The walk from `from` to the nearest frontier goal of `g` not tried yet
+  /// (ExploredGrid::pathToFrontier), empty if none; with retryTriedWhenStuck and none left,
+  /// the tried goals are forgotten (counted in triedResets) and the search runs again.
+  std::vector<Vec2> frontierPath(const map::ExploredGrid& g, const Vec2& from);
+  int triedResets() const { return triedResets_; }
   /// The next elementary action. After a FOUND the controller is idle, or looks around first
   /// if it arrived.
   ControlStep next(const ControlInput& in);
@@ -234,6 +246,7 @@ class Controller {
   int depthStops_ = 0;
   std::vector<Vec2> walk_;  ///< frontier walk waypoints; empty: a random walk
   std::vector<Vec2> triedFrontiers_;
+  int triedResets_ = 0;
   std::vector<std::pair<Vec2, int>> forgiven_;  ///< goals given back, and how often
   bool checkLook_ = false;                      ///< the look-around closes a frontier walk
   bool lookWrote_ = false;                      ///< ... and some of its views were written

@@ -14,8 +14,8 @@ namespace toponav::experiment {
 namespace {
 // From the estimate to the nearest frontier of the explored floor not walked to yet.
 std::vector<Vec2> frontierWalk(const map::MapBuilder& b, const localization::Localizer& l,
-                               const control::Controller& c) {
-  return b.explored().pathToFrontier(l.pose().position(), c.triedFrontiers());
+                               control::Controller& c) {
+  return c.frontierPath(b.explored(), l.pose().position());
 }
 
 map::PoseSpread spreadOf(const Eigen::Matrix3d& P) {

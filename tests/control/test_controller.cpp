@@ -11,6 +11,7 @@
 
 #include "core/common/action_space.h"
 #include "core/control/controller.h"
+#include "tests/map/box_depth.h"
 
 using namespace toponav;
 using namespace toponav::control;
@@ -540,6 +541,38 @@ TEST(ControllerFrontierWalk, WithBlockedWalkRetriesAWalkBumpedShortOfItsGoalGive
   off.startIdle();
   walk(off, path, true);
   EXPECT_EQ(off.ctl.triedFrontiers().size(), 1u);
+}
+
+TEST(ControllerFrontierWalk, WithRetryTriedWhenStuckTheTriedGoalsComeBackOnceNoneIsLeft) {
+  // One view of open floor: its frontier is the fan's rim, a few goals triedRadius apart.
+  map::ExploredGrid g;
+  g.integrate(test::render(64, {}), Pose2(0.0, 0.0, 0.0), test::kCamH);
+  for (const bool on : {false, true}) {
+    Rig r;
+    r.cfg.retryTriedWhenStuck = on;
+    r.startIdle();
+    int walks = 0;
+    std::vector<Vec2> p;
+    while (!(p = r.ctl.frontierPath(g, {0.0, 0.0})).empty() && r.ctl.triedResets() == 0) {
+      ASSERT_LT(++walks, 100);
+      for (const Vec2& t : r.ctl.triedFrontiers())  // an untried goal: away from every tried one
+        EXPECT_GE(std::hypot(p.back().x - t.x, p.back().z - t.z), g.config().triedRadius);
+      r.ctl.exploreTo(p);  // tried from here on
+    }
+    ASSERT_GE(walks, 2) << on;
+    if (!on) {  // the default: stuck for good
+      EXPECT_TRUE(p.empty());
+      EXPECT_EQ(r.ctl.triedResets(), 0);
+      EXPECT_EQ(r.ctl.triedFrontiers().size(), static_cast<std::size_t>(walks));
+      continue;
+    }
+    // The search ran dry, forgot the tried goals, and found the first goal again.
+    EXPECT_EQ(r.ctl.triedResets(), 1);
+    EXPECT_TRUE(r.ctl.triedFrontiers().empty());
+    ASSERT_FALSE(p.empty());
+    EXPECT_EQ(p.back().x, g.pathToFrontier({0.0, 0.0}, {}).back().x);
+    EXPECT_EQ(p.back().z, g.pathToFrontier({0.0, 0.0}, {}).back().z);
+  }
 }
 
 TEST(ControllerFrontierWalk, ConsecutiveBumpsEndItAndOnlyConsecutiveOnes) {
