@@ -52,6 +52,14 @@ TuneDialog::TuneDialog(session::LoadedSession session, const Tuning& current, QW
   trials_->setRange(1, 500);
   trials_->setValue(20);
   form->addRow(tr("trials"), trials_);
+  validation_ = new QSpinBox(this);
+  validation_->setRange(0, 100);
+  validation_->setValue(0);
+  validation_->setToolTip(
+      tr("Episodes on seeds after the tuning ones: the %1 best trials and the start are measured "
+         "again there and the lowest objective wins (0: the tuning seeds' best)")
+          .arg(session::ValidationPlan{}.top));
+  form->addRow(tr("validation episodes"), validation_);
   floor_ = new QDoubleSpinBox(this);
   floor_->setRange(0, 1);
   floor_->setSingleStep(0.05);
@@ -93,6 +101,7 @@ TuneDialog::~TuneDialog() {
 
 void TuneDialog::setEpisodes(int n) { episodes_->setValue(n); }
 void TuneDialog::setTrials(int n) { trials_->setValue(n); }
+void TuneDialog::setValidation(int episodes) { validation_->setValue(episodes); }
 
 void TuneDialog::start() {
   if (thread_) return;
@@ -102,6 +111,13 @@ void TuneDialog::start() {
   std::vector<std::uint64_t> seeds;
   for (int i = 0; i < episodes_->value(); ++i)
     seeds.push_back(session_.session.seed + static_cast<std::uint64_t>(i));
+  session::ValidationPlan plan;
+  for (int i = 0; i < validation_->value(); ++i)
+    plan.seeds.push_back(seeds.back() + 1 + static_cast<std::uint64_t>(i));
+  plan.progress = [this](const experiment::Trial& t, int k) {
+    QMetaObject::invokeMethod(
+        this, [this, t, k] { showValidation(t, k); }, Qt::QueuedConnection);
+  };
   experiment::SearchConfig sc;
   sc.maxEvaluations = trials_->value();
   sc.minNeesShare = floor_->value();
@@ -116,18 +132,18 @@ void TuneDialog::start() {
   cancelButton_->setEnabled(true);
   applyButton_->setEnabled(false);
   const session::LoadedSession ls = session_;
-  thread_ = QThread::create([this, ls, seeds, specs, sc] {
+  thread_ = QThread::create([this, ls, seeds, specs, sc, plan] {
     QElapsedTimer clock;
     clock.start();
     try {
-      pending_ = session::tuneSession(
-          ls, seeds, specs, sc,
+      pending_ = session::tuneCells(
+          {ls}, seeds, specs, sc,
           [&](const experiment::Trial& t, int k) {
             const double s = clock.elapsed() / 1000.0;
             QMetaObject::invokeMethod(
                 this, [this, t, k, s] { showTrial(t, k, s); }, Qt::QueuedConnection);
           },
-          [this] { return cancel_.load(); });
+          [this] { return cancel_.load(); }, plan);
     } catch (const std::exception& e) {  // nothing leaves the thread as an exception
       pendingError_ = QString::fromStdString(e.what());
     }
@@ -151,6 +167,15 @@ void TuneDialog::showTrial(const experiment::Trial& t, int index, double seconds
                        .arg(100 * t.measured.neesShare, 0, 'f', 0)
                        .arg(t.feasible ? QString() : tr(" (below the floor)"))
                        .arg(eta(seconds / (index + 1) * (n - index - 1))));
+}
+
+void TuneDialog::showValidation(const experiment::Trial& t, int index) {
+  status_->setText(tr("Validating on %1 episodes of their own: candidate %2, position RMSE %3 m, "
+                      "NEES in band %4 %")
+                       .arg(validation_->value())
+                       .arg(index + 1)
+                       .arg(t.measured.posRmse, 0, 'f', 3)
+                       .arg(100 * t.measured.neesShare, 0, 'f', 0));
 }
 
 void TuneDialog::finish() {
@@ -189,6 +214,20 @@ void TuneDialog::finish() {
                 .arg(best.values[i], 0, 'g', 4)
                 .arg(r.start[i], 0, 'g', 4);
   if (!best.feasible) text += tr("<br>No trial reached the NEES floor.");
+  const auto& v = r.validation;
+  if (v.best >= 0) {
+    const auto& m = v.measured[static_cast<std::size_t>(v.best)];
+    text += tr("<br>Chosen on %1 validation episodes among trials %2: position RMSE %3 m, NEES "
+               "in band %4 % there.")
+                .arg(validation_->value())
+                .arg([&] {
+                  QStringList l;
+                  for (int k : v.trials) l << QString::number(k + 1);
+                  return l.join(", ");
+                }())
+                .arg(m.measured.posRmse, 0, 'f', 3)
+                .arg(100 * m.measured.neesShare, 0, 'f', 0);
+  }
   status_->setText(text);
   adjustSize();  // the value list below the summary
   applyButton_->setEnabled(true);

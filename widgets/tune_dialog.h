@@ -3,7 +3,9 @@
 // current session (its configs, policy and the tuning in effect; seeds from the episode's) with
 // session::tuneSession on a thread of its own, so the window and the simulation stay live.
 // Shows a progress bar with the trial's RMSE, NEES share and ETA; Cancel stops after the running
-// trial; Apply hands the best values to the window (as a panel edit: from the next step).
+// trial; Apply hands the best values to the window (as a panel edit: from the next step). With
+// validation episodes (seeds after the tuning ones) the best trials and the start are measured
+// again there and the lowest objective is the answer (as `toponav tune --validate-seeds`).
 
 #include <QDialog>
 #include <QThread>
@@ -33,6 +35,7 @@ class TuneDialog : public QDialog {
 
   void setEpisodes(int n);
   void setTrials(int n);
+  void setValidation(int episodes);  ///< 0: no validation (the tuning seeds' best is the answer)
   /// Starts the search (no-op while one runs).
   void start();
   /// Stops after the running trial; the best so far stays offered.
@@ -51,6 +54,7 @@ class TuneDialog : public QDialog {
 
  private:
   void showTrial(const experiment::Trial& t, int index, double seconds);
+  void showValidation(const experiment::Trial& t, int index);
   void finish();
 
   session::LoadedSession session_;
@@ -58,6 +62,7 @@ class TuneDialog : public QDialog {
   std::vector<QCheckBox*> params_;
   QSpinBox* episodes_ = nullptr;
   QSpinBox* trials_ = nullptr;
+  QSpinBox* validation_ = nullptr;
   QDoubleSpinBox* floor_ = nullptr;
   QProgressBar* progress_ = nullptr;
   QLabel* status_ = nullptr;

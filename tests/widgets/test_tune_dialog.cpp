@@ -5,6 +5,7 @@
 
 #include <QPushButton>
 #include <QSignalSpy>
+#include <algorithm>
 
 #include "tests/widgets/workbench_test_support.h"
 #include "widgets/main_window.h"
@@ -79,6 +80,37 @@ TEST(TuneDialog, TunesAppliesAndCancels) {
   if (d->result()) {
     EXPECT_LE(d->result()->search.trials.size(), 2u);
   }
+  d->close();
+}
+
+TEST(TuneDialog, WithValidationEpisodesTheAnswerIsTheValidationsLowestObjective) {
+  if (!haveData()) GTEST_SKIP() << "Sweet Home 3D data missing";
+  MainWindow w(nullptr, MainWindow::Preferences::Ignore);
+  ASSERT_TRUE(openSmall(w, "full"));
+  TuneDialog* d = w.openTuneDialog();
+  ASSERT_NE(d, nullptr);
+  d->setEpisodes(1);
+  d->setTrials(4);
+  d->setValidation(2);
+  QSignalSpy done(d, &TuneDialog::tuningFinished);
+  d->start();
+  ASSERT_TRUE(done.wait(300000));
+  ASSERT_TRUE(d->result().has_value()) << d->error().toStdString();
+  const auto& r = *d->result();
+  const auto& v = r.validation;
+  ASSERT_GE(v.trials.size(), 1u);
+  ASSERT_EQ(v.measured.size(), v.trials.size());
+  // The start (trial 0) competes, and the answer is the lowest objective on the new seeds.
+  EXPECT_NE(std::find(v.trials.begin(), v.trials.end(), 0), v.trials.end());
+  int argmin = 0;
+  for (std::size_t k = 0; k < v.measured.size(); ++k)
+    if (v.measured[k].objective < v.measured[argmin].objective) argmin = int(k);
+  EXPECT_EQ(v.best, argmin);
+  EXPECT_EQ(r.chosen, v.trials[argmin]);
+  const Tuning tuned = d->tunedTuning();
+  for (std::size_t i = 0; i < r.params.size(); ++i)
+    EXPECT_DOUBLE_EQ(toponav::experiment::tuningValue(tuned, r.params[i].path),
+                     r.search.trials[r.chosen].values[i]);
   d->close();
 }
 
