@@ -19,6 +19,13 @@ namespace {
 using Cell = ExploredGrid::Cell;
 const Pose2 kCam(0.0, 0.0, 0.0);
 
+// A corridor 1.2 m wide ending in a wall 3 m ahead; its left wall has a 1 m gap 1.5–2.5 m
+// ahead, through which the view shows a room beyond.
+const std::vector<Box> kOpenCorridor = {{-0.7, -0.6, 0.0, 1.5, 3.0},
+                                        {-0.7, -0.6, 2.5, 3.2, 3.0},
+                                        {0.6, 0.7, 0.0, 3.2, 3.0},
+                                        {-0.7, 0.7, 3.0, 3.1, 3.0}};
+
 Cell cellAhead(const ExploredGrid& g, double forward, double right) {
   return g.at(g.indexOf({right, -forward}));
 }
@@ -122,10 +129,7 @@ TEST(ExploredGrid, TheWalkLeadsThroughFreeCellsToTheNearestFrontierAndNotBackToA
   // ahead, through which the view shows a room beyond.
   const std::vector<Box> closed = {
       {-0.7, -0.6, 0.0, 3.2, 3.0}, {0.6, 0.7, 0.0, 3.2, 3.0}, {-0.7, 0.7, 3.0, 3.1, 3.0}};
-  std::vector<Box> open = {{-0.7, -0.6, 0.0, 1.5, 3.0},
-                           {-0.7, -0.6, 2.5, 3.2, 3.0},
-                           {0.6, 0.7, 0.0, 3.2, 3.0},
-                           {-0.7, 0.7, 3.0, 3.1, 3.0}};
+  const std::vector<Box>& open = kOpenCorridor;
   ExploredGridConfig c;
   c.minFrontierDistance = 0.6;
   {
@@ -158,10 +162,7 @@ TEST(ExploredGrid, TheWalkLeadsThroughFreeCellsToTheNearestFrontierAndNotBackToA
 
 TEST(ExploredGrid, TheJsonDumpListsTheCellsAndTheReachableGoalsAWalkWouldTake) {
   // The open corridor of the test above; the dump must say what the grid's own queries say.
-  const std::vector<Box> open = {{-0.7, -0.6, 0.0, 1.5, 3.0},
-                                 {-0.7, -0.6, 2.5, 3.2, 3.0},
-                                 {0.6, 0.7, 0.0, 3.2, 3.0},
-                                 {-0.7, 0.7, 3.0, 3.1, 3.0}};
+  const std::vector<Box>& open = kOpenCorridor;
   ExploredGridConfig c;
   c.minFrontierDistance = 0.6;
   ExploredGrid g(c);
@@ -201,10 +202,7 @@ TEST(ExploredGrid, WithOccupiedCostAWalkCrossesAWallCellThatSealedADoorwayUntilI
   // The corridor of the test above, its gap seen open from the start, then seen shut face-on
   // from 2 m along the corridor (as a wall drawn from a pose a cell off would paint it): the
   // room beyond stays free but is cut off.
-  const std::vector<Box> open = {{-0.7, -0.6, 0.0, 1.5, 3.0},
-                                 {-0.7, -0.6, 2.5, 3.2, 3.0},
-                                 {0.6, 0.7, 0.0, 3.2, 3.0},
-                                 {-0.7, 0.7, 3.0, 3.1, 3.0}};
+  const std::vector<Box>& open = kOpenCorridor;
   // Facing -x from (0, -2): a point f ahead and r to the right is the map point (-f, -2 - r).
   const std::vector<Box> shut = {{-0.6, 0.6, 0.51, 0.74, 3.0}};
   const Pose2 inCorridor(0.0, -2.0, kPi / 2);
