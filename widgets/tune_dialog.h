@@ -1,7 +1,7 @@
 #pragma once
 // "Tune on this session" (Episode menu): searches the estimator's noise on K episodes of the
 // current session (its configs, policy and the tuning in effect; seeds from the episode's) with
-// session::tuneSession on a thread of its own, so the window and the simulation stay live.
+// session::tuneCells (one cell) on a thread of its own, so the window and the simulation stay live.
 // Shows a progress bar with the trial's RMSE, NEES share and ETA; Cancel stops after the running
 // trial; Apply hands the best values to the window (as a panel edit: from the next step). With
 // validation episodes (seeds after the tuning ones) the best trials and the start are measured

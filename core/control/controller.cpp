@@ -396,7 +396,7 @@ ControlStep Controller::endWalk(bool frontier) {
 }
 
 bool Controller::forgiveLastWalk(int times) {
-  if (triedFrontiers_.empty()) return false;
+  if (times <= 0 || triedFrontiers_.empty()) return false;
   const Vec2 goal = triedFrontiers_.back();
   auto it = std::find_if(forgiven_.begin(), forgiven_.end(),
                          [&](const auto& f) { return f.first.x == goal.x && f.first.z == goal.z; });

@@ -22,14 +22,6 @@ void setEstimator(experiment::RunnerConfig& rc, const experiment::LiveTuning& t)
   experiment::putEstimator(t, rc.localizer);
 }
 
-SessionTune tuneSession(const LoadedSession& ls, const std::vector<std::uint64_t>& seeds,
-                        const std::vector<std::string>& specs,
-                        const experiment::SearchConfig& config,
-                        const std::function<void(const experiment::Trial&, int)>& progress,
-                        const std::function<bool()>& cancelled) {
-  return tuneCells({ls}, seeds, specs, config, progress, cancelled);
-}
-
 namespace {
 
 /// One cell's runs: its simulator (the scene loads once) and what it needs to run an episode.

@@ -36,17 +36,11 @@ struct SessionTune {
   bool cancelled = false;             ///< stopped early; `best` is the best so far
 };
 
-/// Tunes the fields `specs` ("ekf.forwardSd" or "ekf.forwardSd=LO:HI") of `ls`'s estimator on
-/// the episodes `seeds`. LoadError for GT-Pose (nothing to tune), a bad spec, an empty list, or
-/// a scene or checkpoint that does not load. `cancelled` is polled before every trial.
-SessionTune tuneSession(
-    const LoadedSession& ls, const std::vector<std::uint64_t>& seeds,
-    const std::vector<std::string>& specs, const experiment::SearchConfig& config,
-    const std::function<void(const experiment::Trial&, int index)>& progress = {},
-    const std::function<bool()>& cancelled = {});
-
-/// The same search over several cells (e.g. homes × tasks), each run on every seed; one set of
-/// values must serve them all (experiment::Measured says how the cells combine). The cells must
+/// Tunes the fields `specs` ("ekf.forwardSd" or "ekf.forwardSd=LO:HI") of the cells' estimator
+/// on the episodes `seeds` of every cell (one cell: a session's own episodes; several, e.g.
+/// homes × tasks: one set of values must serve them all, experiment::Measured says how the cells
+/// combine). LoadError for GT-Pose (nothing to tune), a bad spec, an empty list, or a scene or
+/// checkpoint that does not load. `cancelled` is polled before every trial. The cells must
 /// share one condition and estimator: LoadError naming the cell that differs. The tuned session
 /// is the first cell's. With validation seeds (LoadError if they overlap `seeds`), the chosen
 /// trial is the validation's best.
