@@ -55,6 +55,8 @@ experiment::RunnerConfig runnerConfig(const EpisodeSetup& o, const std::string& 
   return rc;
 }
 
+namespace {
+
 /// One line of an explored-floor dump: the step, both poses and the task's targets (the true
 /// ones in the start frame, which the map frame starts as) and the grid with its walks' goals
 /// (map::toJson).
@@ -112,17 +114,31 @@ void writeTraceRow(const experiment::EpisodeRunner& runner, std::ostream& csv) {
   csv << '\n';
 }
 
-void ExploredDump::step(const experiment::EpisodeRunner& runner) {
-  if (out && runner.steps() % every == 0) write(runner);
+}  // namespace
+
+EpisodeOutputs::EpisodeOutputs(const std::string& dir, std::uint64_t seed, bool trace,
+                               int dumpEvery)
+    : every_(dumpEvery) {
+  const std::string name = std::to_string(seed);
+  if (trace) {
+    csv_.open(fs::path(dir) / ("trace-" + name + ".csv"));
+    writeTraceHeader(csv_);
+  }
+  if (every_ > 0) dump_.open(fs::path(dir) / ("explored-" + name + ".jsonl"));
 }
 
-void ExploredDump::end(const experiment::EpisodeRunner& runner) {
-  if (out && dumpedAt != runner.steps()) write(runner);
+void EpisodeOutputs::step(const experiment::EpisodeRunner& runner) {
+  if (every_ > 0 && runner.steps() % every_ == 0) dump(runner);
+  if (csv_.is_open()) writeTraceRow(runner, csv_);
 }
 
-void ExploredDump::write(const experiment::EpisodeRunner& runner) {
-  *out << exploredLine(runner).dump() << '\n';
-  dumpedAt = runner.steps();
+void EpisodeOutputs::end(const experiment::EpisodeRunner& runner) {
+  if (every_ > 0 && dumpedAt_ != runner.steps()) dump(runner);
+}
+
+void EpisodeOutputs::dump(const experiment::EpisodeRunner& runner) {
+  dump_ << exploredLine(runner).dump() << '\n';
+  dumpedAt_ = runner.steps();
 }
 
 namespace {
@@ -179,20 +195,6 @@ void printSummary(std::ostream& os, const EpisodeOpts& o, const experiment::Summ
   }
 }
 
-/// Runs one episode with a CSV row per step (if `csv`) and an explored-floor line every
-/// `every` steps and at the end (if `dump`).
-void runTraced(experiment::EpisodeRunner& runner, std::uint64_t seed, control::Policy& policy,
-               std::ostream* csv, std::ostream* dump, int every) {
-  if (csv) writeTraceHeader(*csv);
-  runner.begin(seed, policy);
-  ExploredDump d{dump, every};
-  while (runner.step()) {
-    d.step(runner);
-    if (csv) writeTraceRow(runner, *csv);
-  }
-  d.end(runner);
-}
-
 /// Episodes of the options' task and condition (not a session's): JSON lines, summary, traces.
 int runEpisodes(const EpisodeOpts& o) {
   if (o.out.empty()) throw LoadError("", "--out", "required (or give --session)");
@@ -221,12 +223,10 @@ int runEpisodes(const EpisodeOpts& o) {
     if (!o.trace && o.dumpExplored == 0) {
       runner.run(seed, *policy);
     } else {
-      const std::string name = std::to_string(seed);
-      std::ofstream csv, dump;
-      if (o.trace) csv.open(fs::path(o.out) / ("trace-" + name + ".csv"));
-      if (o.dumpExplored > 0) dump.open(fs::path(o.out) / ("explored-" + name + ".jsonl"));
-      runTraced(runner, seed, *policy, o.trace ? &csv : nullptr,
-                o.dumpExplored > 0 ? &dump : nullptr, o.dumpExplored);
+      EpisodeOutputs outputs(o.out, seed, o.trace, o.dumpExplored);
+      runner.begin(seed, *policy);
+      while (runner.step()) outputs.step(runner);
+      outputs.end(runner);
     }
     const auto& r = runner.record();
     lines << toJson(r).dump() << '\n' << std::flush;

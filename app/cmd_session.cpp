@@ -42,20 +42,12 @@ int runSessionEpisodes(const std::string& file, const std::string& out, const st
   for (int i = 0; i < ls.session.episodes; ++i) {
     run.beginEpisode(i);
     if (writer) writer->append(run.last());
-    const std::string name = std::to_string(run.episodeSeed());
-    std::ofstream csv, dump;
-    if (trace) {
-      csv.open(fs::path(out) / ("trace-" + name + ".csv"));
-      writeTraceHeader(csv);
-    }
-    if (dumpExplored > 0) dump.open(fs::path(out) / ("explored-" + name + ".jsonl"));
-    ExploredDump d{dumpExplored > 0 ? &dump : nullptr, dumpExplored};
+    EpisodeOutputs outputs(out, run.episodeSeed(), trace, dumpExplored);
     while (run.step()) {
       if (writer) writer->append(run.last());
-      d.step(run.runner());
-      if (trace) writeTraceRow(run.runner(), csv);
+      outputs.step(run.runner());
     }
-    d.end(run.runner());
+    outputs.end(run.runner());
     const auto& r = run.runner().record();
     if (writer) writer->endEpisode(i, toJson(r));
     if (lines.is_open()) lines << toJson(r).dump() << '\n' << std::flush;

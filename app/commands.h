@@ -4,11 +4,12 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cstdint>
+#include <fstream>
 #include <functional>
 #include <string>
 #include <vector>
 
-#include "core/common/json_util.h"
 #include "core/experiment/metrics.h"
 
 namespace toponav::localization {
@@ -54,22 +55,21 @@ Command addReplay(CLI::App& app);
 /// every `dumpExplored` steps (if > 0).
 int runSessionEpisodes(const std::string& file, const std::string& out, const std::string& record,
                        bool trace = false, int dumpExplored = 0);
-/// `episode --trace`: trace-<seed>.csv's header, and its row for the runner's last step.
-void writeTraceHeader(std::ostream& csv);
-void writeTraceRow(const experiment::EpisodeRunner& runner, std::ostream& csv);
-/// One line of `episode --dump-explored`: the step, the true and estimated poses, the targets
-/// (start frame), the controller's phase, tried goals and walk ahead, and the explored floor
-/// (map::toJson).
-Json exploredLine(const experiment::EpisodeRunner& runner);
-/// Writes exploredLine every `every` steps and at the episode's end, to `out` if set.
-struct ExploredDump {
-  std::ostream* out = nullptr;
-  int every = 0;
-  int dumpedAt = -1;
+/// One episode's per-step files in `dir` for `episode --trace / --dump-explored`:
+/// trace-<seed>.csv (if `trace`: action, phase, poses, fit, gate and walk goal per step) and
+/// explored-<seed>.jsonl (if `dumpEvery` > 0: the step, true and estimated poses, targets, tried
+/// goals, walk ahead and map::toJson of the explored floor, every `dumpEvery` steps and at the
+/// end).
+class EpisodeOutputs {
+ public:
+  EpisodeOutputs(const std::string& dir, std::uint64_t seed, bool trace, int dumpEvery);
   void step(const experiment::EpisodeRunner& runner);  ///< after each step
   void end(const experiment::EpisodeRunner& runner);   ///< after the last
  private:
-  void write(const experiment::EpisodeRunner& runner);
+  void dump(const experiment::EpisodeRunner& runner);
+  std::ofstream csv_, dump_;
+  int every_ = 0;
+  int dumpedAt_ = -1;
 };
 /// `bench train`, registered under the bench subcommand.
 Command addBenchTrain(CLI::App& bench);

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/common/check.h"
+#include "core/map/explored_grid.h"
 
 namespace toponav::control {
 

@@ -28,9 +28,12 @@
 #include "core/common/pose2.h"
 #include "core/common/rng.h"
 #include "core/control/near_obstacles.h"
-#include "core/map/explored_grid.h"
 #include "core/map/topological_map.h"
 #include "core/perception/perception.h"
+
+namespace toponav::map {
+class ExploredGrid;
+}
 
 namespace toponav::control {
 

@@ -11,6 +11,7 @@
 
 #include "core/common/action_space.h"
 #include "core/control/controller.h"
+#include "core/map/explored_grid.h"
 #include "tests/map/box_depth.h"
 
 using namespace toponav;
