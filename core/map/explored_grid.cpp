@@ -88,6 +88,14 @@ void ExploredGrid::integrate(const Observation& obs, const Pose2& camera, double
   if (w <= 0 || h <= 0 || k.fx <= 0 || k.fy <= 0) return;
   if (obs.depth.size() != static_cast<std::size_t>(w) * h) return;
   const double step = 0.5 * config_.cellSize;
+  // viewVotes: this image's verdict per cell, true where a ray ended, cast once at the end.
+  const bool perView = config_.viewVotes && config_.hitVotes > 0;
+  std::unordered_map<std::int64_t, bool> view;
+  auto cast = [&](std::int64_t c, bool hit) {
+    if (!perView) return vote(indexOfKey(c), hit);
+    bool& v = view[c];
+    v = v || hit;
+  };
   for (int u = 0; u < w; u += config_.columnStride) {
     const double a = (u - k.cx) / k.fx;
     const double slant = std::sqrt(1.0 + a * a);  // horizontal metres per metre of depth
@@ -117,10 +125,11 @@ void ExploredGrid::integrate(const Observation& obs, const Pose2& camera, double
       if ((any && c == previous) || (blocked && c == last)) continue;
       previous = c;
       any = true;
-      vote(indexOfKey(c), false);
+      cast(c, false);
     }
-    if (blocked) vote(indexOfKey(last), true);
+    if (blocked) cast(last, true);
   }
+  for (const auto& [c, hit] : view) vote(indexOfKey(c), hit);
 }
 
 void ExploredGrid::vote(const Index& c, bool hit) {
@@ -171,6 +180,12 @@ bool ExploredGrid::goal(const Index& c, const Vec2& from, const std::vector<Vec2
   return around >= config_.minFrontierSize;
 }
 
+bool ExploredGrid::crossable(const Index& c) const {
+  if (config_.crossViews <= 0 || config_.hitVotes <= 0) return true;
+  const auto it = votes_.find(key(c));
+  return it == votes_.end() || it->second <= config_.crossViews * config_.hitVotes;
+}
+
 template <class Stop>
 bool ExploredGrid::search(const Index& start, bool avoidBumps, double diagonal, Parents& parent,
                           Stop&& stop, Index* found) const {
@@ -182,7 +197,7 @@ bool ExploredGrid::search(const Index& start, bool avoidBumps, double diagonal, 
     const Cell kind = at(c);
     if (kind == Cell::Unknown || ((avoidBumps || cross) && bumped(c))) return 0.0;
     if (kind == Cell::Free) return 1.0;
-    return cross ? 1.0 + config_.occupiedCost : 0.0;
+    return cross && crossable(c) ? 1.0 + config_.occupiedCost : 0.0;
   };
   using Entry = std::tuple<double, std::uint64_t, std::int64_t>;  // cost, order, cell
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;

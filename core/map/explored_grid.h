@@ -40,6 +40,14 @@ struct ExploredGridConfig {
   /// in a cell adds N, one crossing it takes 1, the sum clamped to [-2N, 4N]; occupied while
   /// it is positive. A doorway edge that a drifted pose once painted shut reopens as rays pass.
   int hitVotes = 0;
+  /// Ours, off (the default): with hitVotes, one depth image votes once per cell, +N where any
+  /// of its rays ended, else -1 where any crossed, so a cell's votes count views, not rays (one
+  /// view's rays fill a near cell's votes to the cap).
+  bool viewVotes = false;
+  /// Ours, 0 = off (the default): with occupiedCost and hitVotes, a walk may cross only occupied
+  /// cells whose votes are at most crossViews × hitVotes, i.e. seen shut by that many views net
+  /// (with viewVotes); a wall seen again and again stays closed.
+  int crossViews = 0;
   /// Ours, 0 = off (the default): extra cells a walk pays to step onto an occupied cell, which is
   /// then passable unless bumped; frontier walks then avoid bumped cells too. A wall drawn from a
   /// pose a cell off can seal a doorway on the grid; the body, which slides, may still pass,
@@ -71,6 +79,8 @@ void describe(V& v, ExploredGridConfig& c) {
   v("bumpAhead", c.bumpAhead, Range::within(0, 10));
   v("minApproachGain", c.minApproachGain, Range::within(0, 100));
   v("hitVotes", c.hitVotes, Range::within(0, 100));
+  v("viewVotes", c.viewVotes);
+  v("crossViews", c.crossViews, Range::within(0, 100));
   v("occupiedCost", c.occupiedCost, Range::within(0, 1000));
   v("maxDrift", c.maxDrift, Range::within(0, 100));
   v("closedGateSd", c.closedGateSd, Range::within(0, 100));
@@ -148,6 +158,8 @@ class ExploredGrid {
   void mark(const Index& c, Cell kind);
   /// One ray's verdict on a cell: it ended there (`hit`) or crossed it.
   void vote(const Index& c, bool hit);
+  /// Whether a walk may step onto occupied cell `c` (occupiedCost, crossViews).
+  bool crossable(const Index& c) const;
   double holeStart(const Observation& obs, int u, double slant, double cameraHeight,
                    double limit) const;
   using Parents = std::unordered_map<std::int64_t, std::int64_t>;

@@ -94,6 +94,29 @@ TEST(ExploredGrid, WithHitVotesRaysThatPassReopenACellAndAWellSeenWallOutlastsAS
   EXPECT_EQ(cellAhead(w, 1.2, 0.0), Cell::Free);
 }
 
+TEST(ExploredGrid, WithViewVotesAnImageVotesOncePerCellSoOpenViewsCountAgainstHitViews) {
+  ExploredGridConfig c;
+  c.hitVotes = 2;
+  c.viewVotes = true;
+  const std::vector<Box> wall = {{-10, 10, 2.1, 2.2, 3.0}};
+  // One view of the wall: +2 for its cells, however many rays end there; each open view -1.
+  ExploredGrid g(c);
+  g.integrate(render(64, wall), kCam, kCamH);
+  ASSERT_EQ(cellAhead(g, 2.15, 0.0), Cell::Occupied);
+  g.integrate(render(64, {}), kCam, kCamH);
+  EXPECT_EQ(cellAhead(g, 2.15, 0.0), Cell::Occupied);  // 2 - 1
+  g.integrate(render(64, {}), kCam, kCamH);
+  EXPECT_EQ(cellAhead(g, 2.15, 0.0), Cell::Free);  // 2 - 2
+  // Ten views of the wall reach the cap, 4 × 2: eight open views clear it, seven do not.
+  ExploredGrid w(c);
+  for (int i = 0; i < 10; ++i) w.integrate(render(64, wall), kCam, kCamH);
+  for (int i = 0; i < 7; ++i) w.integrate(render(64, {}), kCam, kCamH);
+  EXPECT_EQ(cellAhead(w, 2.15, 0.0), Cell::Occupied);
+  w.integrate(render(64, {}), kCam, kCamH);
+  EXPECT_EQ(cellAhead(w, 2.15, 0.0), Cell::Free);
+  EXPECT_EQ(cellAhead(w, 1.2, 0.0), Cell::Free);  // the floor before the wall throughout
+}
+
 TEST(ExploredGrid, WhereTheFloorEndsTheRaysStopWithAWallAndTheVoidIsNoFrontier) {
   // A terrace whose floor ends 2.05 m ahead; beyond it the rays hit nothing.
   const std::vector<Box> voidAhead = {{-100, 100, 2.05, 1000, 0}};
@@ -249,6 +272,43 @@ TEST(ExploredGrid, WithOccupiedCostAWalkCrossesAWallCellThatSealedADoorwayUntilI
   EXPECT_TRUE(path.empty());
   EXPECT_GE(walks, 2);  // the gap is wider than one cell
   EXPECT_LT(walks, 20);
+}
+
+TEST(ExploredGrid, WithCrossViewsAWalkCrossesADoorwaySeenShutOnceButNotAWallSeenAgain) {
+  // The doorway of the test above, seen open twice (so the corridor's own walls hold two
+  // views' votes) and then shut from the corridor.
+  const std::vector<Box> shut = {{-0.6, 0.6, 0.51, 0.74, 3.0}};
+  const Pose2 inCorridor(0.0, -2.0, kPi / 2);
+  ExploredGridConfig c;
+  c.minFrontierDistance = 0.6;
+  c.hitVotes = 2;
+  c.viewVotes = true;
+  c.occupiedCost = 4;
+  c.crossViews = 1;
+  auto seen = [&](const ExploredGridConfig& config, int shutViews) {
+    ExploredGrid g(config);
+    for (int i = 0; i < 2; ++i) g.integrate(render(96, kOpenCorridor), kCam, kCamH);
+    for (int i = 0; i < shutViews; ++i) g.integrate(render(96, shut), inCorridor, kCamH);
+    return g;
+  };
+  auto beyond = [](const std::vector<Vec2>& path) {
+    return !path.empty() && path.back().x < -0.75;
+  };
+  // Shut by two views, 2 × 2 - 2 = 2 votes: one view's worth net, crossable.
+  ExploredGrid g = seen(c, 2);
+  ASSERT_EQ(g.at(g.indexOf({-0.6, -2.0})), Cell::Occupied);
+  const std::vector<Vec2> path = g.pathToFrontier(kCam.position(), {});
+  EXPECT_TRUE(beyond(path));
+  int crossed = 0;  // it goes through the shut doorway, not round it
+  for (const Vec2& p : path) crossed += g.at(g.indexOf(p)) == Cell::Occupied;
+  EXPECT_GE(crossed, 1);
+  // A third shut view makes it a wall seen twice net: closed, and the corridor's walls (two
+  // views each) were never crossable, so no walk reaches beyond.
+  EXPECT_FALSE(beyond(seen(c, 3).pathToFrontier(kCam.position(), {})));
+  // Without crossViews the same cells stay crossable however often they were seen.
+  ExploredGridConfig any = c;
+  any.crossViews = 0;
+  EXPECT_TRUE(beyond(seen(any, 3).pathToFrontier(kCam.position(), {})));
 }
 
 TEST(ExploredGrid, TheApproachWalkGoesRoundABumpedCellAndNeedsToGainAMetre) {
