@@ -39,6 +39,9 @@ struct RunnerConfig {
   /// Ours, off: GT-Pose keeps the actuation noise (a diagnostic: the noise without pose error,
   /// where the paper's GT-Pose has neither).
   bool gtPoseNoise = false;
+  /// Object macros the oracle policy takes between two frontier walks while the current target
+  /// is unknown; ours (the oracle is not in the paper). 0: walks only while one is offered.
+  int oracleObjectsPerWalk = 1;
 };
 template <class V>
 void describe(V& v, RunnerConfig& c) {
@@ -51,6 +54,7 @@ void describe(V& v, RunnerConfig& c) {
   v("map", c.map);
   v("controller", c.controller);
   v("gtPoseNoise", c.gtPoseNoise);
+  v("oracleObjectsPerWalk", c.oracleObjectsPerWalk, Range::within(0, 1000));
 }
 
 /// Seconds spent per stage over an episode (for `toponav bench episode`).

@@ -6,8 +6,10 @@
 
 namespace toponav::experiment {
 
-OraclePolicy::OraclePolicy(std::function<std::uint32_t()> currentTarget)
-    : currentTarget_(std::move(currentTarget)) {}
+OraclePolicy::OraclePolicy(std::function<std::uint32_t()> currentTarget, int objectsPerWalk)
+    : currentTarget_(std::move(currentTarget)), objectsPerWalk_(objectsPerWalk) {
+  TOPONAV_ASSERT(objectsPerWalk >= 0);
+}
 
 void OraclePolicy::reset(std::uint64_t episodeSeed) {
   rng_ = RandomStream(episodeSeed, "oracle-policy");
@@ -45,9 +47,9 @@ std::uint32_t OraclePolicy::choose(const control::DecisionInput& input) {
     if (!chosen_.count(o->id)) fresh.push_back(o->id);
   }
   // The target not seen yet: known objects (each visit ends with a look-around) and walks to
-  // the frontier of the explored floor take turns, kObjectsPerWalk objects per walk, and only
+  // the frontier of the explored floor take turns, objectsPerWalk_ objects per walk, and only
   // walks once no known object is left to visit; the target may be where no object leads.
-  if (!targetKnown && input.canExplore && (fresh.empty() || sinceWalk_ >= kObjectsPerWalk)) {
+  if (!targetKnown && input.canExplore && (fresh.empty() || sinceWalk_ >= objectsPerWalk_)) {
     sinceWalk_ = 0;
     return last_ = control::kExploreChoice;
   }

@@ -2,11 +2,10 @@
 // The oracle (issue: episode runner): picks the true current target once the map knows it;
 // until then it explores by picking, uniformly, a known object it has not chosen yet this
 // episode (any known object once all were chosen), taking turns with walks to the frontier of
-// the explored floor where the runner offers one (issue 22); after a failed macro on the target
-// it walks towards it round what it bumped into, else to a frontier (or, without either, visits
-// another object) before trying again. A
-// ceiling for the learned policy and a check of the controller; it reads the truth, so it
-// lives here and not in core/control.
+// the explored floor where the runner offers one (issue 22; one object per walk by default); after
+// a failed macro on the target it walks towards it round what it bumped into, else to a frontier
+// (or, without either, visits another object) before trying again. A ceiling for the learned policy
+// and a check of the controller; it reads the truth, so it lives here and not in core/control.
 
 #include <cstdint>
 #include <functional>
@@ -20,8 +19,10 @@ namespace toponav::experiment {
 
 class OraclePolicy : public control::Policy {
  public:
-  /// `currentTarget` returns the instance id of the current target (e.g. from an EpisodeRunner).
-  explicit OraclePolicy(std::function<std::uint32_t()> currentTarget);
+  /// `currentTarget` returns the instance id of the current target (e.g. from an EpisodeRunner);
+  /// `objectsPerWalk` object macros come between two frontier walks while it is unknown (0:
+  /// walks only, objects once no frontier is offered).
+  explicit OraclePolicy(std::function<std::uint32_t()> currentTarget, int objectsPerWalk = 1);
   std::string name() const override { return "oracle"; }
   void reset(std::uint64_t episodeSeed) override;
   std::uint32_t choose(const control::DecisionInput& input) override;
@@ -33,8 +34,7 @@ class OraclePolicy : public control::Policy {
   std::set<std::uint32_t> chosen_;
   std::uint32_t last_ = 0;  ///< the previous choice
   int sinceWalk_ = 0;       ///< objects chosen since the last frontier walk
-  /// Object macros between two frontier walks while the target is unknown (docs/control.md).
-  static constexpr int kObjectsPerWalk = 1;
+  int objectsPerWalk_;      ///< object macros between two walks while the target is unknown
 };
 
 }  // namespace toponav::experiment

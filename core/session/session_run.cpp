@@ -54,7 +54,8 @@ std::unique_ptr<control::Policy> makePolicy(const std::string& policy,
   if (policy == "random") return std::make_unique<control::RandomPolicy>();
   if (policy == "oracle") {
     experiment::EpisodeRunner* r = &runner;
-    return std::make_unique<experiment::OraclePolicy>([r] { return r->currentTargetId(); });
+    return std::make_unique<experiment::OraclePolicy>([r] { return r->currentTargetId(); },
+                                                      r->config().oracleObjectsPerWalk);
   }
   if (policy.empty() || !std::filesystem::exists(policy))
     throw LoadError(policy, "policy", "expected oracle, random or an existing checkpoint");

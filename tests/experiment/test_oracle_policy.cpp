@@ -3,6 +3,7 @@
 // then the target again; while it is unknown, one object and one frontier walk in turn.
 #include <gtest/gtest.h>
 
+#include <string>
 #include <vector>
 
 #include "core/experiment/oracle_policy.h"
@@ -67,6 +68,31 @@ TEST(OraclePolicy, WhileTheTargetIsUnknownObjectsAndFrontierWalksTakeTurns) {
   t.id = 7;
   r.nodes.push_back(t);
   EXPECT_EQ(r.oracle.choose(r.input(true)), 7u);
+}
+
+TEST(OraclePolicy, ObjectsPerWalkSetsHowManyObjectsComeBetweenTwoWalks) {
+  std::vector<map::ObjectNode> nodes(4);
+  for (std::uint32_t i = 0; i < 4; ++i) nodes[i].id = 10 + i;
+  control::DecisionInput open, closed;
+  for (const auto& n : nodes) open.objects.push_back(&n);
+  closed.objects = open.objects;
+  open.canExplore = true;
+  auto run = [&](int perWalk, int decisions) {
+    OraclePolicy o([] { return 7u; }, perWalk);
+    o.reset(3);
+    std::string got;
+    for (int i = 0; i < decisions; ++i) got += o.choose(open) == kExploreChoice ? 'W' : 'o';
+    return got;
+  };
+  EXPECT_EQ(run(0, 5), "WWWWW");  // walks only while one is offered
+  EXPECT_EQ(run(2, 6), "ooWooW");
+  EXPECT_EQ(run(1, 4), "oWoW");  // the default
+  // Without a frontier to walk to, objects even with 0.
+  OraclePolicy o([] { return 7u; }, 0);
+  o.reset(3);
+  const std::uint32_t pick = o.choose(closed);
+  EXPECT_GE(pick, 10u);
+  EXPECT_LE(pick, 13u);
 }
 
 TEST(OraclePolicy, AfterAFailedMacroOnTheTargetAnApproachWalkComesBeforeAFrontierWalk) {
