@@ -428,9 +428,28 @@ void sanityPass(Scene& scene) {
         "Sweet Home 3D)");
 }
 
+/// Drops the rooms named in `names` (HomeLoadConfig::excludeRooms); a name no room of the level
+/// has is an error that lists the names it has.
+void excludeRooms(HomeXml& home, const std::string& file, const std::vector<std::string>& names) {
+  for (std::size_t n = 0; n < names.size(); ++n) {
+    auto& rooms = home.rooms;
+    const auto named = [&](const XmlRoom& r) { return r.name == names[n]; };
+    if (std::none_of(rooms.begin(), rooms.end(), named)) {
+      std::string have;
+      for (const XmlRoom& r : rooms)
+        if (!r.name.empty()) have += (have.empty() ? "" : ", ") + r.name;
+      throw LoadError(file, "home.excludeRooms[" + std::to_string(n) + "]",
+                      "no room named '" + names[n] + "' on the loaded level (its rooms: " +
+                          (have.empty() ? "none named" : have) + ")");
+    }
+    rooms.erase(std::remove_if(rooms.begin(), rooms.end(), named), rooms.end());
+  }
+}
+
 Scene buildScene(const std::string& xml, const std::string& file, const std::string& name,
                  ContentResolver& res, const HomeLoadConfig& cfg) {
-  const HomeXml home = parseHomeXml(xml, file, cfg.level);
+  HomeXml home = parseHomeXml(xml, file, cfg.level);
+  excludeRooms(home, file, cfg.excludeRooms);
   Scene scene;
   scene.name = name;
   scene.sourceFile = file;

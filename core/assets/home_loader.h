@@ -62,8 +62,11 @@ struct HomeLoadConfig {
   double agentHeight = 1.5;  ///< metres: pieces whose bottom is at or above this get no collision
   double flatItemHeight = 0.05;  ///< metres: thinner pieces (carpets) get no collision
   double arcSegmentDeg =
-      15.0;                   ///< degrees: arc walls are cut into straight pieces this size or less
-  std::string level;          ///< level id or name; empty = the ground level
+      15.0;           ///< degrees: arc walls are cut into straight pieces this size or less
+  std::string level;  ///< level id or name; empty = the ground level
+  /// Ours, empty by default: rooms of the loaded level (by name) left out, as if not drawn: no
+  /// floor, no nav grid, and doors to them closed (e.g. 4BedroomHouse's outdoor "Terrace").
+  std::vector<std::string> excludeRooms;
   int maxTextureSize = 1024;  ///< pixels: larger texture images are shrunk to this (<= 0 keeps)
   /// Triangles of all furniture together; pieces beyond are skipped with a warning. About 600
   /// bytes each down to the renderer: the default keeps a load under 1 GB (the examples: < 72 k).
@@ -80,6 +83,7 @@ void describe(V& v, HomeLoadConfig& c) {
   v("flatItemHeight", c.flatItemHeight, Range::within(0, 5));
   v("arcSegmentDeg", c.arcSegmentDeg, Range::within(0.5, 90));
   v("level", c.level);
+  v("excludeRooms", c.excludeRooms);
   v("maxTextureSize", c.maxTextureSize, Range::within(0, 16384));
   v("maxTriangles", c.maxTriangles, Range::within(1000, 100000000));
 }

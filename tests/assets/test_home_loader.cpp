@@ -459,6 +459,37 @@ TEST(HomeLoader, ArcWallBulgesLeftForPositiveExtent) {
   }
 }
 
+TEST(HomeLoader, AnExcludedRoomIsLeftOutWithItsFloorAndItsDoorClosed) {
+  std::string xml = kHome;
+  const std::string unnamed = "<room ceilingVisible='false'>";
+  xml.replace(xml.find(unnamed), unnamed.size(), "<room name='Terrace' ceilingVisible='false'>");
+  Fixture f(xml);
+  HomeLoadConfig c;
+  c.excludeRooms = {"Terrace"};
+  const Scene s = loadHomeFile(f.dir.file("Home.xml"), c);
+  ASSERT_EQ(s.rooms.size(), 1u);
+  EXPECT_EQ(s.rooms[0].name, "Living");
+  for (const auto& o : s.objects) {
+    EXPECT_NE(o.name, "Terrace floor");
+    // The door into the left-out room now leads outside: closed, drawn and blocking.
+    if (o.name != "Inner door") continue;
+    EXPECT_EQ(o.kind, ObjectKind::Window);
+    EXPECT_FALSE(o.mesh.vertices.empty());
+    EXPECT_EQ(o.collision.size(), 1u);
+  }
+  EXPECT_EQ(f.named("Inner door").kind, ObjectKind::Door);  // without the option: open
+  // A name the level has no room for names the field and lists the rooms it has.
+  c.excludeRooms = {"Terrace", "Garden"};
+  try {
+    loadHomeFile(f.dir.file("Home.xml"), c);
+    FAIL() << "no error for an unknown room";
+  } catch (const LoadError& e) {
+    EXPECT_EQ(e.where(), "home.excludeRooms[1]");
+    EXPECT_NE(std::string(e.what()).find("'Garden'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("Living"), std::string::npos) << e.what();
+  }
+}
+
 TEST(HomeLoader, ConfigRoundTripsThroughJson) {
   HomeLoadConfig c;
   c.proceduralDetail = false;
@@ -469,6 +500,7 @@ TEST(HomeLoader, ConfigRoundTripsThroughJson) {
   c.flatItemHeight = 0.02;
   c.arcSegmentDeg = 7.5;
   c.level = "level1";
+  c.excludeRooms = {"Terrace", "Garage"};
   c.maxTextureSize = 256;
   const Json j = toJson(c);
   HomeLoadConfig back;
@@ -477,6 +509,7 @@ TEST(HomeLoader, ConfigRoundTripsThroughJson) {
   EXPECT_TRUE(ctx.warnings.empty());
   EXPECT_EQ(toJson(back), j);
   EXPECT_EQ(back.level, "level1");
+  EXPECT_EQ(back.excludeRooms, c.excludeRooms);
   EXPECT_EQ(back.maxTextureSize, 256);
   EXPECT_DOUBLE_EQ(back.arcSegmentDeg, 7.5);
   EXPECT_FALSE(back.proceduralDetail);
