@@ -176,10 +176,10 @@ void printSummary(std::ostream& os, const EpisodeOpts& o, const experiment::Summ
      << std::setw(10) << "progress"
      << "FOUNDs arrived/gave_up\n"
      << std::setw(10) << pct(s.successRate) << std::setw(10) << pct(s.genuineRate) << std::setw(12)
-     << pct(s.deliberateRate) << std::setw(14) << s.actionsMedian << std::setw(13) << s.macrosMedian
-     << std::setw(13) << s.posRmseMedian << std::setw(14) << s.yawRmseMedian << std::setw(8)
-     << s.splMean << std::setw(10) << s.progressMean << s.foundsArrived << "/" << s.foundsGaveUp
-     << "\n";
+     << pct(s.deliberateRate) << std::setw(14) << fixed2(s.actionsMedian) << std::setw(13)
+     << fixed2(s.macrosMedian) << std::setw(13) << s.posRmseMedian << std::setw(14)
+     << s.yawRmseMedian << std::setw(8) << s.splMean << std::setw(10) << s.progressMean
+     << s.foundsArrived << "/" << s.foundsGaveUp << "\n";
   if (s.neesInBandMedian >= 0 || s.nisInBandMedian >= 0) {
     auto band = [](double v) { return v >= 0 ? pct(v) : std::string("-"); };
     os << "consistency (median share inside the chi2 95 % band): NEES " << band(s.neesInBandMedian)

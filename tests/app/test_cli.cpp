@@ -166,6 +166,8 @@ TEST(Cli, EpisodeWritesOneRecordPerEpisode) {
   EXPECT_EQ(n, 2);
   EXPECT_TRUE(std::filesystem::exists(dir / "summary.txt"));
   EXPECT_NE(r.out.find("genuine"), std::string::npos) << r.out;
+  // No episode succeeded: the medians over successes are "-", not nan.
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
   std::filesystem::remove_all(dir);
 }
 
