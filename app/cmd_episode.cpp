@@ -12,6 +12,7 @@
 #include "app/commands.h"
 #include "core/common/check.h"
 #include "core/experiment/episode_runner.h"
+#include "core/experiment/results_table.h"
 #include "core/localization/position_variance.h"
 #include "core/session/session_run.h"
 
@@ -176,10 +177,10 @@ void printSummary(std::ostream& os, const EpisodeOpts& o, const experiment::Summ
      << std::setw(10) << "progress"
      << "FOUNDs arrived/gave_up\n"
      << std::setw(10) << pct(s.successRate) << std::setw(10) << pct(s.genuineRate) << std::setw(12)
-     << pct(s.deliberateRate) << std::setw(14) << fixed2(s.actionsMedian) << std::setw(13)
-     << fixed2(s.macrosMedian) << std::setw(13) << s.posRmseMedian << std::setw(14)
-     << s.yawRmseMedian << std::setw(8) << s.splMean << std::setw(10) << s.progressMean
-     << s.foundsArrived << "/" << s.foundsGaveUp << "\n";
+     << pct(s.deliberateRate) << std::setw(14) << experiment::fixedText(s.actionsMedian, 2)
+     << std::setw(13) << experiment::fixedText(s.macrosMedian, 2) << std::setw(13)
+     << s.posRmseMedian << std::setw(14) << s.yawRmseMedian << std::setw(8) << s.splMean
+     << std::setw(10) << s.progressMean << s.foundsArrived << "/" << s.foundsGaveUp << "\n";
   if (s.neesInBandMedian >= 0 || s.nisInBandMedian >= 0) {
     auto band = [](double v) { return v >= 0 ? pct(v) : std::string("-"); };
     os << "consistency (median share inside the chi2 95 % band): NEES " << band(s.neesInBandMedian)

@@ -10,6 +10,7 @@
 #include "app/commands.h"
 #include "core/common/check.h"
 #include "core/experiment/metrics.h"
+#include "core/experiment/results_table.h"
 #include "core/session/recording.h"
 #include "core/session/session.h"
 #include "core/session/session_run.h"
@@ -63,8 +64,9 @@ int runSessionEpisodes(const std::string& file, const std::string& out, const st
   std::cout << std::fixed << std::setprecision(2) << "session "
             << (ls.session.name.empty() ? fs::path(file).stem().string() : ls.session.name) << ": "
             << s.episodes << " episodes, success " << 100 * s.successRate << " %, genuine "
-            << 100 * s.genuineRate << " %, actions (median) " << fixed2(s.actionsMedian)
-            << ", pos RMSE " << s.posRmseMedian << " m, yaw RMSE " << s.yawRmseMedian << " deg\n";
+            << 100 * s.genuineRate << " %, actions (median) "
+            << experiment::fixedText(s.actionsMedian, 2) << ", pos RMSE " << s.posRmseMedian
+            << " m, yaw RMSE " << s.yawRmseMedian << " deg\n";
   if (writer) std::cout << "recorded " << writer->path() << "\n";
   return 0;
 }

@@ -77,13 +77,6 @@ learning::CheckpointInfo provenance(const TrainOpts& o) {
 
 std::string duration(double s) { return durationText(s); }
 
-std::string fixed2(double v) {
-  if (!std::isfinite(v)) return "-";
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(2) << v;
-  return s.str();
-}
-
 Command addTrain(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "train", "Train the macro-action DQN; learning_curve.csv and checkpoints in --out");

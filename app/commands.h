@@ -112,9 +112,6 @@ inline CLI::Validator unsignedText() {
       "UINT");
 }
 
-/// `v` with two decimals, "-" where it is not finite (a median over no successful episode).
-std::string fixed2(double v);
-
 /// A wall time for progress lines: "42s", "3m07s", "1h05m"; "?" if negative or not finite.
 std::string duration(double seconds);
 

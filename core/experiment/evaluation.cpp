@@ -5,6 +5,8 @@
 #include <limits>
 #include <sstream>
 
+#include "core/experiment/results_table.h"
+
 namespace toponav::experiment {
 
 namespace {
@@ -15,14 +17,7 @@ Estimate rate(int k, int n) { return {n > 0 ? double(k) / n : kNaN, wilson(k, n)
 
 Estimate medianOf(const std::vector<double>& v) { return {median(v), medianInterval(v)}; }
 
-std::string number(double v, int digits, double scale = 1) {
-  if (!std::isfinite(v)) return "–";
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v * scale;
-  return s.str();
-}
+std::string number(double v, int digits, double scale = 1) { return fixedText(v * scale, digits); }
 
 std::string cell(const Estimate& e, int digits, double scale) {
   return number(e.value, digits, scale) + " [" + number(e.ci.lo, digits, scale) + ", " +

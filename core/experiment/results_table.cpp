@@ -63,17 +63,18 @@ std::string taskLabel(TaskType t) {
   return "?";
 }
 
-namespace {
-
-std::string fixed(double v, int digits) {
+std::string fixedText(double v, int digits) {
   if (!std::isfinite(v)) return "–";
   std::ostringstream os;
   os << std::fixed << std::setprecision(digits) << v;
   return os.str();
 }
-std::string percent(double f, const char* sign = "%") { return fixed(100.0 * f, 1) + sign; }
+
+namespace {
+
+std::string percent(double f, const char* sign = "%") { return fixedText(100.0 * f, 1) + sign; }
 std::string interval(const Interval& i) {
-  return fixed(100.0 * i.lo, 1) + "–" + fixed(100.0 * i.hi, 1);
+  return fixedText(100.0 * i.lo, 1) + "–" + fixedText(100.0 * i.hi, 1);
 }
 std::string csvNumber(double v) {
   if (!std::isfinite(v)) return "";
@@ -119,11 +120,11 @@ void writeTableMarkdown(std::ostream& os, const std::vector<TableRow>& rows) {
     }
     const Summary& s = r.summary;
     os << "| " << conditionLabel(r.condition) << " | " << percent(s.successRate) << " | "
-       << percent(s.genuineRate) << " | " << fixed(s.actionsMedian, 0) << " | "
-       << fixed(s.posRmseMedian, 2) << " | " << fixed(s.yawRmseMedian, 1) << " | " << s.episodes
-       << " | " << interval(r.successCi) << " | " << interval(r.genuineCi) << " | "
+       << percent(s.genuineRate) << " | " << fixedText(s.actionsMedian, 0) << " | "
+       << fixedText(s.posRmseMedian, 2) << " | " << fixedText(s.yawRmseMedian, 1) << " | "
+       << s.episodes << " | " << interval(r.successCi) << " | " << interval(r.genuineCi) << " | "
        << percent(s.deliberateRate) << " | " << interval(r.deliberateCi) << " | "
-       << fixed(s.splMean, 2) << " | " << fixed(s.progressMean, 2) << " |\n";
+       << fixedText(s.splMean, 2) << " | " << fixedText(s.progressMean, 2) << " |\n";
   }
 }
 
@@ -147,11 +148,11 @@ void writeTableLatex(std::ostream& os, const std::vector<TableRow>& rows) {
     }
     const Summary& s = r.summary;
     os << conditionLabel(r.condition) << " & " << tex(percent(s.successRate)) << " & "
-       << tex(percent(s.genuineRate)) << " & " << tex(fixed(s.actionsMedian, 0)) << " & "
-       << tex(fixed(s.posRmseMedian, 2)) << " & " << tex(fixed(s.yawRmseMedian, 1)) << " & "
+       << tex(percent(s.genuineRate)) << " & " << tex(fixedText(s.actionsMedian, 0)) << " & "
+       << tex(fixedText(s.posRmseMedian, 2)) << " & " << tex(fixedText(s.yawRmseMedian, 1)) << " & "
        << s.episodes << " & " << tex(interval(r.successCi)) << " & " << tex(interval(r.genuineCi))
        << " & " << tex(percent(s.deliberateRate)) << " & " << tex(interval(r.deliberateCi)) << " & "
-       << tex(fixed(s.splMean, 2)) << " & " << tex(fixed(s.progressMean, 2)) << " \\\\\n";
+       << tex(fixedText(s.splMean, 2)) << " & " << tex(fixedText(s.progressMean, 2)) << " \\\\\n";
   }
   os << "\\hline\n\\end{tabular}\n";
 }

@@ -41,6 +41,8 @@ std::vector<TableRow> tabulate(const std::vector<CellResult>& cells);
 
 /// Display names as in the paper ("2 Targets, immediate reward"); conditions: conditionLabel.
 std::string taskLabel(TaskType t);
+/// `v` with `digits` decimals, "–" where it is not finite (a median over no success).
+std::string fixedText(double v, int digits);
 
 void writeResultsCsv(std::ostream& os, const std::vector<CellResult>& cells);
 void writeTableMarkdown(std::ostream& os, const std::vector<TableRow>& rows);
