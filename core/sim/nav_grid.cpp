@@ -320,6 +320,111 @@ assets::SceneObject NavGrid::fenceObject(int id, double height) const {
   return fence;
 }
 
+namespace {
+
+/// Metres from p to the footprint's box in the ground plane (0 inside).
+double distanceToFootprint(const Vec2& p, const assets::Footprint& f) {
+  const double c = std::cos(f.angle), s = std::sin(f.angle);
+  const double dx = p.x - f.cx, dz = p.z - f.cz;
+  const double u = c * dx - s * dz, w = s * dx + c * dz;
+  return std::hypot(std::max(std::abs(u) - f.halfWidth, 0.0),
+                    std::max(std::abs(w) - f.halfDepth, 0.0));
+}
+
+void addVertex(assets::Mesh& m, Vec2 p, double y, Vec2 n, bool up, float u, float v) {
+  assets::Vertex x;
+  x.px = float(p.x);
+  x.py = float(y);
+  x.pz = float(p.z);
+  x.nx = up ? 0.0f : float(n.x);
+  x.ny = up ? 1.0f : 0.0f;
+  x.nz = up ? 0.0f : float(n.z);
+  x.u = u;
+  x.v = v;
+  m.vertices.push_back(x);
+}
+
+/// Appends the quad over the ground segment a → b, facing `n` (unit, ground plane), and a skirt
+/// `skirt` metres wide towards n just below the floor: it shows only in the gap between the
+/// floor's edge and the face, which would otherwise show the sky.
+void addQuad(assets::Mesh& m, Vec2 a, Vec2 b, Vec2 n, double height, double skirt) {
+  const float len = float(std::hypot(b.x - a.x, b.z - a.z));
+  auto base = static_cast<std::uint32_t>(m.vertices.size());
+  addVertex(m, a, 0.0, n, false, 0.0f, 0.0f);
+  addVertex(m, b, 0.0, n, false, len, 0.0f);
+  addVertex(m, b, height, n, false, len, float(height));
+  addVertex(m, a, height, n, false, 0.0f, float(height));
+  for (std::uint32_t k : {0u, 1u, 2u, 0u, 2u, 3u}) m.indices.push_back(base + k);
+  base = static_cast<std::uint32_t>(m.vertices.size());
+  const Vec2 a2{a.x + skirt * n.x, a.z + skirt * n.z}, b2{b.x + skirt * n.x, b.z + skirt * n.z};
+  const double y = -0.01;  // under any floor drawn at 0
+  addVertex(m, a, y, n, true, 0.0f, 0.0f);
+  addVertex(m, b, y, n, true, len, 0.0f);
+  addVertex(m, b2, y, n, true, len, float(skirt));
+  addVertex(m, a2, y, n, true, 0.0f, float(skirt));
+  for (std::uint32_t k : {0u, 1u, 2u, 0u, 2u, 3u}) m.indices.push_back(base + k);
+}
+
+}  // namespace
+
+assets::Mesh NavGrid::fenceFaces(const std::vector<assets::SceneObject>& structure, double height,
+                                 double wallClearance) const {
+  using assets::ObjectKind;
+  const double cs = config_.cellSize;
+  std::vector<std::uint8_t> shown(static_cast<std::size_t>(width_) * height_, 0);
+  for (int j = 0; j < height_; ++j)
+    for (int i = 0; i < width_; ++i) {
+      if (indoors(GridCell{i, j})) continue;
+      bool touches = false;
+      for (int k = 0; k < 8 && !touches; ++k) touches = indoors(GridCell{i + kDi[k], j + kDj[k]});
+      if (!touches) continue;
+      const Vec2 p = cellCentre({i, j});
+      bool nearWall = false;
+      for (const auto& o : structure) {
+        if (o.kind != ObjectKind::Wall && o.kind != ObjectKind::Door &&
+            o.kind != ObjectKind::Window)
+          continue;
+        for (const auto& f : o.collision)
+          if (distanceToFootprint(p, f) <= wallClearance) nearWall = true;
+        if (nearWall) break;
+      }
+      if (!nearWall) shown[static_cast<std::size_t>(j) * width_ + i] = 1;
+    }
+  const auto isShown = [&](int i, int j) {
+    return inGrid({i, j}) && shown[static_cast<std::size_t>(j) * width_ + i] != 0;
+  };
+  assets::Mesh m;
+  const double skirt = config_.roomMargin + 2.0 * cs;
+  // Edges across z (a fence cell with an indoor cell at j + dz), merged along x.
+  for (int dz : {-1, 1})
+    for (int j = 0; j < height_; ++j)
+      for (int i = 0; i < width_; ++i) {
+        const auto edge = [&](int c) { return isShown(c, j) && indoors(GridCell{c, j + dz}); };
+        if (!edge(i)) continue;
+        int end = i;
+        while (end + 1 < width_ && edge(end + 1)) ++end;
+        const double z = origin_.z + (j + (dz > 0 ? 1 : 0)) * cs;
+        addQuad(m, {origin_.x + i * cs, z}, {origin_.x + (end + 1) * cs, z}, {0.0, double(dz)},
+                height, skirt);
+        i = end;
+      }
+  // Edges across x, merged along z.
+  for (int dx : {-1, 1})
+    for (int i = 0; i < width_; ++i)
+      for (int j = 0; j < height_; ++j) {
+        const auto edge = [&](int r) { return isShown(i, r) && indoors(GridCell{i + dx, r}); };
+        if (!edge(j)) continue;
+        int end = j;
+        while (end + 1 < height_ && edge(end + 1)) ++end;
+        const double x = origin_.x + (i + (dx > 0 ? 1 : 0)) * cs;
+        addQuad(m, {x, origin_.z + j * cs}, {x, origin_.z + (end + 1) * cs}, {double(dx), 0.0},
+                height, skirt);
+        j = end;
+      }
+  if (!m.indices.empty()) m.parts.push_back({0, static_cast<std::uint32_t>(m.indices.size()), 0});
+  return m;
+}
+
 std::vector<std::uint8_t> NavGrid::occupancyImage(int& w, int& h) const {
   w = width_;
   h = height_;

@@ -90,6 +90,13 @@ class NavGrid {
   /// touch indoor cells. Added to a CollisionWorld it keeps the agent in where a scene has no
   /// walls (terraces, open sides of houses); it has no mesh. `id` must be unused in the scene.
   assets::SceneObject fenceObject(int id, double height = 2.5) const;
+  /// The fence's faces the agent could see (ours): a vertical quad, facing indoors, on every
+  /// edge between an indoor cell and a fence cell farther than `wallClearance` metres from each
+  /// footprint of `structure` (walls, doors, windows: where they stand, they are what is seen).
+  /// Collinear edges are merged, and each face has a strip just below the floor that fills the
+  /// gap to the floor's edge. One part, material 0; empty where walls close every side.
+  assets::Mesh fenceFaces(const std::vector<assets::SceneObject>& structure, double height,
+                          double wallClearance) const;
 
   /// A copy with the footprints of `objects` added as obstacles and the components numbered
   /// anew: the grid an episode's placed objects leave (the simulator's own grid stays static).

@@ -42,8 +42,26 @@ void Simulator::build() {
   navGrid_ = std::make_unique<NavGrid>(scene_, config_.navGrid, config_.agent);
   // Terraces without walls would let the agent walk off: fence the indoor region.
   const int fenceId = scene_.nextId();
-  collision_.addObject(navGrid_->fenceObject(fenceId, config_.agent.height + 1.0));
+  const double fenceHeight = config_.agent.height + 1.0;
+  assets::SceneObject fence = navGrid_->fenceObject(fenceId, fenceHeight);
+  collision_.addObject(fence);
   firstFreeId_ = fenceId + 1;
+  // What the agent bumps into it also sees: an invisible fence makes depth and the map show
+  // open void where the agent is stopped.
+  if (config_.fence.visible) {
+    fence.mesh = navGrid_->fenceFaces(scene_.objects, fenceHeight, config_.fence.wallClearance);
+    if (!fence.mesh.parts.empty()) {
+      assets::Material m;
+      m.name = "fence";
+      m.diffuse = {0.92f, 0.92f, 0.92f};  // the loader's default wall colour
+      fence.mesh.parts[0].material = renderer_->addMaterial(m);
+      scene_.materials.push_back(m);
+      TOPONAV_ASSERT(fence.mesh.parts[0].material == int(scene_.materials.size()) - 1);
+      TOPONAV_LOG_DEBUG("simulator: fence drawn, {} triangles", fence.mesh.triangleCount());
+      // In the scene too, so that its ids name it (a wall: structure, not an object).
+      if (renderer_->addObject(fence)) scene_.objects.push_back(std::move(fence));
+    }
+  }
   for (const auto& o : scene_.objects)
     if (o.kind == assets::ObjectKind::Wall || o.kind == assets::ObjectKind::Floor ||
         o.kind == assets::ObjectKind::Ceiling)

@@ -19,6 +19,18 @@
 
 namespace toponav::sim {
 
+/// The fence that keeps the agent on a terrace without walls (docs/simulator.md).
+struct FenceConfig {
+  bool visible = true;         ///< drawn where no wall stands (ours: false = invisible, as before)
+  double wallClearance = 0.5;  ///< metres; fence cells this close to a wall, door or window stay
+                               ///< undrawn (the structure is what the agent sees there)
+};
+template <class V>
+void describe(V& v, FenceConfig& c) {
+  v("visible", c.visible);
+  v("wallClearance", c.wallClearance, Range::within(0, 10));
+}
+
 struct SimConfig {
   std::string scene = "2BedroomApartment";  ///< example home name or a .sh3d / Home.xml path
   assets::HomeLoadConfig home;
@@ -26,6 +38,7 @@ struct SimConfig {
   AgentConfig agent;
   ActuationConfig actuation;
   NavGridConfig navGrid;
+  FenceConfig fence;
   /// The action space this simulator executes: what the agent's stack is given.
   ActionSpace actions() const {
     return {actuation.forwardStep, actuation.turnDeg, agent.cameraHeight, agent.radius,
@@ -40,6 +53,7 @@ void describe(V& v, SimConfig& c) {
   v("agent", c.agent);
   v("actuation", c.actuation);
   v("navGrid", c.navGrid);
+  v("fence", c.fence);
 }
 
 class Simulator {
