@@ -81,9 +81,9 @@ TEST(Fence, FacesStandOnTheIndoorBoundaryWhereNoWallIs) {
   }
   // Walls on every side: nothing to draw.
   assets::Scene closed = terrace();
-  for (auto [cx, cz, hw, hd] : {std::array<double, 4>{4.05, 1.5, 0.05, 1.5},
-                                std::array<double, 4>{2.0, -0.05, 2.0, 0.05},
-                                std::array<double, 4>{2.0, 3.05, 2.0, 0.05}}) {
+  for (auto [cx, cz, hw, hd] :
+       {std::array<double, 4>{4.05, 1.5, 0.05, 1.5}, std::array<double, 4>{2.0, -0.05, 2.0, 0.05},
+        std::array<double, 4>{2.0, 3.05, 2.0, 0.05}}) {
     assets::Footprint f;
     f.cx = cx, f.cz = cz, f.halfWidth = hw, f.halfDepth = hd, f.yMax = 2.5;
     closed.objects[0].collision.push_back(f);
