@@ -22,6 +22,14 @@ constexpr int kDj[8] = {0, 0, 1, -1, 1, -1, 1, -1};
 constexpr double kDiag = 1.41421356237309504880;  // sqrt 2
 constexpr double kStep[8] = {1, 1, 1, 1, kDiag, kDiag, kDiag, kDiag};
 
+/// How far p lies outside the footprint's box along its two axes (0 inside), with c, s the
+/// cosine and sine of its angle: into the box frame as Pose2::inverseTransform with its pose.
+Vec2 outsideBox(const Vec2& p, const assets::Footprint& f, double c, double s) {
+  const double dx = p.x - f.cx, dz = p.z - f.cz;
+  const double u = c * dx - s * dz, w = s * dx + c * dz;
+  return {std::max(std::abs(u) - f.halfWidth, 0.0), std::max(std::abs(w) - f.halfDepth, 0.0)};
+}
+
 double segmentDistanceSq(const Vec2& p, const Vec2& a, const Vec2& b) {
   const double ex = b.x - a.x, ez = b.z - a.z;
   const double len2 = ex * ex + ez * ez;
@@ -118,13 +126,8 @@ void NavGrid::rasteriseObstacles(const std::vector<assets::SceneObject>& objects
       const GridCell lo = cellOf({f.cx - ex, f.cz - ez}), hi = cellOf({f.cx + ex, f.cz + ez});
       for (int j = std::max(lo.j, 0); j <= std::min(hi.j, height_ - 1); ++j)
         for (int i = std::max(lo.i, 0); i <= std::min(hi.i, width_ - 1); ++i) {
-          const Vec2 p = cellCentre({i, j});
-          // Into the box frame (Pose2::inverseTransform with the footprint's pose).
-          const double dx = p.x - f.cx, dz = p.z - f.cz;
-          const double u = c * dx - s * dz, w = s * dx + c * dz;
-          const double qx = std::max(std::abs(u) - f.halfWidth, 0.0);
-          const double qz = std::max(std::abs(w) - f.halfDepth, 0.0);
-          if (qx * qx + qz * qz <= r2) blocked_[static_cast<std::size_t>(j) * width_ + i] = 1;
+          const Vec2 q = outsideBox(cellCentre({i, j}), f, c, s);
+          if (q.x * q.x + q.z * q.z <= r2) blocked_[static_cast<std::size_t>(j) * width_ + i] = 1;
         }
     }
 }
@@ -289,23 +292,24 @@ Vec2 NavGrid::sampleNavigable(RandomStream& rng, int component) const {
   return cellCentre({idx % width_, idx / width_});
 }
 
+bool NavGrid::fenceCell(const GridCell& c) const {
+  if (indoors(c)) return false;
+  for (int k = 0; k < 8; ++k)
+    if (indoors(GridCell{c.i + kDi[k], c.j + kDj[k]})) return true;
+  return false;
+}
+
 assets::SceneObject NavGrid::fenceObject(int id, double height) const {
   assets::SceneObject fence;
   fence.id = id;
   fence.kind = assets::ObjectKind::Wall;
   fence.name = "nav grid fence";
   const double cs = config_.cellSize;
-  const auto touchesIndoors = [&](int i, int j) {
-    if (indoors(GridCell{i, j})) return false;
-    for (int k = 0; k < 8; ++k)
-      if (indoors(GridCell{i + kDi[k], j + kDj[k]})) return true;
-    return false;
-  };
   for (int j = 0; j < height_; ++j)
     for (int i = 0; i < width_; ++i) {
-      if (!touchesIndoors(i, j)) continue;
+      if (!fenceCell({i, j})) continue;
       int end = i;
-      while (end + 1 < width_ && touchesIndoors(end + 1, j)) ++end;
+      while (end + 1 < width_ && fenceCell({end + 1, j})) ++end;
       assets::Footprint f;
       f.cx = origin_.x + 0.5 * (i + end + 1) * cs;
       f.cz = origin_.z + (j + 0.5) * cs;
@@ -321,15 +325,6 @@ assets::SceneObject NavGrid::fenceObject(int id, double height) const {
 }
 
 namespace {
-
-/// Metres from p to the footprint's box in the ground plane (0 inside).
-double distanceToFootprint(const Vec2& p, const assets::Footprint& f) {
-  const double c = std::cos(f.angle), s = std::sin(f.angle);
-  const double dx = p.x - f.cx, dz = p.z - f.cz;
-  const double u = c * dx - s * dz, w = s * dx + c * dz;
-  return std::hypot(std::max(std::abs(u) - f.halfWidth, 0.0),
-                    std::max(std::abs(w) - f.halfDepth, 0.0));
-}
 
 void addVertex(assets::Mesh& m, Vec2 p, double y, Vec2 n, bool up, float u, float v) {
   assets::Vertex x;
@@ -374,18 +369,17 @@ assets::Mesh NavGrid::fenceFaces(const std::vector<assets::SceneObject>& structu
   std::vector<std::uint8_t> shown(static_cast<std::size_t>(width_) * height_, 0);
   for (int j = 0; j < height_; ++j)
     for (int i = 0; i < width_; ++i) {
-      if (indoors(GridCell{i, j})) continue;
-      bool touches = false;
-      for (int k = 0; k < 8 && !touches; ++k) touches = indoors(GridCell{i + kDi[k], j + kDj[k]});
-      if (!touches) continue;
+      if (!fenceCell({i, j})) continue;
       const Vec2 p = cellCentre({i, j});
       bool nearWall = false;
       for (const auto& o : structure) {
         if (o.kind != ObjectKind::Wall && o.kind != ObjectKind::Door &&
             o.kind != ObjectKind::Window)
           continue;
-        for (const auto& f : o.collision)
-          if (distanceToFootprint(p, f) <= wallClearance) nearWall = true;
+        for (const auto& f : o.collision) {
+          const Vec2 q = outsideBox(p, f, std::cos(f.angle), std::sin(f.angle));
+          if (std::hypot(q.x, q.z) <= wallClearance) nearWall = true;
+        }
         if (nearWall) break;
       }
       if (!nearWall) shown[static_cast<std::size_t>(j) * width_ + i] = 1;

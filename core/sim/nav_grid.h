@@ -109,6 +109,8 @@ class NavGrid {
   void rasteriseRooms(const assets::Scene& scene);
   void rasteriseObstacles(const std::vector<assets::SceneObject>& objects);
   void labelComponents();
+  /// An outdoor cell beside an indoor one (8-neighbourhood): where the fence stands.
+  bool fenceCell(const GridCell& c) const;
   /// Metres from the nearest source to every cell; stops once stopAt (if >= 0) is settled.
   std::vector<double> dijkstra(const std::vector<int>& sources, int stopAt) const;
   static std::vector<float> toField(const std::vector<double>& dist);
