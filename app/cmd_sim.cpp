@@ -9,6 +9,7 @@
 #include "app/commands.h"
 #include "core/assets/home_loader.h"
 #include "core/common/check.h"
+#include "core/experiment/task.h"
 #include "core/sim/episode.h"
 #include "core/sim/image_io.h"
 #include "core/sim/nav_grid.h"
@@ -169,8 +170,15 @@ Command addDrive(CLI::App& app) {
   auto seed = std::make_shared<std::uint64_t>(0);
   auto size = std::make_shared<int>(256);
   auto noFrames = std::make_shared<bool>(false);
+  auto task = std::make_shared<std::string>("1");
   sub->add_option("--scene", *scene, "example home name or .sh3d / Home.xml path")
       ->capture_default_str();
+  sub->add_option("--task", *task,
+                  "the episode's task: its targets are placed before the start is drawn, so the "
+                  "start pose depends on it (" +
+                      choiceText(enumNames<experiment::TaskType>()) + ")")
+      ->capture_default_str()
+      ->check(CLI::IsMember(enumNames<experiment::TaskType>()));
   sub->add_option("--seed", *seed, "episode seed (start pose, targets, actuation noise)")
       ->capture_default_str()
       ->check(unsignedText());
@@ -185,7 +193,11 @@ Command addDrive(CLI::App& app) {
             cfg.scene = *scene;
             cfg.render.width = cfg.render.height = *size;
             sim::Simulator s(cfg);
-            const sim::EpisodeFactory factory = sim::EpisodeFactory::allTargets();
+            // The targets `toponav episode --task` places, so that the start is that episode's.
+            sim::TaskConfig targets;
+            targets.numTargets =
+                experiment::numTargets(enumFromName<experiment::TaskType>(*task, "", "--task"));
+            const sim::EpisodeFactory factory(targets, assets::FurnitureCatalog());
             const sim::EpisodeSpec spec = factory.sample(s, *seed);
             factory.apply(s, spec);
             makeDir(*out);

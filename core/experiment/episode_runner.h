@@ -40,8 +40,9 @@ struct RunnerConfig {
   /// where the paper's GT-Pose has neither).
   bool gtPoseNoise = false;
   /// Object macros the oracle policy takes between two frontier walks while the current target
-  /// is unknown; ours (the oracle is not in the paper). 0: walks only while one is offered.
-  int oracleObjectsPerWalk = 1;
+  /// is unknown; ours (the oracle is not in the paper). 0: walks only while one is offered
+  /// (the default since 2026-12-24; 1 reproduces the oracle before).
+  int oracleObjectsPerWalk = 0;
 };
 template <class V>
 void describe(V& v, RunnerConfig& c) {

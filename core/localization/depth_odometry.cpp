@@ -27,6 +27,13 @@ DepthScan extractScan(const Observation& obs, const DepthOdometryConfig& c) {
       if (d > 0.0 && d <= c.maxRange && (nearest == 0.0 || d < nearest)) nearest = d;
     }
     if (nearest == 0.0) continue;
+    if (c.uprightOnly && v1 > v0) {
+      const double top = obs.depth[std::size_t(v0) * in.width + u];
+      const double bottom = obs.depth[std::size_t(v1) * in.width + u];
+      if (!(top > 0.0 && bottom > 0.0)) continue;
+      const double rise = std::abs((v1 - in.cy) * bottom - (v0 - in.cy) * top) / in.fy;
+      if (std::abs(top - bottom) >= rise) continue;  // flatter than 45°, or two surfaces
+    }
     s.points[u] = {(u - in.cx) * nearest / in.fx, -nearest};
     s.valid[u] = 1;
   }

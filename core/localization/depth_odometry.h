@@ -27,6 +27,10 @@ struct DepthOdometryConfig {
   double covarianceScale = 2.0;  ///< the scan's covariance × this (pairs are not independent)
   int minPairs = 30;             ///< fewer associated points: the prediction alone
   int iterations = 8;            ///< Gauss–Newton steps, each with new pairs
+  /// A column counts only where the band's top and bottom rows see one upright surface (depth
+  /// changes less than height between them). A level surface at the camera's height, such as
+  /// the top of a shelf the camera looks into, looks the same at every heading.
+  bool uprightOnly = false;
 };
 template <class V>
 void describe(V& v, DepthOdometryConfig& c) {
@@ -40,6 +44,7 @@ void describe(V& v, DepthOdometryConfig& c) {
   v("covarianceScale", c.covarianceScale, Range::aboveUpTo(0, 1e6));
   v("minPairs", c.minPairs, Range::within(3, 100000));
   v("iterations", c.iterations, Range::within(1, 1000));
+  v("uprightOnly", c.uprightOnly);
 }
 
 /// One return per image column, in the agent's ground frame (x right, z backward); columns

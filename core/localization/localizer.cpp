@@ -60,6 +60,7 @@ void Localizer::setConfig(const LocalizerConfig& c) {
   MapWriteGateConfig g = c.gate;
   g.alwaysOpen = g.alwaysOpen || !usesVision(condition_);
   gate_.setConfig(g);
+  gate_.setAgeRule(condition_ != PoseCondition::FullPlus || g.fullPlusAgeRule);
 }
 
 void Localizer::reset() {

@@ -10,7 +10,7 @@ void MapWriteGate::update(bool accepted, const Eigen::Matrix3d& P) {
     open_ = true;
     return;
   }
-  open_ = stepsSinceAccepted_ <= config_.maxStepsSinceAccepted &&
+  open_ = (!ageRule_ || stepsSinceAccepted_ <= config_.maxStepsSinceAccepted) &&
           positionVariance(P) <= config_.maxPositionVariance && P(2, 2) <= config_.maxYawVariance;
 }
 

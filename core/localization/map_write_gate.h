@@ -18,6 +18,9 @@ struct MapWriteGateConfig {
   double maxPositionVariance = 0.09;  ///< m², trace of the position block (sd ≈ 0.2 m per axis)
   double maxYawVariance = 0.03;       ///< rad² (sd ≈ 10°)
   bool alwaysOpen = false;            ///< conditions without measurements (Motion-Only, GT-Pose)
+  /// Full-Plus (ours) also closes on the age of the last fit, as Full does. Off: its
+  /// covariance alone decides, which depth odometry and the bump sensor keep honest.
+  bool fullPlusAgeRule = false;
 };
 template <class V>
 void describe(V& v, MapWriteGateConfig& c) {
@@ -25,6 +28,7 @@ void describe(V& v, MapWriteGateConfig& c) {
   v("maxPositionVariance", c.maxPositionVariance, Range::aboveUpTo(0, 1e4));
   v("maxYawVariance", c.maxYawVariance, Range::aboveUpTo(0, 100));
   v("alwaysOpen", c.alwaysOpen);
+  v("fullPlusAgeRule", c.fullPlusAgeRule);
 }
 
 class MapWriteGate {
@@ -32,6 +36,10 @@ class MapWriteGate {
   explicit MapWriteGate(const MapWriteGateConfig& c = {}) : config_(c) {}
   void setConfig(const MapWriteGateConfig& c) { config_ = c; }
   const MapWriteGateConfig& config() const { return config_; }
+  /// Whether the age of the last accepted measurement counts (the paper's rule; on unless
+  /// the localizer's condition says otherwise).
+  void setAgeRule(bool on) { ageRule_ = on; }
+  bool ageRule() const { return ageRule_; }
 
   void reset() {
     stepsSinceAccepted_ = 0;
@@ -45,6 +53,7 @@ class MapWriteGate {
   MapWriteGateConfig config_;
   int stepsSinceAccepted_ = 0;
   bool open_ = true;
+  bool ageRule_ = true;
 };
 
 /// Holds writes while the gate is closed (oldest dropped beyond `capacity`).

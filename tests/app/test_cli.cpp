@@ -4,11 +4,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -182,6 +185,56 @@ bool haveData() {
                                  "furniture");
 }
 }  // namespace
+
+TEST(Cli, DriveRetracesAnEpisodeOfItsTaskFromTheSameStart) {
+  if (!haveData()) GTEST_SKIP() << "Sweet Home 3D data missing: run scripts/setup.sh";
+  const auto dir = std::filesystem::temp_directory_path() / "toponav_cli_drive";
+  std::filesystem::remove_all(dir);
+  const std::string ep = (dir / "ep").string(), dr = (dir / "drive").string();
+  const Result e = run(kCli + " episode --seed 7 --budget 60 --size 48 --trace --out " + ep);
+  ASSERT_EQ(e.code, 0) << e.out;
+  // The trace: actions, and true poses in the start frame.
+  std::ifstream trace(dir / "ep" / "trace-7.csv");
+  std::string line, actions;
+  std::getline(trace, line);
+  std::vector<std::array<double, 2>> truth;
+  for (; std::getline(trace, line);) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    ASSERT_GT(f.size(), 7u) << line;
+    actions += f[1];
+    truth.push_back({std::stod(f[6]), std::stod(f[7])});
+  }
+  ASSERT_GT(truth.size(), 10u);  // 60 unless the episode succeeds sooner
+  const Result d =
+      run(kCli + " drive --seed 7 --size 48 --no-frames --actions " + actions + " --out " + dr);
+  ASSERT_EQ(d.code, 0) << d.out;
+  const auto spec = nlohmann::json::parse(std::ifstream(dir / "drive" / "episode.json"));
+  EXPECT_EQ(spec["targets"].size(), 1u);  // task 1, as the episode's
+  const double x0 = spec["startX"], z0 = spec["startZ"], y0 = spec["startYaw"];
+  std::ifstream poses(dir / "drive" / "poses.csv");
+  std::getline(poses, line);
+  std::getline(poses, line);  // step 0, the start
+  for (std::size_t k = 0; k < truth.size() && std::getline(poses, line); ++k) {
+    double x = 0, z = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%*d,%*c,%lf,%lf", &x, &z), 2) << line;
+    // The world pose in the start frame (Pose2::inverseTransform).
+    const double dx = x - x0, dz = z - z0, c = std::cos(y0), s = std::sin(y0);
+    EXPECT_NEAR(c * dx - s * dz, truth[k][0], 1e-3) << "step " << k + 1;
+    EXPECT_NEAR(s * dx + c * dz, truth[k][1], 1e-3) << "step " << k + 1;
+  }
+  // Three targets are placed first for a 3-target task, and the start is drawn after them.
+  const Result d3 = run(kCli +
+                        " drive --seed 7 --size 48 --no-frames --task 3-immediate "
+                        "--actions F --out " +
+                        dr);
+  ASSERT_EQ(d3.code, 0) << d3.out;
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir / "drive" / "episode.json"))["targets"].size(),
+            3u);
+  EXPECT_NE(run(kCli + " drive --task 4 --actions F --out " + dr).code, 0);
+  std::filesystem::remove_all(dir);
+}
 
 TEST(Cli, EpisodeAndSessionDumpTheExploredFloorAtItsTraceStepsAndTheScriptDrawsIt) {
   if (!haveData()) GTEST_SKIP() << "Sweet Home 3D data missing: run scripts/setup.sh";

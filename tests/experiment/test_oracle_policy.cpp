@@ -18,7 +18,7 @@ namespace {
 struct Rig {
   std::vector<map::ObjectNode> nodes;
   std::uint32_t target = 7;
-  OraclePolicy oracle{[this] { return target; }};
+  OraclePolicy oracle{[this] { return target; }, 1};  // one object between two walks
   Rig(std::vector<std::uint32_t> ids) {
     for (std::uint32_t id : ids) {
       map::ObjectNode n;

@@ -38,7 +38,8 @@ TEST(RunnerTuning, ActuationAndLocalizerChangesApplyFromTheNextStep) {
   rc.condition = localization::PoseCondition::MotionOnly;
   rc.stepBudget = 200;
   EpisodeRunner runner(sim, rc);
-  OraclePolicy oracle([&] { return runner.currentTargetId(); });
+  OraclePolicy oracle([&] { return runner.currentTargetId(); },
+                      runner.config().oracleObjectsPerWalk);
   runner.begin(11, oracle);
 
   // Process noise off: the dead-reckoning covariance stays exactly zero (the start is exact).

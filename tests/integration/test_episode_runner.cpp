@@ -75,7 +75,8 @@ TEST(EpisodeRunner, OracleUnderGtPoseReachesTheTargetsWithoutPoseError) {
   rc.condition = localization::PoseCondition::GtPose;
   rc.stepBudget = 4000;
   EpisodeRunner runner(sim, rc);
-  OraclePolicy oracle([&] { return runner.currentTargetId(); });
+  OraclePolicy oracle([&] { return runner.currentTargetId(); },
+                      runner.config().oracleObjectsPerWalk);
   int successes = 0;
   for (std::uint64_t seed : {11u, 12u}) {
     const EpisodeRecord r = runner.run(seed, oracle);
@@ -189,7 +190,8 @@ TEST(EpisodeRunner, GtPoseNoiseMovesTheTrueAgentOffItsNoiselessPathWithNoPoseErr
     RunnerConfig c = rc;
     c.gtPoseNoise = noise;
     EpisodeRunner runner(sim, c);
-    OraclePolicy oracle([&] { return runner.currentTargetId(); });
+    OraclePolicy oracle([&] { return runner.currentTargetId(); },
+                        runner.config().oracleObjectsPerWalk);
     const EpisodeRecord r = runner.run(7, oracle);
     EXPECT_EQ(r.posRmse, 0.0);  // the estimate is the truth either way
     EXPECT_EQ(r.yawRmseDeg, 0.0);

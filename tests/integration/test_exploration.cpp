@@ -83,7 +83,8 @@ Outcome runFromA(const std::string& home, bool frontierWalks, bool walkAfterMacr
                  bool random = false) {
   sim::Simulator sim(smallView(home));
   EpisodeRunner runner(sim, gtPose(4000, frontierWalks, walkAfterMacro));
-  OraclePolicy oracle([&] { return runner.currentTargetId(); });
+  OraclePolicy oracle([&] { return runner.currentTargetId(); },
+                      runner.config().oracleObjectsPerWalk);
   control::RandomPolicy uniform;
   control::Policy& policy = random ? static_cast<control::Policy&>(uniform) : oracle;
   for (std::uint64_t seed = 0; seed < 300; ++seed) {
@@ -206,7 +207,8 @@ TEST(Exploration, AnApproachWalkRoundTheBumpsGetsPastAGapTheBodyDoesNotFit) {
     rc.stepBudget = 3000;
     rc.map.explored.bumpAhead = bumpAhead;
     EpisodeRunner runner(sim, rc);
-    OraclePolicy oracle([&] { return runner.currentTargetId(); });
+    OraclePolicy oracle([&] { return runner.currentTargetId(); },
+                        runner.config().oracleObjectsPerWalk);
     runner.begin(2005, oracle);
     while (runner.step()) {
     }

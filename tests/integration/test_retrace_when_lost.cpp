@@ -38,7 +38,8 @@ struct Rig {
     rc.controller.retraceSigma = 0.0;  // Motion-Only's σ only grows: any counts
     rc.controller.retraceMaxSteps = 100000;
     runner = std::make_unique<EpisodeRunner>(*sim, rc);
-    oracle = std::make_unique<OraclePolicy>([this] { return runner->currentTargetId(); });
+    oracle = std::make_unique<OraclePolicy>([this] { return runner->currentTargetId(); },
+                                            runner->config().oracleObjectsPerWalk);
   }
   std::unique_ptr<sim::Simulator> sim;
   std::unique_ptr<EpisodeRunner> runner;

@@ -2,6 +2,7 @@
 // at known poses, so the true motion between two frames is known exactly.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -203,6 +204,40 @@ TEST(DepthOdometry, WhatTheModelHoldsExactIsTheCommandWithNoVariance) {
       EXPECT_GT(o.motion.covariance(i, i), 0.0) << i;
     }
   }
+}
+
+TEST(DepthOdometry, ALevelSurfaceAtCameraHeightLocksATurnUnlessUprightOnly) {
+  // The camera looks into a shelf: its top's underside, 5 mm above the lens, fills the band's
+  // upper rows at the same depth in every column and at every heading (depth = h fy / (cy − v)).
+  const auto walls = room();
+  const EkfConfig e = bumpAware();
+  const Pose2 start(0.3, 0.8, deg2rad(20));
+  const Pose2 truth(0.0, 0.0, deg2rad(12));
+  auto underShelf = [&](const Pose2& pose) {
+    Observation o = render(pose, walls);
+    const Intrinsics& in = o.intrinsics;
+    for (int v = 0; v < in.height; ++v)
+      for (int u = 0; u < in.width; ++u)
+        if (v < in.cy) o.depth[std::size_t(v) * in.width + u] = float(0.005 * in.fy / (in.cy - v));
+    return o;
+  };
+  const BodyMotion prior = commandedBodyMotion(e, {0.0, deg2rad(10)}, false);
+  DepthOdometryConfig c;
+  const OdometryResult locked =
+      matchScans(extractScan(underShelf(start), c),
+                 extractScan(underShelf(start.compose(truth)), c), prior, c);
+  ASSERT_TRUE(locked.valid);  // a confident fit of the shelf with itself
+  EXPECT_LT(std::abs(locked.motion.delta.yaw()), deg2rad(3));
+  c.uprightOnly = true;
+  const DepthScan shelf = extractScan(underShelf(start), c);
+  EXPECT_EQ(std::count(shelf.valid.begin(), shelf.valid.end(), 1), 0);
+  EXPECT_FALSE(matchScans(shelf, extractScan(underShelf(start.compose(truth)), c), prior, c).valid);
+  // Upright walls alone pass: the turn is measured as before.
+  const OdometryResult walled =
+      matchScans(extractScan(render(start, walls), c),
+                 extractScan(render(start.compose(truth), walls), c), prior, c);
+  ASSERT_TRUE(walled.valid);
+  EXPECT_NEAR(walled.motion.delta.yaw(), truth.yaw(), deg2rad(0.1));
 }
 
 TEST(DepthOdometry, NothingInViewIsNoMeasurement) {

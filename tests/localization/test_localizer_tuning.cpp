@@ -96,6 +96,27 @@ TEST(LocalizerTuning, GateChangeAppliesFromTheNextStep) {
   EXPECT_TRUE(loc.last().trustworthy);
 }
 
+TEST(LocalizerTuning, FullPlusGateJudgesTheCovarianceAloneUnlessTheAgeRuleIsOn) {
+  // 50 turns on a blank view, the motion model alone: no fit, and the yaw variance grows by
+  // turnSd² a turn to 50 × (1°)² = 0.015 rad², under the gate's 0.03; the position's stays 0.
+  const Observation none = blankView();
+  auto afterTurns = [&](PoseCondition condition, bool ageRule) {
+    LocalizerConfig c;
+    c.ekf.noiseInflation = 1.0;
+    c.odometry.enabled = false;
+    c.gate.fullPlusAgeRule = ageRule;
+    Localizer loc(c, condition);
+    loc.observeStart(none);
+    for (int k = 0; k < 50; ++k) loc.step(Action::TurnLeft, none);
+    EXPECT_NEAR(loc.last().covariance(2, 2), 50 * c.ekf.turnSd * c.ekf.turnSd, 1e-9);
+    EXPECT_FALSE(loc.last().accepted);
+    return loc.last().trustworthy;
+  };
+  EXPECT_TRUE(afterTurns(PoseCondition::FullPlus, false));
+  EXPECT_FALSE(afterTurns(PoseCondition::FullPlus, true));  // 50 steps > 40 since a fit
+  EXPECT_FALSE(afterTurns(PoseCondition::Full, false));     // the paper's rule, always
+}
+
 TEST(LocalizerTuning, KeypointsAndMatchFlagsAgreeWithTheStep) {
   Localizer loc;
   const Observation view = texturedView();

@@ -59,6 +59,26 @@ TEST(MapWriteGate, ClosesWithoutRecentMeasurementsEvenIfCertain) {
   EXPECT_TRUE(gate.open());
 }
 
+TEST(MapWriteGate, WithoutTheAgeRuleOnlyTheCovarianceCloses) {
+  MapWriteGateConfig cfg;
+  cfg.maxStepsSinceAccepted = 5;
+  MapWriteGate gate(cfg);
+  gate.setAgeRule(false);
+  gate.reset();
+  const Eigen::Matrix3d tiny = Eigen::Matrix3d::Identity() * 1e-6;
+  for (int k = 0; k < 500; ++k) gate.update(false, tiny);
+  EXPECT_TRUE(gate.open());  // 500 steps without a fit, still certain
+  Eigen::Matrix3d wide = tiny;
+  wide(0, 0) = cfg.maxPositionVariance;  // the trace passes the bound
+  gate.update(false, wide);
+  EXPECT_FALSE(gate.open());
+  gate.update(false, tiny);
+  EXPECT_TRUE(gate.open());
+  gate.setAgeRule(true);
+  gate.update(false, tiny);
+  EXPECT_FALSE(gate.open());  // the same step count under the paper's rule
+}
+
 TEST(MapWriteGate, PendingQueueIsBounded) {
   PendingWrites<int> p(3);
   for (int i = 0; i < 5; ++i) p.push(i);
