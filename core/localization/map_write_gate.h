@@ -1,9 +1,9 @@
 #pragma once
 // Map-write gate (paper §3.6): the map is written only while the pose looks trustworthy — a
 // recent accepted measurement (or a young episode, whose start pose is the map frame) and an EKF
-// covariance under a threshold. Observations that arrive while it is closed wait in a bounded
-// queue and are written once it opens again: an object is rather added late than in the wrong
-// place.
+// covariance under a threshold; Full-Plus (ours) judges the covariance alone (setAgeRule).
+// Observations that arrive while it is closed wait in a bounded queue and are written once it
+// opens again: an object is rather added late than in the wrong place.
 
 #include <Eigen/Core>
 #include <deque>
