@@ -3,10 +3,10 @@
 // until then it walks to the frontier of the explored floor where the runner offers a walk
 // (issue 22), and picks, uniformly, a known object it has not chosen yet this episode (any known
 // object once all were chosen) when none is (with objectsPerWalk N > 0, N objects come between
-// two walks); after
-// a failed macro on the target it walks towards it round what it bumped into, else to a frontier
-// (or, without either, visits another object) before trying again. A ceiling for the learned policy
-// and a check of the controller; it reads the truth, so it lives here and not in core/control.
+// two walks); after a failed macro on the target it walks towards it round what it bumped into,
+// else to a frontier (or, without either, visits another object) before trying again. A ceiling
+// for the learned policy and a check of the controller; it reads the truth, so it lives here and
+// not in core/control.
 
 #include <cstdint>
 #include <functional>
