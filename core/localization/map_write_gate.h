@@ -39,7 +39,6 @@ class MapWriteGate {
   /// Whether the age of the last accepted measurement counts (the paper's rule; on unless
   /// the localizer's condition says otherwise).
   void setAgeRule(bool on) { ageRule_ = on; }
-  bool ageRule() const { return ageRule_; }
 
   void reset() {
     stepsSinceAccepted_ = 0;

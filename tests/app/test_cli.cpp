@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <array>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +13,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "core/common/pose2.h"
 
 namespace {
 
@@ -212,17 +213,16 @@ TEST(Cli, DriveRetracesAnEpisodeOfItsTaskFromTheSameStart) {
   ASSERT_EQ(d.code, 0) << d.out;
   const auto spec = nlohmann::json::parse(std::ifstream(dir / "drive" / "episode.json"));
   EXPECT_EQ(spec["targets"].size(), 1u);  // task 1, as the episode's
-  const double x0 = spec["startX"], z0 = spec["startZ"], y0 = spec["startYaw"];
+  const toponav::Pose2 start(spec["startX"], spec["startZ"], spec["startYaw"]);
   std::ifstream poses(dir / "drive" / "poses.csv");
   std::getline(poses, line);
   std::getline(poses, line);  // step 0, the start
   for (std::size_t k = 0; k < truth.size() && std::getline(poses, line); ++k) {
     double x = 0, z = 0;
     ASSERT_EQ(std::sscanf(line.c_str(), "%*d,%*c,%lf,%lf", &x, &z), 2) << line;
-    // The world pose in the start frame (Pose2::inverseTransform).
-    const double dx = x - x0, dz = z - z0, c = std::cos(y0), s = std::sin(y0);
-    EXPECT_NEAR(c * dx - s * dz, truth[k][0], 1e-3) << "step " << k + 1;
-    EXPECT_NEAR(s * dx + c * dz, truth[k][1], 1e-3) << "step " << k + 1;
+    const toponav::Vec2 local = start.inverseTransform({x, z});
+    EXPECT_NEAR(local.x, truth[k][0], 1e-3) << "step " << k + 1;
+    EXPECT_NEAR(local.z, truth[k][1], 1e-3) << "step " << k + 1;
   }
   // Three targets are placed first for a 3-target task, and the start is drawn after them.
   const Result d3 = run(kCli +
