@@ -1,5 +1,6 @@
 #include "widgets/tuning_panel.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
@@ -144,9 +145,16 @@ QWidget* TuningPanel::buildLive() {
   maxSteps_->setSuffix(tr(" steps"));
   maxSteps_->setKeyboardTracking(false);
   maxSteps_->setFocusPolicy(Qt::ClickFocus);
+  maxSteps_->setToolTip(tr("Full's age rule; Full-Plus keeps it only with the box below"));
   form->addRow(tr("since accepted ≤"), maxSteps_);
   connect(maxSteps_, qOverload<int>(&QSpinBox::valueChanged), this,
           [this] { emit tuningChanged(tuning()); });
+  ageRule_ = new QCheckBox(tr("Full-Plus keeps the age rule"), group);
+  ageRule_->setObjectName("gate.fullPlusAgeRule");
+  ageRule_->setFocusPolicy(Qt::ClickFocus);
+  ageRule_->setToolTip(tr("Off (default): Full-Plus's gate judges the covariance alone"));
+  form->addRow(ageRule_);
+  connect(ageRule_, &QCheckBox::toggled, this, [this] { emit tuningChanged(tuning()); });
   addLive(form, "gate.maxPositionVariance", tr("position var ≤"), "m²", 1, 100, 3,
           [](Tuning& t) -> double& { return t.gate.maxPositionVariance; });
   addLive(form, "gate.maxYawVariance", tr("yaw var ≤"), "rad²", 1, 10, 3,
@@ -235,6 +243,7 @@ Tuning TuningPanel::tuning() const {
   Tuning t = base_;
   for (const Live& f : live_) f.ref(t) = f.box->value() / f.scale;
   t.gate.maxStepsSinceAccepted = maxSteps_->value();
+  t.gate.fullPlusAgeRule = ageRule_->isChecked();
   return t;
 }
 
@@ -246,6 +255,8 @@ void TuningPanel::setTuning(const Tuning& t) {
   }
   const QSignalBlocker block(maxSteps_);
   maxSteps_->setValue(t.gate.maxStepsSinceAccepted);
+  const QSignalBlocker blockAge(ageRule_);
+  ageRule_->setChecked(t.gate.fullPlusAgeRule);
 }
 
 QDoubleSpinBox* TuningPanel::field(const QString& path) const {

@@ -13,6 +13,7 @@
 #include "widgets/snapshot.h"
 #include "widgets/tuning.h"
 
+class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QFormLayout;
@@ -69,6 +70,7 @@ class TuningPanel : public QWidget {
   Tuning base_;  ///< fields without a widget keep these values
   std::vector<Live> live_;
   QSpinBox* maxSteps_ = nullptr;
+  QCheckBox* ageRule_ = nullptr;
   QComboBox* scene_ = nullptr;
   QComboBox* level_ = nullptr;
   QSpinBox* size_ = nullptr;

@@ -2,6 +2,7 @@
 #include <qcustomplot.h>
 
 #include <QApplication>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFile>
@@ -299,6 +300,19 @@ TEST(MainWindow, PanelTuningReachesTheCoreBeforeTheNextStepAndMarksThePlots) {
       w, [&](const auto& n) { return n.step == at + 1; }, 60000));
   EXPECT_DOUBLE_EQ(w.lastSnapshot()->applied.odometry.covarianceScale, 3.5);
   EXPECT_DOUBLE_EQ(w.lastSnapshot()->applied.kabsch.anchorErrorScale, 0.5);
+
+  // Full-Plus's age rule is a switch of the panel, read back from the running gate.
+  auto* ageRule = panel->findChild<QCheckBox*>("gate.fullPlusAgeRule");
+  ASSERT_TRUE(ageRule);
+  EXPECT_FALSE(ageRule->isChecked());
+  EXPECT_FALSE(w.lastSnapshot()->applied.gate.fullPlusAgeRule);
+  ageRule->setChecked(true);
+  const int at2 = w.lastSnapshot()->step;
+  w.stepOnce();
+  ASSERT_TRUE(waitFor(
+      w, [&](const auto& n) { return n.step == at2 + 1; }, 60000));
+  EXPECT_TRUE(w.lastSnapshot()->applied.gate.fullPlusAgeRule);
+  EXPECT_TRUE(panel->tuning().gate.fullPlusAgeRule);
 }
 
 TEST(MainWindow, OverlaysShowThisFramesKeypoints) {
