@@ -8,7 +8,7 @@ add_library(toponav_widgets STATIC
   map_view.cpp map_view.h
   onboard_view.cpp onboard_view.h
   report_figures.cpp report_figures.h
-  sim_worker.cpp sim_worker.h sim_worker_record.cpp
+  sim_worker.cpp sim_worker.h sim_worker_publish.cpp sim_worker_record.cpp
   snapshot.cpp snapshot.h episode_summary.cpp episode_summary.h
   timeline_bar.cpp timeline_bar.h
   tuning.cpp tuning.h

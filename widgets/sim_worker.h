@@ -32,6 +32,9 @@ struct StepRecord;
 
 namespace toponav::widgets {
 
+/// The episode settings (condition, task, policy, budget) a session file holds.
+EpisodeSettings settingsOf(const session::Session& s);
+
 class SimWorker : public QObject {
   Q_OBJECT
  public:
