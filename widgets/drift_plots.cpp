@@ -79,6 +79,8 @@ DriftPlots::DriftPlots(QWidget* parent) : QWidget(parent) {
   }
   addLine(plots_[PositionRow], tr("position error"), QColor(200, 40, 40), Qt::SolidLine);
   addLine(plots_[PositionRow], tr("EKF σ (major axis)"), QColor(40, 90, 200), Qt::DashLine);
+  bumps_ = addMarks(plots_[PositionRow], tr("bump"), QColor(150, 80, 0),
+                    QCPScatterStyle::ssTriangleInverted);
   addLine(plots_[HeadingRow], tr("heading error"), QColor(200, 40, 40), Qt::SolidLine);
   addLine(plots_[HeadingRow], tr("EKF yaw σ"), QColor(40, 90, 200), Qt::DashLine);
   QCPGraph* m = addLine(plots_[MatchesRow], tr("matches"), QColor(110, 110, 110), Qt::SolidLine);
@@ -223,6 +225,7 @@ void DriftPlots::show(SnapshotPtr s) {
     const double x = m.step;
     pos->graph(0)->addData(x, m.posError);
     pos->graph(1)->addData(x, m.sigmaPos);
+    if (m.bumped) bumps_->addData(x, m.posError);
     head->graph(0)->addData(x, m.yawErrorDeg);
     head->graph(1)->addData(x, m.sigmaYawDeg);
     mat->graph(0)->addData(x, m.matches);

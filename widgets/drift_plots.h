@@ -1,6 +1,7 @@
 #pragma once
 // Drift plots (QCustomPlot), one row each over the elementary step: position error with the
-// EKF's position σ, heading error with the yaw σ, Kabsch matches per step with accepted
+// EKF's position σ and the bumps marked on it (under Full a bumped step is a whole step of false
+// odometry), heading error with the yaw σ, Kabsch matches per step with accepted
 // (green) and gated-out (red) measurements, and filter consistency: NEES per step and the NIS
 // of each measurement (accepted or not) on a log axis between the χ²(3) 95 % band lines, with
 // Full-Plus recoveries as purple diamonds. A vertical time cursor is shared by all rows: it
@@ -45,6 +46,8 @@ class DriftPlots : public QWidget {
   void setPinned(std::shared_ptr<const PinnedRun> run);
   /// The pinned run's curve in row `r` (null when none is pinned).
   QCPGraph* pinnedGraph(Row r) const { return pinnedGraphs_[r]; }
+  /// The bumped steps, each at its position error.
+  QCPGraph* bumpGraph() const { return bumps_; }
 
  public slots:
   void show(toponav::widgets::SnapshotPtr snapshot);
@@ -63,6 +66,7 @@ class DriftPlots : public QWidget {
   std::array<QCustomPlot*, kRows> plots_{};
   std::array<QCPItemStraightLine*, kRows> cursors_{};
   std::array<QCPGraph*, kRows> pinnedGraphs_{};
+  QCPGraph* bumps_ = nullptr;
   std::array<QString, kRows> names_;  ///< each row's first curve, unprefixed
   int pinnedLast_ = 0;                ///< the pinned run's last step
   std::vector<QCPAbstractItem*> markItems_;

@@ -72,7 +72,8 @@ QString episodeCsv(const std::vector<StepSample>& steps) {
   QString out;
   QTextStream t(&out);
   t << "step,action,true_x,true_z,true_yaw_deg,est_x,est_z,est_yaw_deg,pos_error_m,"
-       "yaw_error_deg,sigma_pos_m,sigma_yaw_deg,matches,measured,accepted,recovered,nees,nis\n";
+       "yaw_error_deg,sigma_pos_m,sigma_yaw_deg,matches,measured,accepted,recovered,nees,nis,"
+       "bumped\n";
   for (const StepSample& m : steps)
     t << m.step << ',' << QChar(m.action) << ',' << real(m.trueWorld.x(), 4) << ','
       << real(m.trueWorld.z(), 4) << ',' << real(rad2deg(m.trueWorld.yaw()), 3) << ','
@@ -80,7 +81,8 @@ QString episodeCsv(const std::vector<StepSample>& steps) {
       << real(rad2deg(m.estWorld.yaw()), 3) << ',' << real(m.posError, 4) << ','
       << real(m.yawErrorDeg, 3) << ',' << real(m.sigmaPos, 4) << ',' << real(m.sigmaYawDeg, 3)
       << ',' << m.matches << ',' << int(m.measured) << ',' << int(m.accepted) << ','
-      << int(m.recovered) << ',' << real(m.nees, 4) << ',' << real(m.nis, 4) << '\n';
+      << int(m.recovered) << ',' << real(m.nees, 4) << ',' << real(m.nis, 4) << ',' << int(m.bumped)
+      << '\n';
   return out;
 }
 

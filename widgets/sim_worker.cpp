@@ -418,6 +418,8 @@ void SimWorker::sample() {
   s.measured = ls.measured;
   s.accepted = ls.accepted;
   s.recovered = ls.recovered;
+  s.bumped = r.steps() > 0 && r.lastControl().action == Action::MoveForward &&
+             run_->simulator().observation().collided;
   s.nees = r.lastNees();
   s.nis = r.lastNis();
   s.action = r.steps() == 0 ? '-' : actionChar(r.lastControl().action);

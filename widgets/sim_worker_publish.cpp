@@ -132,6 +132,7 @@ void showProgress(FrameSnapshot& snap, const experiment::EpisodeRunner& r) {
   snap.progress = r.progressIndex();
   snap.numTargets = rec.numTargets;
   snap.macros = rec.macros;
+  snap.bumps = rec.bumps;
   snap.founds = static_cast<int>(rec.founds.size());
   snap.foundsArrived = static_cast<int>(std::count_if(
       rec.founds.begin(), rec.founds.end(), [](const auto& f) { return f.cause == "arrived"; }));

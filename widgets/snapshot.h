@@ -47,6 +47,7 @@ struct StepSample {
   bool measured = false;      ///< Kabsch produced a measurement
   bool accepted = false;      ///< ... and the gate let it in
   bool recovered = false;     ///< Full-Plus re-initialised the filter here
+  bool bumped = false;        ///< a forward step the bump sensor fired on
   double nees = 0;            ///< NaN where undefined (no covariance)
   double nis = 0;             ///< the measurement's; NaN without one
   char action = '-';          ///< commanded action ('-' at the start)
@@ -144,6 +145,7 @@ struct FrameSnapshot {
   std::uint32_t currentTarget = 0;
   int progress = 0, numTargets = 1;
   int macros = 0, founds = 0, foundsArrived = 0;
+  int bumps = 0;  ///< forward steps the bump sensor fired on, this episode (the runner's count)
   double posRmse = 0, yawRmseDeg = 0;  ///< so far: metres, degrees
   QString lastFound;                   ///< the latest FOUND, described
   bool success = false;

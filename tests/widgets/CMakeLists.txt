@@ -11,7 +11,7 @@ toponav_test(test_report_figures
   DEPS toponav::widgets
   LABELS gui)
 # Whole-window tests, each a process of its own with its own settings file.
-foreach(n workbench_sessions tune_dialog export evaluate_dock)
+foreach(n workbench_sessions tune_dialog export evaluate_dock drift_plots)
   toponav_test(test_${n}
     SOURCES test_${n}.cpp
     DEPS toponav::widgets Qt6::Widgets Qt6::Test
