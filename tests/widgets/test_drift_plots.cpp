@@ -8,6 +8,7 @@
 #include "tests/widgets/workbench_test_support.h"
 #include "widgets/drift_plots.h"
 #include "widgets/episode_export.h"
+#include "widgets/episode_summary.h"
 #include "widgets/main_window.h"
 #include "widgets/snapshot.h"
 
@@ -86,6 +87,8 @@ TEST(DriftPlots, ALiveRunsMarksAreTheRunnersBumps) {
     EXPECT_EQ(steps[static_cast<std::size_t>(step)].step, step);
     EXPECT_DOUBLE_EQ(g->data()->at(i)->value, steps[static_cast<std::size_t>(step)].posError);
   }
+  EXPECT_TRUE(toponav::widgets::episodeSummaryHtml(*last).contains(
+      QStringLiteral("%1 bumps so far").arg(last->bumps)));
   // The exported episode CSV carries the flag in its last column.
   EXPECT_TRUE(toponav::widgets::episodeCsv(steps).startsWith(
       "step,action,true_x,true_z,true_yaw_deg,est_x,est_z,est_yaw_deg,pos_error_m,"
